@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.20)
+project(scree VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "build type" FORCE)
+endif()
+option(SCREE_WERROR "treat warnings as errors" ON)
+option(SCREE_NATIVE "tune for the building CPU (-march=native)" OFF)
+
+# gcc 12 reports false maybe-uninitialized warnings inside Eigen fixed-size expressions
+set(SCREE_WARN -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-maybe-uninitialized)
+if(SCREE_WERROR)
+  list(APPEND SCREE_WARN -Werror)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+if(SCREE_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+
+# the physics: knows nothing of Lua or GL
+file(GLOB_RECURSE SCREE_ENGINE_SRC CONFIGURE_DEPENDS engine/*.cpp)
+add_library(scree_engine STATIC ${SCREE_ENGINE_SRC})
+target_include_directories(scree_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(scree_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(scree_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES})
+target_compile_options(scree_engine PRIVATE ${SCREE_WARN})
+target_compile_definitions(scree_engine PUBLIC SCREE_VERSION="${PROJECT_VERSION}")
+
+# the Lua binding and CLI host
+file(GLOB SCREE_LUA_SRC CONFIGURE_DEPENDS lua/*.cpp)
+list(REMOVE_ITEM SCREE_LUA_SRC ${CMAKE_CURRENT_SOURCE_DIR}/lua/main.cpp)
+add_library(scree_lua STATIC ${SCREE_LUA_SRC})
+target_link_libraries(scree_lua PUBLIC scree_engine PkgConfig::LUA)
+target_compile_options(scree_lua PRIVATE ${SCREE_WARN})
+target_compile_definitions(scree_lua PRIVATE SCREE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_executable(scree lua/main.cpp)
+target_link_libraries(scree PRIVATE scree_lua)
+target_compile_options(scree PRIVATE ${SCREE_WARN})
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

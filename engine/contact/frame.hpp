@@ -1,0 +1,34 @@
+#pragma once
+// The contact frame a model sees, the history it keeps, and what it returns.
+#include "engine/core/types.hpp"
+#include "engine/state/materials.hpp"
+
+namespace scree {
+
+/// Geometry and kinematics of one contact, from body i's side (n points from j to i).
+struct ContactFrame {
+  Vec3 n;              ///< unit normal, from j towards i
+  double overlap;      ///< > 0 in contact, m
+  double vn;           ///< normal relative velocity (vi - vj).n, < 0 approaching, m/s
+  Vec3 vt;             ///< tangential relative velocity of the contact point, m/s
+  double r_eff;        ///< effective radius, m
+  double m_eff;        ///< effective mass, kg
+  double dt;           ///< time step, s
+};
+
+/// Per-contact history, kept between steps and reset on separation.
+struct ContactHistory {
+  Vec3 ft = Vec3::Zero();  ///< shear spring force on i, world frame, N
+  double aux[3] = {0, 0, 0};
+};
+
+/// What a model returns for one contact.
+struct ContactResult {
+  Vec3 force = Vec3::Zero();  ///< total force on i, N
+  Vec3 ft = Vec3::Zero();     ///< its tangential part (for the torque), N
+  double strain = 0;          ///< stored elastic energy, J
+  double damping_work = 0;    ///< energy the dashpots dissipated this step, J
+  double friction_work = 0;   ///< energy slip dissipated this step, J
+};
+
+}  // namespace scree

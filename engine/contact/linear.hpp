@@ -1,0 +1,57 @@
+#pragma once
+// The linear contact model (thesis eqs. 2.3.1-2.3.4, PFC "linear" with dashpots).
+#include <cmath>
+
+#include "engine/contact/frame.hpp"
+
+namespace scree {
+
+/// Force on body i from the linear model; updates the shear-force history.
+[[gnu::always_inline]] inline ContactResult linear_force(const ContactFrame& f, const PairParams& p, ContactHistory& h) {
+  ContactResult r;
+  // normal: total spring force from the overlap plus the dashpot
+  const double cn = p.zeta_n > 0 ? 2.0 * p.zeta_n * std::sqrt(f.m_eff * p.kn) : 0.0;
+  const double fn_spring = p.kn * f.overlap;
+  const double fn = fn_spring - cn * f.vn;
+  // shear: rotate the stored force into the current contact plane, keeping its magnitude
+  Vec3 fs = h.ft;
+  const double old_mag2 = fs.squaredNorm();
+  fs -= fs.dot(f.n) * f.n;
+  if (old_mag2 > 0) {
+    const double new_mag2 = fs.squaredNorm();
+    if (new_mag2 > 0) fs *= std::sqrt(old_mag2 / new_mag2);
+  }
+  const Vec3 fs_old = fs;
+  const Vec3 ds = f.vt * f.dt;  // relative shear displacement increment of i against j
+  fs -= p.ks * ds;
+  const double cs = p.zeta_s > 0 ? 2.0 * p.zeta_s * std::sqrt(f.m_eff * p.ks) : 0.0;
+  const Vec3 fd = -cs * f.vt;
+  // Coulomb: spring and dashpot together stay within mu |Fn| (a dashpot alone must not exceed it
+  // either, e.g. at the first touch of a sliding contact)
+  const double limit = p.mu * std::abs(fn);
+  const Vec3 trial = fs + fd;
+  const double mag = trial.norm();
+  Vec3 ft_total;
+  if (mag > limit) {
+    // slip: the spring takes the capped force, the dashpot is off
+    fs = mag > 0 ? Vec3(trial * (limit / mag)) : Vec3::Zero();
+    // slip part of the displacement = total minus the elastic part
+    const Vec3 ds_elastic = -(fs - fs_old) / p.ks;
+    r.friction_work = -0.5 * (fs_old + fs).dot(ds - ds_elastic);
+    ft_total = fs;
+  } else {
+    ft_total = trial;
+    r.damping_work = -fd.dot(f.vt) * f.dt;
+  }
+  h.ft = fs;
+  r.damping_work += cn * f.vn * f.vn * f.dt;
+  r.force = fn * f.n + ft_total;
+  r.ft = ft_total;
+  r.strain = 0.5 * fn_spring * f.overlap + (p.ks > 0 ? 0.5 * fs.squaredNorm() / p.ks : 0.0);
+  return r;
+}
+
+/// Stiffest normal and shear stiffness of the linear model for a pair (for the critical step).
+inline double linear_kn(const PairParams& p) { return p.kn; }
+
+}  // namespace scree

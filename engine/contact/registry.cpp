@@ -1,0 +1,36 @@
+#include "engine/contact/registry.hpp"
+
+#include "engine/core/error.hpp"
+
+namespace scree {
+
+const std::vector<ContactModelInfo>& contact_models() {
+  static const std::vector<ContactModelInfo> rows = {
+      {"linear",
+       "Cundall-Strack linear springs (thesis eqs. 2.3.1-2.3.4): normal force kn*overlap, incremental shear "
+       "force rotated with the contact plane, Coulomb slip; optional normal and shear dashpots given as "
+       "critical-damping ratios. The contact ends when the overlap returns to zero (the dashpot may pull).",
+       {
+           {"kn", "N/m", 0, 1e300, "series combination of the two materials' kn", "normal contact stiffness"},
+           {"ks", "N/m", 0, 1e300, "series combination of the two materials' ks", "shear contact stiffness"},
+           {"friction", "", 0, 1e300, "the smaller of the two materials' friction", "Coulomb friction coefficient"},
+           {"damping", "", 0, 1e300, "no dashpots",
+            "{ viscous = zeta } or { viscous = { normal = zeta_n, shear = zeta_s } }: critical-damping ratios"},
+       },
+       {"kn", "ks", "friction"},
+       3},
+  };
+  return rows;
+}
+
+std::int32_t contact_model_index(const std::string& name) {
+  const auto& rows = contact_models();
+  std::string known;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].name == name) return static_cast<std::int32_t>(i);
+    known += (i ? ", " : "") + std::string(rows[i].name);
+  }
+  throw Error("unknown contact model '" + name + "' (registered: " + known + ")");
+}
+
+}  // namespace scree

@@ -1,0 +1,32 @@
+#pragma once
+// Random non-overlapping placement of balls in a box region (PFC's `ball generate`).
+#include <cstdint>
+#include <vector>
+
+#include "engine/world.hpp"
+
+namespace scree {
+
+/// Arguments of w:generate{...}.
+struct GenerateSpec {
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< region corners, m
+  std::int32_t material = -1;
+  double rmin = 0, rmax = 0;        ///< uniform radius range, m
+  std::int64_t count = -1;          ///< number of balls, or
+  double porosity = -1;             ///< target porosity of the region (count follows from it)
+  std::int64_t attempts = 0;        ///< placement tries; 0 = 200 per ball + 10000
+  Vec3 vel = Vec3::Zero();          ///< initial velocity of every ball
+};
+
+/// What generate produced.
+struct GenerateResult {
+  std::vector<Handle> balls;
+  double porosity = 0;       ///< porosity of the region after placement
+  std::int64_t attempts = 0; ///< tries used
+};
+
+/// Place balls uniformly at random, each wholly inside the region, overlapping neither each other
+/// nor balls already in the world. Throws scree::Error when the region is too small.
+GenerateResult generate_balls(World& w, const GenerateSpec& spec);
+
+}  // namespace scree

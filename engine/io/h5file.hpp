@@ -1,0 +1,74 @@
+#pragma once
+// The one HDF5 file per run: /meta attributes, /series tables, /frames snapshots.
+// Schema and crash behaviour: docs/hdf5.md.
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace scree::io {
+
+/// One HDF5 output file for a run (DESIGN.md §6).
+///
+/// Crash safety: series rows are buffered in memory and only reach the file in flush(); every
+/// call that touches the HDF5 library ends with a global H5Fflush, and HDF5 writes nothing
+/// between calls, so a run killed at any moment outside such a burst leaves a file that opens
+/// and holds everything up to the last flush. Not thread-safe: use from one thread.
+/// Every failure throws scree::Error naming the file and what failed.
+class H5Run {
+ public:
+  /// Creates (or truncates) the file at `path` with empty /meta, /series and /frames groups.
+  /// The directory must exist. File locking is off for the writer so that h5py/h5dump can
+  /// read the file while the run goes.
+  explicit H5Run(const std::string& path);
+  /// Flushes buffered rows and closes the file; never throws (a failed last flush is lost).
+  ~H5Run();
+  H5Run(const H5Run&) = delete;
+  H5Run& operator=(const H5Run&) = delete;
+
+  /// The path the file was created at, as given.
+  const std::string& path() const;
+
+  /// Sets UTF-8 string attribute `name` on /meta, replacing any attribute of that name.
+  void meta_string(const std::string& name, const std::string& value);
+  /// Sets float64 attribute `name` on /meta, replacing any attribute of that name.
+  void meta_number(const std::string& name, double value);
+
+  /// Opens or creates the series table /series/<name>; the same name gives the same id.
+  int series(const std::string& name);
+  /// Buffers one row of (column, value) pairs. The first row fixes the column set and order;
+  /// later rows must name exactly those columns, in any order, or this throws naming the
+  /// missing and unknown columns. Nothing touches the file until flush().
+  void append(int series_id, const std::vector<std::pair<std::string, double>>& row);
+  /// Rows appended to the series so far, buffered ones included.
+  std::size_t rows(int series_id) const;
+  /// Column names of the series in their fixed order (empty before the first row).
+  const std::vector<std::string>& columns(int series_id) const;
+
+  /// Starts snapshot /frames/<k> with attributes time [s] and step; returns k = 0, 1, 2, ...
+  /// Written and flushed at once.
+  int frame_begin(double time, long long step);
+  /// Writes float64 field `name` of frame k: shape (n) when components == 1, else
+  /// (n, components), row-major; `unit` goes in its "unit" attribute. Flushed at once.
+  void frame_field(int k, const std::string& name, const double* data, std::size_t n,
+                   int components, const std::string& unit);
+  /// Writes int64 field `name` of frame k, shape (n), with "unit" attribute `unit`
+  /// (empty for labels such as ids). Flushed at once.
+  void frame_field_i64(int k, const std::string& name, const long long* data, std::size_t n,
+                       const std::string& unit = "");
+  /// Number of frames begun so far.
+  int frames() const;
+
+  /// Writes all buffered series rows, then flushes the whole file to the OS (H5Fflush).
+  void flush();
+  /// Flushes if rows are buffered and more than `wall_seconds` of wall time passed since the
+  /// last flush, or if the buffer has grown large; cheap to call every step.
+  void maybe_flush(double wall_seconds = 2.0);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace scree::io

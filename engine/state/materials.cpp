@@ -1,0 +1,78 @@
+#include "engine/state/materials.hpp"
+
+#include <algorithm>
+
+#include "engine/contact/registry.hpp"
+#include "engine/core/error.hpp"
+
+namespace scree {
+
+MaterialTable::MaterialTable() {
+  // index 0: the rigid wall material, used by walls given no material
+  Material rigid;
+  rigid.name = "rigid";
+  rigid.kn = kInf;
+  rigid.ks = kInf;
+  rigid.friction = kInf;
+  rigid.young = kInf;
+  rigid.poisson = 0;
+  rigid.rigid = true;
+  materials_.push_back(rigid);
+}
+
+std::int32_t MaterialTable::add(const Material& m) {
+  if (find(m.name) >= 0) throw Error("material '" + m.name + "' already exists");
+  materials_.push_back(m);
+  changed_ = true;
+  return static_cast<std::int32_t>(materials_.size() - 1);
+}
+
+std::int32_t MaterialTable::find(const std::string& name) const {
+  for (std::size_t i = 0; i < materials_.size(); ++i)
+    if (materials_[i].name == name) return static_cast<std::int32_t>(i);
+  return -1;
+}
+
+void MaterialTable::set_contact(const ContactSpec& spec) {
+  for (auto& s : specs_) {
+    if ((s.a == spec.a && s.b == spec.b) || (s.a == spec.b && s.b == spec.a)) {
+      s = spec;
+      changed_ = true;
+      return;
+    }
+  }
+  specs_.push_back(spec);
+  changed_ = true;
+}
+
+void MaterialTable::resolve() {
+  n_ = materials_.size();
+  dense_.assign(n_ * n_, PairParams{});
+  for (std::size_t a = 0; a < n_; ++a) {
+    for (std::size_t b = 0; b < n_; ++b) {
+      const Material& ma = materials_[a];
+      const Material& mb = materials_[b];
+      PairParams p;
+      p.model = 0;
+      p.kn = series(ma.kn, mb.kn);
+      p.ks = series(ma.ks, mb.ks);
+      p.mu = std::min(ma.friction, mb.friction);
+      dense_[a * n_ + b] = p;
+    }
+  }
+  for (const ContactSpec& s : specs_) {
+    const auto a = static_cast<std::size_t>(s.a), b = static_cast<std::size_t>(s.b);
+    PairParams p = dense_[a * n_ + b];
+    p.model = contact_model_index(s.model);
+    if (s.kn) p.kn = *s.kn;
+    if (s.ks) p.ks = *s.ks;
+    if (s.friction) p.mu = *s.friction;
+    p.zeta_n = s.damping_normal;
+    p.zeta_s = s.damping_shear;
+    dense_[a * n_ + b] = p;
+    dense_[b * n_ + a] = p;
+  }
+  changed_ = false;
+}
+
+}  // namespace scree

@@ -1,0 +1,79 @@
+#pragma once
+// Materials and the per-pair contact table (PFC's contact-model assignment).
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/core/types.hpp"
+
+namespace scree {
+
+/// Per-material properties. Which ones a contact model reads is in its registry row.
+struct Material {
+  std::string name;
+  double density = 0;         ///< kg/m^3
+  double kn = 0;              ///< normal stiffness of the material, N/m (series-combined per contact)
+  double ks = 0;              ///< shear stiffness, N/m
+  double friction = 0;        ///< Coulomb coefficient (a pair uses the smaller of the two)
+  double local_damping = 0;   ///< PFC local damping alpha (thesis eq. 2.4.1), in [0, 1)
+  double young = NAN;         ///< Young's modulus, Pa (Hertzian models)
+  double poisson = NAN;       ///< Poisson's ratio
+  bool rigid = false;         ///< the built-in "rigid" wall material: infinite stiffness
+};
+
+/// An explicit pair-table entry (w:contact). Unset values fall back to the materials' own.
+struct ContactSpec {
+  std::int32_t a = -1, b = -1;        ///< material indices
+  std::string model = "linear";
+  std::optional<double> kn, ks, friction;
+  double damping_normal = 0;          ///< critical-damping ratio of the normal dashpot
+  double damping_shear = 0;           ///< critical-damping ratio of the shear dashpot
+};
+
+/// The resolved parameters the force kernel reads for one material pair.
+struct PairParams {
+  std::int32_t model = 0;  ///< index in the contact-model registry
+  double kn = 0, ks = 0;   ///< contact stiffnesses, N/m
+  double mu = 0;           ///< friction coefficient
+  double zeta_n = 0, zeta_s = 0;
+};
+
+/// Series combination k_a k_b / (k_a + k_b), with an infinite stiffness acting as rigid.
+inline double series(double ka, double kb) {
+  if (std::isinf(ka)) return kb;
+  if (std::isinf(kb)) return ka;
+  return ka * kb / (ka + kb);
+}
+
+/// All materials and the pair table, resolved into a dense matrix.
+class MaterialTable {
+ public:
+  MaterialTable();
+  /// Add a material; returns its index. Throws on a duplicate name.
+  std::int32_t add(const Material& m);
+  /// Index of a material by name, or -1.
+  std::int32_t find(const std::string& name) const;
+  /// Set (or replace) the pair-table entry for materials a and b.
+  void set_contact(const ContactSpec& spec);
+  /// Resolved parameters for a pair.
+  const PairParams& pair(std::int32_t a, std::int32_t b) const { return dense_[static_cast<std::size_t>(a) * n_ + static_cast<std::size_t>(b)]; }
+  /// Number of materials (including the built-in "rigid").
+  std::int32_t size() const { return static_cast<std::int32_t>(materials_.size()); }
+  const Material& operator[](std::int32_t i) const { return materials_[static_cast<std::size_t>(i)]; }
+  Material& mutable_material(std::int32_t i) { changed_ = true; return materials_[static_cast<std::size_t>(i)]; }
+  const std::vector<ContactSpec>& contacts() const { return specs_; }
+  /// Rebuild the dense matrix after edits; cheap, done lazily by the World.
+  void resolve();
+  bool changed() const { return changed_; }
+
+ private:
+  std::vector<Material> materials_;
+  std::vector<ContactSpec> specs_;
+  std::vector<PairParams> dense_;
+  std::size_t n_ = 0;
+  bool changed_ = true;
+};
+
+}  // namespace scree

@@ -1,0 +1,885 @@
+#include "engine/world.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <optional>
+
+#include "engine/contact/linear.hpp"
+#include "engine/core/error.hpp"
+#include "engine/core/log.hpp"
+
+namespace scree {
+
+namespace {
+
+// below this many items a loop runs on one thread: fork/join would cost more than the work
+constexpr std::size_t kParMin = 2048;
+
+// parallel loops that stay out of OpenMP entirely for small n: even an if(false) region makes
+// libgomp resize its thread pool, which costs system calls on every step of a small world
+template <class F>
+void par_for(std::size_t n, F&& f) {
+  if (n > kParMin) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) f(i);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) f(i);
+  }
+}
+
+// as par_for, with a max-reduction of what f returns
+template <class F>
+double par_max(std::size_t n, F&& f, bool dynamic = false) {
+  double m = 0;
+  if (n > kParMin) {
+    if (dynamic) {
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : m)
+      for (std::size_t i = 0; i < n; ++i) m = std::max(m, f(i));
+    } else {
+#pragma omp parallel for schedule(static) reduction(max : m)
+      for (std::size_t i = 0; i < n; ++i) m = std::max(m, f(i));
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) m = std::max(m, f(i));
+  }
+  return m;
+}
+
+// sums in fixed blocks so the result does not depend on the thread count
+template <class F>
+double det_sum(std::size_t n, F&& f) {
+  constexpr std::size_t kBlocks = 64;
+  double part[kBlocks] = {};
+  auto block = [&](std::size_t b) {
+    const std::size_t lo = n * b / kBlocks, hi = n * (b + 1) / kBlocks;
+    double s = 0;
+    for (std::size_t i = lo; i < hi; ++i) s += f(i);
+    part[b] = s;
+  };
+  if (n > kParMin) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t b = 0; b < kBlocks; ++b) block(b);
+  } else {
+    for (std::size_t b = 0; b < kBlocks; ++b) block(b);
+  }
+  double s = 0;
+  for (double v : part) s += v;
+  return s;
+}
+
+std::uint64_t key_of(std::int64_t a, std::int64_t b) {
+  return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
+}
+
+struct KeyedHistory {
+  std::uint64_t key;
+  ContactHistory h;
+};
+
+inline double sgn(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+
+}  // namespace
+
+World::World(const WorldOptions& opt) : opt_(opt), rng_(opt.seed) {
+  if (!opt_.dt_auto && !(opt_.dt > 0)) throw Error(strf("dt must be > 0 (got %g)", opt_.dt));
+  if (!(opt_.safety > 0)) throw Error(strf("safety must be > 0 (got %g)", opt_.safety));
+  acc_.tracking = opt_.energy;
+}
+
+std::int32_t World::add_material(const Material& m) {
+  dt_dirty_ = true;
+  return mats_.add(m);
+}
+
+void World::set_contact(const ContactSpec& spec) {
+  mats_.set_contact(spec);
+  dt_dirty_ = true;
+  forces_valid_ = false;
+}
+
+Handle World::add_ball(const BallSpec& s) {
+  if (!(s.radius > 0)) throw Error(strf("ball: radius must be > 0 (got %g)", s.radius));
+  if (s.material <= 0 || s.material >= mats_.size()) throw Error("ball: a ball needs a material (not 'rigid')");
+  const Material& m = mats_[s.material];
+  const std::size_t i = balls_.push_back_default();
+  balls_.pos[i] = s.pos;
+  balls_.vel[i] = s.vel;
+  balls_.spin[i] = s.spin;
+  balls_.pos0[i] = s.pos;
+  balls_.radius[i] = s.radius;
+  const double mass = 4.0 / 3.0 * kPi * s.radius * s.radius * s.radius * m.density;
+  balls_.mass[i] = mass;
+  balls_.inv_mass[i] = 1.0 / mass;
+  balls_.inv_inertia[i] = 1.0 / (0.4 * mass * s.radius * s.radius);
+  balls_.material[i] = s.material;
+  balls_.id[i] = next_id_++;
+  std::int32_t slot;
+  if (!free_slots_.empty()) {
+    slot = free_slots_.back();
+    free_slots_.pop_back();
+  } else {
+    slot = static_cast<std::int32_t>(row_of_slot_.size());
+    row_of_slot_.push_back(-1);
+    gen_of_slot_.push_back(0);
+    deleted_id_.push_back(-1);
+    deleted_step_.push_back(-1);
+  }
+  row_of_slot_[static_cast<std::size_t>(slot)] = static_cast<std::int32_t>(i);
+  balls_.slot[i] = slot;
+  list_valid_ = false;
+  forces_valid_ = false;
+  dt_dirty_ = true;
+  return Handle{slot, gen_of_slot_[static_cast<std::size_t>(slot)]};
+}
+
+bool World::alive(Handle h) const {
+  return h.slot >= 0 && static_cast<std::size_t>(h.slot) < row_of_slot_.size() &&
+         gen_of_slot_[static_cast<std::size_t>(h.slot)] == h.gen && row_of_slot_[static_cast<std::size_t>(h.slot)] >= 0;
+}
+
+std::size_t World::row(Handle h) const {
+  if (!alive(h)) {
+    if (h.slot >= 0 && static_cast<std::size_t>(h.slot) < row_of_slot_.size()) {
+      // the slot may have been reused; the handle still names the ball it was made for only if gen matches
+      if (gen_of_slot_[static_cast<std::size_t>(h.slot)] == h.gen + 1 || row_of_slot_[static_cast<std::size_t>(h.slot)] < 0)
+        throw Error(strf("ball %lld was deleted at step %lld", static_cast<long long>(deleted_id_[static_cast<std::size_t>(h.slot)]),
+                         static_cast<long long>(deleted_step_[static_cast<std::size_t>(h.slot)])));
+    }
+    throw Error("stale ball handle (the ball was deleted)");
+  }
+  return static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(h.slot)]);
+}
+
+Handle World::handle_of_row(std::size_t r) const {
+  const std::int32_t slot = balls_.slot[r];
+  return Handle{slot, gen_of_slot_[static_cast<std::size_t>(slot)]};
+}
+
+void World::delete_ball(Handle h) {
+  (void)row(h);  // validates
+  if (std::find(pending_delete_.begin(), pending_delete_.end(), h.slot) == pending_delete_.end()) pending_delete_.push_back(h.slot);
+}
+
+std::size_t World::add_plane(const Vec3& point, const Vec3& normal, std::int32_t material, const Vec3& vel) {
+  const double len = normal.norm();
+  if (!(len > 0) || !std::isfinite(len)) throw Error("plane: normal must be a non-zero vector");
+  if (material < 0 || material >= mats_.size()) throw Error("plane: unknown material");
+  Plane p;
+  p.point = point;
+  p.normal = normal / len;
+  p.vel = vel;
+  p.material = material;
+  p.id = next_wall_id_++;
+  planes_.push_back(p);
+  list_valid_ = false;
+  forces_valid_ = false;
+  dt_dirty_ = true;
+  return planes_.size() - 1;
+}
+
+// ---------------------------------------------------------------- time step
+
+double World::dt() {
+  if (dt_dirty_) recompute_dt();
+  return dt_;
+}
+
+void World::set_dt(double dt) {
+  if (!(dt > 0) || !std::isfinite(dt)) throw Error(strf("dt must be > 0 (got %g)", dt));
+  opt_.dt_auto = false;
+  opt_.dt = dt;
+  dt_dirty_ = true;
+}
+
+void World::set_dt_auto(double safety) {
+  if (!(safety > 0)) throw Error(strf("safety must be > 0 (got %g)", safety));
+  opt_.dt_auto = true;
+  opt_.safety = safety;
+  dt_dirty_ = true;
+}
+
+CriticalStep World::critical_step() {
+  if (mats_.changed()) mats_.resolve();
+  // the materials present: every ball material and every wall material
+  const std::int32_t nm = mats_.size();
+  std::vector<std::uint8_t> present(static_cast<std::size_t>(nm), 0);
+  for (std::int32_t m : balls_.material) present[static_cast<std::size_t>(m)] = 1;
+  for (const Plane& p : planes_) present[static_cast<std::size_t>(p.material)] = 1;
+  // stiffest contact each material can make, with the dashpot's reduction of the stable step
+  std::vector<double> kn_max(static_cast<std::size_t>(nm), 0), ks_max(static_cast<std::size_t>(nm), 0);
+  std::vector<std::int32_t> kn_arg(static_cast<std::size_t>(nm), -1), ks_arg(static_cast<std::size_t>(nm), -1);
+  std::vector<double> damp_n(static_cast<std::size_t>(nm), 1), damp_s(static_cast<std::size_t>(nm), 1);
+  for (std::int32_t a = 1; a < nm; ++a) {
+    if (!present[static_cast<std::size_t>(a)]) continue;
+    for (std::int32_t b = 0; b < nm; ++b) {
+      if (!present[static_cast<std::size_t>(b)]) continue;
+      const PairParams& p = mats_.pair(a, b);
+      // a dashpot of ratio zeta shortens the stable step by sqrt(1 + zeta^2) - zeta
+      const double fn = std::sqrt(1 + p.zeta_n * p.zeta_n) - p.zeta_n;
+      const double fs = std::sqrt(1 + p.zeta_s * p.zeta_s) - p.zeta_s;
+      if (p.kn / (fn * fn) > kn_max[static_cast<std::size_t>(a)] / (damp_n[static_cast<std::size_t>(a)] * damp_n[static_cast<std::size_t>(a)])) {
+        kn_max[static_cast<std::size_t>(a)] = p.kn;
+        kn_arg[static_cast<std::size_t>(a)] = b;
+        damp_n[static_cast<std::size_t>(a)] = fn;
+      }
+      if (p.ks / (fs * fs) > ks_max[static_cast<std::size_t>(a)] / (damp_s[static_cast<std::size_t>(a)] * damp_s[static_cast<std::size_t>(a)])) {
+        ks_max[static_cast<std::size_t>(a)] = p.ks;
+        ks_arg[static_cast<std::size_t>(a)] = b;
+        damp_s[static_cast<std::size_t>(a)] = fs;
+      }
+    }
+  }
+  CriticalStep best;
+  for (std::size_t i = 0; i < balls_.size(); ++i) {
+    const auto a = static_cast<std::size_t>(balls_.material[i]);
+    const double m = balls_.mass[i];
+    const double r = balls_.radius[i];
+    // translation: sqrt(m/kn) (thesis eq. 2.2.1)
+    if (kn_max[a] > 0) {
+      const double t = std::sqrt(m / kn_max[a]) * damp_n[a];
+      if (t < best.dt) best = CriticalStep{t, balls_.id[i], static_cast<std::int32_t>(a), kn_arg[a], false, kn_max[a]};
+    }
+    // rotation: sqrt(I/(ks r^2)); eq. 2.2.1 writes sqrt(I/ks), whose units only work with the lever arm
+    if (ks_max[a] > 0) {
+      const double inertia = 0.4 * m * r * r;
+      const double t = std::sqrt(inertia / (ks_max[a] * r * r)) * damp_s[a];
+      if (t < best.dt) best = CriticalStep{t, balls_.id[i], static_cast<std::int32_t>(a), ks_arg[a], true, ks_max[a]};
+    }
+  }
+  return best;
+}
+
+void World::recompute_dt() {
+  dt_dirty_ = false;
+  const CriticalStep c = critical_step();
+  if (opt_.dt_auto) {
+    if (!std::isfinite(c.dt)) {
+      dt_ = 1e-4;  // nothing to limit it yet (no balls); any value will be recomputed
+      return;
+    }
+    const double nd = opt_.safety * c.dt;
+    if (nd != dt_)
+      log_line(LogLevel::info,
+               strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by ball %lld (%s) against %s, %s stiffness %.4g N/m",
+                    nd, opt_.safety, c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
+                    mats_[c.other].name.c_str(), c.rotational ? "shear" : "normal", c.stiffness));
+    dt_ = nd;
+  } else {
+    dt_ = opt_.dt;
+    if (std::isfinite(c.dt) && dt_ > c.dt)
+      log_line(LogLevel::warn, strf("fixed dt = %.4g s is %.3g x the critical step %.4g s (ball %lld, %s against %s): the run may diverge",
+                                    dt_, dt_ / c.dt, c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
+                                    mats_[c.other].name.c_str()));
+  }
+}
+
+void World::apply_edits() {
+  if (pending_delete_.empty()) return;
+  std::sort(pending_delete_.begin(), pending_delete_.end());
+  for (std::int32_t slot : pending_delete_) {
+    const auto s = static_cast<std::size_t>(slot);
+    const std::int32_t r = row_of_slot_[s];
+    if (r < 0) continue;
+    deleted_id_[s] = balls_.id[static_cast<std::size_t>(r)];
+    deleted_step_[s] = step_;
+    const std::size_t last = balls_.size() - 1;
+    const std::int32_t moved_slot = balls_.slot[last];
+    balls_.swap_remove(static_cast<std::size_t>(r));
+    if (static_cast<std::size_t>(r) != last) row_of_slot_[static_cast<std::size_t>(moved_slot)] = r;
+    row_of_slot_[s] = -1;
+    ++gen_of_slot_[s];
+    free_slots_.push_back(slot);
+  }
+  pending_delete_.clear();
+  list_valid_ = false;
+  forces_valid_ = false;
+  dt_dirty_ = true;
+}
+
+void World::update_neighbors(bool force_rebuild) {
+  const std::size_t n = balls_.size();
+  if (skin_ < 0) {
+    if (opt_.skin >= 0) {
+      skin_ = opt_.skin;
+    } else if (n > 0) {
+      double sum = 0;
+      for (double r : balls_.radius) sum += r;
+      skin_ = 0.1 * 2.0 * sum / static_cast<double>(n);  // 0.1 mean diameters
+    }
+  }
+  if (!force_rebuild && list_valid_) {
+    // rebuild only when some ball has moved more than half the skin
+    const double max_d2 = max_disp2_;  // measured during the drift
+    double max_wall = 0;
+    for (const Plane& p : planes_) max_wall = std::max(max_wall, (p.point - p.point0).norm());
+    if (std::sqrt(max_d2) + max_wall <= 0.5 * skin_) return;
+  }
+  ++builds_;
+  if (acc_.tracking) {
+    // fold the per-contact dissipation into the totals before the per-contact arrays are rebuilt
+    for (double v : pe_damp_) acc_.damping += v;
+    for (double v : pe_fric_) acc_.friction += v;
+    for (double v : we_damp_) acc_.damping += v;
+    for (double v : we_fric_) acc_.friction += v;
+    for (double v : we_bound_) acc_.boundary += v;
+  }
+  // keep the touching histories, keyed by stable ids (rows move on removal and sorting)
+  std::vector<KeyedHistory> old;
+  std::vector<KeyedHistory> old_wall;
+  if (list_valid_ || !hist_.empty()) {
+    old.reserve(pairs_.size() / 2);
+    for (std::size_t i = 0; i + 1 < pairs_.start.size() && i < old_ids_.size(); ++i) {
+      for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) {
+        if (!touch_[static_cast<std::size_t>(k)]) continue;
+        std::int64_t a = old_ids_[i], b = old_ids_[static_cast<std::size_t>(pairs_.other[static_cast<std::size_t>(k)])];
+        ContactHistory h = hist_[static_cast<std::size_t>(k)];
+        if (a > b) {  // store the force on the lower id
+          std::swap(a, b);
+          h.ft = -h.ft;
+        }
+        old.push_back({key_of(a, b), h});
+      }
+    }
+    for (std::size_t i = 0; i + 1 < wstart_.size() && i < old_ids_.size(); ++i)
+      for (std::int32_t k = wstart_[i]; k < wstart_[i + 1]; ++k)
+        if (wtouch_[static_cast<std::size_t>(k)])
+          old_wall.push_back({key_of(old_ids_[i], planes_[static_cast<std::size_t>(wplane_[static_cast<std::size_t>(k)])].id), whist_[static_cast<std::size_t>(k)]});
+    auto by_key = [](const KeyedHistory& x, const KeyedHistory& y) { return x.key < y.key; };
+    std::sort(old.begin(), old.end(), by_key);
+    std::sort(old_wall.begin(), old_wall.end(), by_key);
+  }
+  double rmax = 0;
+  for (double r : balls_.radius) rmax = std::max(rmax, r);
+  grid_.build(balls_.pos, 2 * rmax + skin_);
+  // every 16th build, reorder the balls along the cells so that neighbours sit close in memory
+  if (builds_ % 16 == 1 && n > 1000) {
+    std::vector<std::int32_t> perm(grid_.order.begin(), grid_.order.end());
+    balls_.permute(perm);
+    for (std::size_t r = 0; r < n; ++r) row_of_slot_[static_cast<std::size_t>(balls_.slot[r])] = static_cast<std::int32_t>(r);
+    grid_.build(balls_.pos, 2 * rmax + skin_);
+  }
+  build_pair_list(balls_, grid_, skin_, pairs_);
+  const std::size_t np = pairs_.size();
+  hist_.assign(np, ContactHistory{});
+  touch_.assign(np, 0);
+  pf_.resize(np);
+  pti_.resize(np);
+  ptj_.resize(np);
+  if (acc_.tracking) {
+    pe_strain_.assign(np, 0);
+    pe_damp_.assign(np, 0);
+    pe_fric_.assign(np, 0);
+  }
+  // ball-wall candidates
+  wstart_.assign(n + 1, 0);
+  wplane_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t w = 0; w < planes_.size(); ++w) {
+      const double d = (balls_.pos[i] - planes_[w].point).dot(planes_[w].normal);
+      if (std::abs(d) < balls_.radius[i] + skin_) wplane_.push_back(static_cast<std::int32_t>(w));
+    }
+    wstart_[i + 1] = static_cast<std::int32_t>(wplane_.size());
+  }
+  const std::size_t nw = wplane_.size();
+  whist_.assign(nw, ContactHistory{});
+  wtouch_.assign(nw, 0);
+  wfn_.assign(nw, 0);
+  if (acc_.tracking) {
+    we_strain_.assign(nw, 0);
+    we_damp_.assign(nw, 0);
+    we_fric_.assign(nw, 0);
+    we_bound_.assign(nw, 0);
+  }
+  // carry the histories over
+  auto find = [](const std::vector<KeyedHistory>& v, std::uint64_t key) -> const KeyedHistory* {
+    auto it = std::lower_bound(v.begin(), v.end(), key, [](const KeyedHistory& x, std::uint64_t k) { return x.key < k; });
+    return (it != v.end() && it->key == key) ? &*it : nullptr;
+  };
+  if (!old.empty()) {
+    par_for(n, [&](std::size_t i) {
+      for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) {
+        std::int64_t a = balls_.id[i], b = balls_.id[static_cast<std::size_t>(pairs_.other[static_cast<std::size_t>(k)])];
+        const bool swapped = a > b;
+        if (swapped) std::swap(a, b);
+        if (const KeyedHistory* e = find(old, key_of(a, b))) {
+          ContactHistory h = e->h;
+          if (swapped) h.ft = -h.ft;
+          hist_[static_cast<std::size_t>(k)] = h;
+          touch_[static_cast<std::size_t>(k)] = 1;
+        }
+      }
+    });
+  }
+  if (!old_wall.empty()) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::int32_t k = wstart_[i]; k < wstart_[i + 1]; ++k)
+        if (const KeyedHistory* e = find(old_wall, key_of(balls_.id[i], planes_[static_cast<std::size_t>(wplane_[static_cast<std::size_t>(k)])].id))) {
+          whist_[static_cast<std::size_t>(k)] = e->h;
+          wtouch_[static_cast<std::size_t>(k)] = 1;
+        }
+  }
+  old_ids_ = balls_.id;
+  par_for(n, [&](std::size_t i) { balls_.pos0[i] = balls_.pos[i]; });
+  for (Plane& p : planes_) p.point0 = p.point;
+  list_valid_ = true;
+}
+
+void World::compute_forces(double dt_hist) {
+  if (mats_.changed()) mats_.resolve();
+  const std::size_t n = balls_.size();
+  const bool track = acc_.tracking;
+  auto& pos = balls_.pos;
+  auto& vel = balls_.vel;
+  auto& spin = balls_.spin;
+  auto& rad = balls_.radius;
+  auto& mat = balls_.material;
+  const auto& mass = balls_.mass;
+  double max_rel = 0;
+  std::optional<ScopedPhase> phase(std::in_place, times_, Phase::contact_forces, timing_);
+  // ball-ball contacts: each pair writes only its own slots
+  max_rel = par_max(
+      n,
+      [&](std::size_t i) {
+        double row_max = 0;
+    for (std::int32_t kk = pairs_.start[i]; kk < pairs_.start[i + 1]; ++kk) {
+      const auto k = static_cast<std::size_t>(kk);
+      const auto j = static_cast<std::size_t>(pairs_.other[k]);
+      const Vec3 d = pos[i] - pos[j];
+      const double rsum = rad[i] + rad[j];
+      const double d2 = d.squaredNorm();
+      if (d2 >= rsum * rsum) {
+        // apart: forget the history; the gather skips pairs that do not touch
+        if (touch_[k]) {
+          touch_[k] = 0;
+          hist_[k] = ContactHistory{};
+          if (track) pe_strain_[k] = 0;
+        }
+        continue;
+      }
+      const double dist = std::sqrt(d2);
+      ContactFrame f;
+      f.n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
+      f.overlap = rsum - dist;
+      const double ci = rad[i] - 0.5 * f.overlap, cj = rad[j] - 0.5 * f.overlap;
+      const Vec3 vrel = vel[i] - vel[j];
+      f.vn = vrel.dot(f.n);
+      f.vt = vrel - f.vn * f.n - (ci * spin[i] + cj * spin[j]).cross(f.n);
+      f.r_eff = rad[i] * rad[j] / rsum;
+      f.m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
+      f.dt = dt_hist;
+      touch_[k] = 1;
+      const PairParams& p = mats_.pair(mat[i], mat[j]);
+      const ContactResult r = linear_force(f, p, hist_[k]);
+      pf_[k] = r.force;
+      const Vec3 nxt = f.n.cross(r.ft);
+      pti_[k] = -ci * nxt;
+      ptj_[k] = -cj * nxt;
+      if (track) {
+        pe_strain_[k] = r.strain;
+        pe_damp_[k] += r.damping_work;
+        pe_fric_[k] += r.friction_work;
+      }
+      row_max = std::max(row_max, f.overlap / std::min(rad[i], rad[j]));
+    }
+        return row_max;
+      },
+      true);
+  // gather per ball in a fixed order, plus gravity and wall contacts
+  phase.emplace(times_, Phase::gather, timing_);
+  const Vec3 g = opt_.gravity;
+  for (Plane& p : planes_) p.force.setZero();
+  double max_rel_w = 0;
+  max_rel_w = par_max(n, [&](std::size_t i) {
+    double row_max = 0;
+    Vec3 fsum = mass[i] * g;
+    Vec3 tsum = Vec3::Zero();
+    for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) {
+      if (!touch_[static_cast<std::size_t>(k)]) continue;
+      fsum += pf_[static_cast<std::size_t>(k)];
+      tsum += pti_[static_cast<std::size_t>(k)];
+    }
+    for (std::int32_t q = pairs_.rstart[i]; q < pairs_.rstart[i + 1]; ++q) {
+      const auto k = static_cast<std::size_t>(pairs_.rpair[static_cast<std::size_t>(q)]);
+      if (!touch_[k]) continue;
+      fsum -= pf_[k];
+      tsum += ptj_[k];
+    }
+    for (std::int32_t kk = wstart_[i]; kk < wstart_[i + 1]; ++kk) {
+      const auto k = static_cast<std::size_t>(kk);
+      const Plane& pl = planes_[static_cast<std::size_t>(wplane_[k])];
+      const double dd = (pos[i] - pl.point).dot(pl.normal);
+      const double overlap = rad[i] - std::abs(dd);
+      if (overlap <= 0) {
+        if (wtouch_[k]) {
+          wtouch_[k] = 0;
+          whist_[k] = ContactHistory{};
+          if (track) we_strain_[k] = 0;
+        }
+        wfn_[k] = 0;
+        continue;
+      }
+      ContactFrame f;
+      f.n = dd >= 0 ? pl.normal : Vec3(-pl.normal);
+      f.overlap = overlap;
+      const double ci = std::abs(dd);
+      const Vec3 vrel = vel[i] - pl.vel;
+      f.vn = vrel.dot(f.n);
+      f.vt = vrel - f.vn * f.n - (ci * spin[i]).cross(f.n);
+      f.r_eff = rad[i];
+      f.m_eff = mass[i];
+      f.dt = dt_hist;
+      wtouch_[k] = 1;
+      const PairParams& p = mats_.pair(mat[i], pl.material);
+      const ContactResult r = linear_force(f, p, whist_[k]);
+      fsum += r.force;
+      tsum += -ci * f.n.cross(r.ft);
+      wfn_[k] = r.force.norm();
+      if (track) {
+        we_strain_[k] = r.strain;
+        we_damp_[k] += r.damping_work;
+        we_fric_[k] += r.friction_work;
+        // work done on the ball by the moving wall
+        we_bound_[k] += r.force.dot(pl.vel) * dt_hist;
+      }
+      row_max = std::max(row_max, overlap / rad[i]);
+    }
+    balls_.force[i] = fsum;
+    balls_.torque[i] = tsum;
+    return row_max;
+  });
+  // wall reactions (sequential, cheap: only touching wall contacts)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int32_t kk = wstart_[i]; kk < wstart_[i + 1]; ++kk)
+      if (wtouch_[static_cast<std::size_t>(kk)]) {
+        const Plane& pl = planes_[static_cast<std::size_t>(wplane_[static_cast<std::size_t>(kk)])];
+        const double dd = (pos[i] - pl.point).dot(pl.normal);
+        planes_[static_cast<std::size_t>(wplane_[static_cast<std::size_t>(kk)])].force -=
+            (dd >= 0 ? 1.0 : -1.0) * wfn_[static_cast<std::size_t>(kk)] * pl.normal;  // normal part only
+      }
+  max_rel_overlap_ = std::max(max_rel, max_rel_w);
+  // local damping (thesis eq. 2.4.1 per component): opposes each velocity component with a
+  // fraction of that component of the unbalanced force
+  any_local_damping_ = false;
+  for (std::int32_t m = 1; m < mats_.size(); ++m)
+    if (mats_[m].local_damping > 0) any_local_damping_ = true;
+  if (any_local_damping_) {
+    fdamp_.resize(n);
+    tdamp_.resize(n);
+    double work = 0;
+    par_for(n, [&](std::size_t i) {
+      const double a = mats_[mat[i]].local_damping;
+      Vec3 fd, td;
+      for (int c = 0; c < 3; ++c) {
+        fd[c] = -a * std::abs(balls_.force[i][c]) * sgn(vel[i][c]);
+        td[c] = -a * std::abs(balls_.torque[i][c]) * sgn(spin[i][c]);
+      }
+      fdamp_[i] = fd;
+      tdamp_[i] = td;
+    });
+    if (track) {
+      work = det_sum(n, [&](std::size_t i) { return -(fdamp_[i].dot(vel[i]) + tdamp_[i].dot(spin[i])) * dt_hist; });
+      acc_.damping += work;
+    }
+  }
+}
+
+void World::integrate_first_half(double dt) {
+  const std::size_t n = balls_.size();
+  const double h = 0.5 * dt;
+  const bool damp = any_local_damping_ && fdamp_.size() == n;
+  const double max_d2 = par_max(n, [&](std::size_t i) {
+    Vec3 f = balls_.force[i], t = balls_.torque[i];
+    if (damp) {
+      f += fdamp_[i];
+      t += tdamp_[i];
+    }
+    balls_.vel[i] += h * balls_.inv_mass[i] * f;
+    balls_.spin[i] += h * balls_.inv_inertia[i] * t;
+    balls_.pos[i] += dt * balls_.vel[i];
+    return (balls_.pos[i] - balls_.pos0[i]).squaredNorm();
+  });
+  max_disp2_ = max_d2;
+  for (Plane& p : planes_) p.point += dt * p.vel;
+}
+
+void World::integrate_second_half(double dt) {
+  const std::size_t n = balls_.size();
+  const double h = 0.5 * dt;
+  const bool damp = any_local_damping_ && fdamp_.size() == n;
+  // the first row with a non-finite state (as a max of -row, to reuse the reduction)
+  const double neg_bad = par_max(n, [&](std::size_t i) -> double {
+    Vec3 f = balls_.force[i], t = balls_.torque[i];
+    if (damp) {
+      f += fdamp_[i];
+      t += tdamp_[i];
+    }
+    balls_.vel[i] += h * balls_.inv_mass[i] * f;
+    balls_.spin[i] += h * balls_.inv_inertia[i] * t;
+    // NaN/inf anywhere in the state shows up in the velocity or the force
+    if (!std::isfinite(balls_.vel[i].squaredNorm() + balls_.spin[i].squaredNorm() + balls_.pos[i].squaredNorm()))
+      return static_cast<double>(n - i);
+    return 0.0;
+  });
+  first_bad_ = neg_bad > 0 ? n - static_cast<std::size_t>(neg_bad) : n;
+}
+
+void World::check_state() {
+  const std::size_t n = balls_.size();
+  const std::size_t bad = first_bad_;
+  if (bad < n) {
+    throw Error(strf("step %lld: ball %lld has a non-finite position or velocity (pos %g %g %g, vel %g %g %g). "
+                     "Likely fix: a smaller time step (safety), or check the stiffness, density and radius of material '%s'",
+                     static_cast<long long>(step_), static_cast<long long>(balls_.id[bad]), balls_.pos[bad].x(), balls_.pos[bad].y(),
+                     balls_.pos[bad].z(), balls_.vel[bad].x(), balls_.vel[bad].y(), balls_.vel[bad].z(),
+                     mats_[balls_.material[bad]].name.c_str()));
+  }
+  if (max_rel_overlap_ > opt_.max_overlap) {
+    // find the offending contact (rare path: sequential)
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(pairs_.other[static_cast<std::size_t>(k)]);
+        const double ov = balls_.radius[i] + balls_.radius[j] - (balls_.pos[i] - balls_.pos[j]).norm();
+        if (ov / std::min(balls_.radius[i], balls_.radius[j]) > opt_.max_overlap)
+          throw Error(strf("step %lld: runaway overlap between balls %lld and %lld: %.3g m, %.0f%% of the smaller radius (limit %.0f%%). "
+                           "Likely fix: stiffer contacts, a smaller time step (safety), or slower impacts",
+                           static_cast<long long>(step_), static_cast<long long>(balls_.id[i]), static_cast<long long>(balls_.id[j]), ov,
+                           100 * ov / std::min(balls_.radius[i], balls_.radius[j]), 100 * opt_.max_overlap));
+      }
+      for (std::int32_t k = wstart_[i]; k < wstart_[i + 1]; ++k) {
+        const Plane& pl = planes_[static_cast<std::size_t>(wplane_[static_cast<std::size_t>(k)])];
+        const double ov = balls_.radius[i] - std::abs((balls_.pos[i] - pl.point).dot(pl.normal));
+        if (ov / balls_.radius[i] > opt_.max_overlap)
+          throw Error(strf("step %lld: runaway overlap between ball %lld and wall %lld: %.3g m, %.0f%% of its radius (limit %.0f%%). "
+                           "Likely fix: stiffer contacts, a smaller time step (safety), or slower impacts",
+                           static_cast<long long>(step_), static_cast<long long>(balls_.id[i]), static_cast<long long>(pl.id), ov,
+                           100 * ov / balls_.radius[i], 100 * opt_.max_overlap));
+      }
+    }
+  }
+}
+
+void World::step() {
+  timing_ = (step_ % ScopedPhase::kSampleEvery) == 0;
+  {
+    ScopedPhase t(times_, Phase::edits, timing_);
+    apply_edits();
+    if (dt_dirty_) recompute_dt();
+    if (!forces_valid_) {
+      // forces of the current state without advancing any history (nothing has moved yet)
+      update_neighbors(!list_valid_);
+      compute_forces(0.0);
+      forces_valid_ = true;
+    }
+  }
+  const double dt = dt_;
+  {
+    ScopedPhase t(times_, Phase::integrate_positions, timing_);
+    integrate_first_half(dt);
+  }
+  {
+    ScopedPhase t(times_, Phase::neighbors, timing_);
+    update_neighbors(false);
+  }
+  compute_forces(dt);
+  {
+    ScopedPhase t(times_, Phase::integrate_velocities, timing_);
+    integrate_second_half(dt);
+  }
+  time_ += dt;
+  ++step_;
+  {
+    ScopedPhase t(times_, Phase::checks, timing_);
+    check_state();
+  }
+}
+
+int World::every(const Schedule& s, std::function<void()> fn) {
+  if (s.steps <= 0 && !(s.time > 0)) throw Error("every: give a positive step count or { time = seconds }");
+  Callback c;
+  c.when = s;
+  c.fn = std::move(fn);
+  c.next_step = step_ + s.steps;
+  c.next_time = time_ + s.time;
+  callbacks_.push_back(std::move(c));
+  return static_cast<int>(callbacks_.size() - 1);
+}
+
+void World::run_callbacks() {
+  ScopedPhase t(times_, Phase::callbacks, timing_);
+  // callbacks may register new callbacks: iterate by index over the ones that existed
+  const std::size_t count = callbacks_.size();
+  for (std::size_t c = 0; c < count; ++c) {
+    bool due = false;
+    if (callbacks_[c].when.steps > 0) {
+      if (step_ >= callbacks_[c].next_step) {
+        due = true;
+        callbacks_[c].next_step = step_ + callbacks_[c].when.steps;
+      }
+    } else if (time_ >= callbacks_[c].next_time - 1e-9 * dt_) {
+      due = true;
+      while (callbacks_[c].next_time <= time_ + 1e-9 * dt_) callbacks_[c].next_time += callbacks_[c].when.time;
+    }
+    if (due) {
+      auto fn = callbacks_[c].fn;  // the callback may add callbacks (reallocating the vector)
+      fn();
+    }
+  }
+}
+
+void World::run_steps(std::int64_t nsteps) {
+  if (nsteps < 0) throw Error(strf("run: steps must be >= 0 (got %lld)", static_cast<long long>(nsteps)));
+  auto last = std::chrono::steady_clock::now();
+  for (std::int64_t s = 0; s < nsteps; ++s) {
+    step();
+    if (!callbacks_.empty()) run_callbacks();
+    if (progress && (s & 63) == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last).count() > 1.0) {
+        last = now;
+        progress(s + 1, nsteps);
+      }
+    }
+  }
+  if (progress) progress(nsteps, nsteps);
+}
+
+void World::run_time(double duration) {
+  if (!(duration >= 0) || !std::isfinite(duration)) throw Error(strf("run: time must be >= 0 (got %g)", duration));
+  const double t_end = time_ + duration;
+  auto last = std::chrono::steady_clock::now();
+  std::int64_t s = 0;
+  while (time_ < t_end - 1e-9 * dt()) {
+    step();
+    ++s;
+    if (!callbacks_.empty()) run_callbacks();
+    if (progress && (s & 63) == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last).count() > 1.0) {
+        last = now;
+        const double frac = duration > 0 ? 1.0 - (t_end - time_) / duration : 1.0;
+        progress(s, frac > 0 ? static_cast<std::int64_t>(static_cast<double>(s) / frac) : s);
+      }
+    }
+  }
+  if (progress) progress(s, s);
+}
+
+std::int64_t World::solve(double ratio, std::int64_t max_steps) {
+  if (!(ratio > 0)) throw Error(strf("solve: ratio must be > 0 (got %g)", ratio));
+  std::int64_t s = 0;
+  auto last = std::chrono::steady_clock::now();
+  while (s < max_steps) {
+    step();
+    ++s;
+    if (!callbacks_.empty()) run_callbacks();
+    if ((s % 10) == 0 && unbalanced_ratio() < ratio) break;
+    if (progress && (s & 63) == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last).count() > 1.0) {
+        last = now;
+        progress(s, max_steps);
+      }
+    }
+  }
+  if (progress) progress(s, s);
+  return s;
+}
+
+// ---------------------------------------------------------------- measures
+
+void World::enable_energy() {
+  if (acc_.tracking) return;
+  acc_ = Energy{};
+  acc_.tracking = true;
+  pe_strain_.assign(pairs_.size(), 0);
+  pe_damp_.assign(pairs_.size(), 0);
+  pe_fric_.assign(pairs_.size(), 0);
+  we_strain_.assign(wplane_.size(), 0);
+  we_damp_.assign(wplane_.size(), 0);
+  we_fric_.assign(wplane_.size(), 0);
+  we_bound_.assign(wplane_.size(), 0);
+  forces_valid_ = false;  // refill the strain terms
+}
+
+Energy World::energy() {
+  Energy e = acc_;
+  const std::size_t n = balls_.size();
+  const auto& b = balls_;
+  e.kinetic = det_sum(n, [&](std::size_t i) {
+    return 0.5 * b.mass[i] * b.vel[i].squaredNorm() + 0.5 / b.inv_inertia[i] * b.spin[i].squaredNorm();
+  });
+  const Vec3 g = opt_.gravity;
+  e.gravity = det_sum(n, [&](std::size_t i) { return -b.mass[i] * g.dot(b.pos[i]); });
+  if (acc_.tracking) {
+    // fold the per-contact accumulators into the totals (histories of separated contacts were
+    // already folded when the list was rebuilt)
+    e.strain = det_sum(pe_strain_.size(), [&](std::size_t k) { return pe_strain_[k]; }) +
+               det_sum(we_strain_.size(), [&](std::size_t k) { return we_strain_[k]; });
+    e.damping += det_sum(pe_damp_.size(), [&](std::size_t k) { return pe_damp_[k]; }) +
+                 det_sum(we_damp_.size(), [&](std::size_t k) { return we_damp_[k]; });
+    e.friction += det_sum(pe_fric_.size(), [&](std::size_t k) { return pe_fric_[k]; }) +
+                  det_sum(we_fric_.size(), [&](std::size_t k) { return we_fric_[k]; });
+    e.boundary += det_sum(we_bound_.size(), [&](std::size_t k) { return we_bound_[k]; });
+  }
+  return e;
+}
+
+double World::unbalanced_ratio() const {
+  const std::size_t n = balls_.size();
+  if (n == 0) return 0;
+  double fsum = 0, csum = 0;
+  std::size_t nc = 0;
+  for (std::size_t i = 0; i < n; ++i) fsum += balls_.force[i].norm();
+  for (std::size_t k = 0; k < pf_.size(); ++k)
+    if (touch_[k]) {
+      csum += pf_[k].norm();
+      ++nc;
+    }
+  for (std::size_t k = 0; k < wfn_.size(); ++k)
+    if (wtouch_[k]) {
+      csum += wfn_[k];
+      ++nc;
+    }
+  if (nc == 0 || csum == 0) return kInf;
+  return (fsum / static_cast<double>(n)) / (csum / static_cast<double>(nc));
+}
+
+std::size_t World::contact_count() const {
+  std::size_t c = 0;
+  for (auto t : touch_) c += t;
+  for (auto t : wtouch_) c += t;
+  return c;
+}
+
+std::size_t World::ball_contact_count() const {
+  std::size_t c = 0;
+  for (auto t : touch_) c += t;
+  return c;
+}
+
+std::uint64_t World::state_hash() const {
+  // FNV-1a over the raw bits
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* p, std::size_t bytes) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < bytes; ++i) {
+      h ^= c[i];
+      h *= 1099511628211ull;
+    }
+  };
+  for (std::size_t i = 0; i < balls_.size(); ++i) {
+    mix(balls_.pos[i].data(), 24);
+    mix(balls_.vel[i].data(), 24);
+    mix(balls_.spin[i].data(), 24);
+    mix(balls_.force[i].data(), 24);
+    mix(&balls_.id[i], 8);
+  }
+  for (const auto& hh : hist_) mix(hh.ft.data(), 24);
+  return h;
+}
+
+}  // namespace scree

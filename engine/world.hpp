@@ -1,0 +1,213 @@
+#pragma once
+// The World facade: the C++ API that lua/ and the tests use. It owns the state and runs the
+// step as a list of named, timed phases (DESIGN §4, docs/architecture.md).
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "engine/collision/neighbors.hpp"
+#include "engine/contact/frame.hpp"
+#include "engine/core/timer.hpp"
+#include "engine/core/types.hpp"
+#include "engine/state/balls.hpp"
+#include "engine/state/materials.hpp"
+#include "engine/state/walls.hpp"
+
+namespace scree {
+
+/// Options of scree.world{...}.
+struct WorldOptions {
+  Vec3 gravity{0, 0, -9.81};
+  bool dt_auto = true;       ///< dt = safety * critical step
+  double dt = 0;             ///< fixed step when !dt_auto, s
+  double safety = 0.8;       ///< safety factor on the critical step
+  std::uint64_t seed = 1;    ///< seed of the world's random generator
+  double skin = -1;          ///< Verlet skin, m; < 0: 0.1 x the mean ball diameter at the first build
+  double max_overlap = 0.5;  ///< stop when an overlap exceeds this fraction of the smaller radius
+  bool energy = false;       ///< track the dissipated-energy terms from step 0
+};
+
+/// Arguments of w:ball{...}.
+struct BallSpec {
+  Vec3 pos = Vec3::Zero();
+  double radius = 0;
+  std::int32_t material = -1;
+  Vec3 vel = Vec3::Zero();
+  Vec3 spin = Vec3::Zero();
+};
+
+/// The energy budget (w:energy()). friction, damping and boundary accumulate from the moment
+/// tracking started; kinetic + gravity + strain + friction + damping - boundary stays constant.
+struct Energy {
+  double kinetic = 0;   ///< translational + rotational, J
+  double gravity = 0;   ///< potential -m g.x, J (zero at the origin)
+  double strain = 0;    ///< elastic energy stored in contact springs, J
+  double friction = 0;  ///< dissipated by Coulomb slip, J
+  double damping = 0;   ///< dissipated by dashpots and local damping, J
+  double boundary = 0;  ///< work done on the balls by moving walls, J
+  bool tracking = false;
+};
+
+/// What limits the automatic time step.
+struct CriticalStep {
+  double dt = kInf;            ///< critical step without the safety factor, s
+  std::int64_t ball_id = -1;   ///< the limiting ball
+  std::int32_t material = -1;  ///< its material
+  std::int32_t other = -1;     ///< the material of the stiffest contact it can make
+  bool rotational = false;     ///< limited by the rotational (shear) mode
+  double stiffness = 0;        ///< that contact's stiffness, N/m
+};
+
+/// A callback schedule: every `steps` steps, or every `time` seconds of simulated time.
+struct Schedule {
+  std::int64_t steps = 0;
+  double time = 0;
+};
+
+/// The simulated world.
+class World {
+ public:
+  explicit World(const WorldOptions& opt);
+
+  // materials and the pair table
+  std::int32_t add_material(const Material& m);
+  void set_contact(const ContactSpec& spec);
+  MaterialTable& materials() { return mats_; }
+  const MaterialTable& materials() const { return mats_; }
+
+  // balls
+  Handle add_ball(const BallSpec& spec);
+  /// The current row of a ball; throws scree::Error naming the ball if the handle is stale.
+  std::size_t row(Handle h) const;
+  bool alive(Handle h) const;
+  /// The handle of the ball in a row.
+  Handle handle_of_row(std::size_t row) const;
+  /// Remove a ball at the start of the next step.
+  void delete_ball(Handle h);
+  Balls& balls() { return balls_; }
+  const Balls& balls() const { return balls_; }
+  /// Call after writing ball state directly (radius, velocity...): invalidates cached forces and dt.
+  void touch_balls() { forces_valid_ = false; dt_dirty_ = true; }
+
+  // walls
+  std::size_t add_plane(const Vec3& point, const Vec3& normal, std::int32_t material, const Vec3& vel = Vec3::Zero());
+  std::vector<Plane>& planes() { return planes_; }
+  const std::vector<Plane>& planes() const { return planes_; }
+
+  // time stepping
+  /// Advance one step.
+  void step();
+  /// Advance n steps, running callbacks and the progress hook.
+  void run_steps(std::int64_t n);
+  /// Advance until the simulated time has grown by `duration`.
+  void run_time(double duration);
+  /// Settle until the mean unbalanced-force ratio drops below `ratio`; returns the steps taken.
+  std::int64_t solve(double ratio, std::int64_t max_steps);
+  /// Register a callback; returns its index.
+  int every(const Schedule& s, std::function<void()> fn);
+  /// Called about once a second of wall time while running (progress output).
+  std::function<void(std::int64_t done, std::int64_t total)> progress;
+
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  /// The current step (recomputed first if dt is automatic and something changed).
+  double dt();
+  void set_dt(double dt);
+  void set_dt_auto(double safety);
+  bool dt_auto() const { return opt_.dt_auto; }
+  double safety() const { return opt_.safety; }
+  const Vec3& gravity() const { return opt_.gravity; }
+  std::uint64_t seed() const { return opt_.seed; }
+  /// The critical step of the stiffest contact each ball can make (thesis eq. 2.2.1).
+  CriticalStep critical_step();
+
+  // measures
+  Energy energy();
+  void enable_energy();
+  /// Mean unbalanced force over mean contact force (PFC's ratio); 0 when nothing touches.
+  double unbalanced_ratio() const;
+  /// Number of touching ball-ball and ball-wall contacts.
+  std::size_t contact_count() const;
+  /// Number of touching ball-ball contacts.
+  std::size_t ball_contact_count() const;
+  std::size_t pair_count() const { return pairs_.size(); }
+  std::int64_t neighbor_builds() const { return builds_; }
+  const PhaseTimes& phase_times() const { return times_; }
+  double skin() const { return skin_; }
+  std::mt19937_64& rng() { return rng_; }
+  std::int64_t next_id() { return next_id_++; }
+
+  /// Hash of the state bits (positions, velocities, spins, forces, histories) for determinism tests.
+  std::uint64_t state_hash() const;
+
+ private:
+  void apply_edits();
+  void update_neighbors(bool force);
+  void compute_forces(double dt_history);
+  void integrate_first_half(double dt);
+  void integrate_second_half(double dt);
+  void check_state();
+  void run_callbacks();
+  void recompute_dt();
+
+  WorldOptions opt_;
+  MaterialTable mats_;
+  Balls balls_;
+  std::vector<Plane> planes_;
+
+  // handles: slot -> row, generation, and what happened to deleted balls
+  std::vector<std::int32_t> row_of_slot_;
+  std::vector<std::uint32_t> gen_of_slot_;
+  std::vector<std::int64_t> deleted_id_, deleted_step_;
+  std::vector<std::int32_t> free_slots_;
+  std::vector<std::int32_t> pending_delete_;  // slots
+
+  // ball-ball contacts: neighbour list, per-pair history and per-pair results
+  CellGrid grid_;
+  PairList pairs_;
+  std::vector<ContactHistory> hist_;
+  std::vector<std::uint8_t> touch_;
+  std::vector<Vec3> pf_, pti_, ptj_;
+  std::vector<double> pe_strain_, pe_damp_, pe_fric_;
+  // ball-wall contacts, in rows by ball
+  std::vector<std::int32_t> wstart_, wplane_;
+  std::vector<ContactHistory> whist_;
+  std::vector<std::uint8_t> wtouch_;
+  std::vector<double> we_strain_, we_damp_, we_fric_, we_bound_;
+  std::vector<double> wfn_;  // |force| of each wall contact (unbalanced ratio)
+  // local damping force of the last evaluation (only when some material uses it)
+  std::vector<Vec3> fdamp_, tdamp_;
+  bool any_local_damping_ = false;
+
+  std::vector<std::int64_t> old_ids_;  // ball ids by row at the last build
+  double skin_ = -1;
+  bool list_valid_ = false;
+  bool forces_valid_ = false;
+  bool dt_dirty_ = true;
+  double dt_ = 0;
+  double time_ = 0;
+  std::int64_t step_ = 0;
+  std::int64_t builds_ = 0;
+  std::int64_t next_id_ = 1;
+  std::int64_t next_wall_id_ = 1;
+  double max_rel_overlap_ = 0;
+  bool timing_ = false;           // this step is one of the sampled, timed ones
+  double max_disp2_ = 0;          // largest squared displacement since the last build (from the drift)
+  std::size_t first_bad_ = 0;     // first row with a non-finite state, or n
+
+  Energy acc_;  // accumulated terms
+  std::mt19937_64 rng_;
+
+  struct Callback {
+    Schedule when;
+    std::function<void()> fn;
+    std::int64_t next_step = 0;
+    double next_time = 0;
+  };
+  std::vector<Callback> callbacks_;
+  PhaseTimes times_;
+};
+
+}  // namespace scree

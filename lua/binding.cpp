@@ -1,0 +1,1278 @@
+#include "lua/binding.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include "engine/contact/registry.hpp"
+#include "engine/core/error.hpp"
+#include "engine/core/log.hpp"
+#include "engine/generate/generate.hpp"
+#include "engine/world.hpp"
+#include "lua/schema.hpp"
+
+namespace scree::lua {
+
+// ---------------------------------------------------------------- run file
+
+io::H5Run& RunContext::file() {
+  if (!h5) {
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    if (ec) throw Error("cannot create output directory '" + out_dir + "': " + ec.message());
+    std::string stem = std::filesystem::path(script_path).stem().string();
+    if (stem.empty()) stem = "run";
+    h5 = std::make_unique<io::H5Run>((std::filesystem::path(out_dir) / (stem + ".h5")).string());
+    h5->meta_string("script", script_text);
+    h5->meta_string("script_path", script_path);
+    std::string a;
+    for (const auto& [k, v] : args) a += (a.empty() ? "" : "\n") + k + "=" + v;
+    h5->meta_string("args", a);
+    h5->meta_string("version", SCREE_VERSION);
+    h5->meta_string("units", "SI: m, kg, s, N, J, rad; z is up");
+    h5->flush();
+  }
+  return *h5;
+}
+
+namespace {
+
+// ---------------------------------------------------------------- errors
+
+/// An error whose message already starts with `file:line:` (from a callback).
+struct LocatedError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// the message is copied here so that no C++ object is alive when lua_error longjmps
+thread_local char g_errbuf[4096];
+
+template <int (*F)(lua_State*)>
+int guarded(lua_State* L) {
+  bool located = false;
+  try {
+    return F(L);
+  } catch (const LocatedError& e) {
+    std::snprintf(g_errbuf, sizeof g_errbuf, "%s", e.what());
+    located = true;
+  } catch (const std::exception& e) {
+    std::snprintf(g_errbuf, sizeof g_errbuf, "%s", e.what());
+  }
+  if (located) {
+    lua_pushstring(L, g_errbuf);
+  } else {
+    luaL_where(L, 1);
+    lua_pushstring(L, g_errbuf);
+    lua_concat(L, 2);
+  }
+  return lua_error(L);
+}
+
+[[noreturn]] void fail(const std::string& msg) { throw Error(msg); }
+
+std::string fmt_num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+std::string describe(lua_State* L, int idx) {
+  switch (lua_type(L, idx)) {
+    case LUA_TNUMBER: return fmt_num(lua_tonumber(L, idx));
+    case LUA_TSTRING: return std::string("\"") + lua_tostring(L, idx) + "\"";
+    case LUA_TNIL: return "nil";
+    case LUA_TBOOLEAN: return lua_toboolean(L, idx) ? "true" : "false";
+    default: return luaL_typename(L, idx);
+  }
+}
+
+// ---------------------------------------------------------------- userdata types
+
+constexpr const char* kWorldMT = "scree.World";
+constexpr const char* kBallMT = "scree.Ball";
+constexpr const char* kMatMT = "scree.Material";
+constexpr const char* kWallMT = "scree.Wall";
+constexpr const char* kVecMT = "scree.vec3";
+constexpr const char* kSeriesMT = "scree.Series";
+constexpr const char* kGroupMT = "scree.Group";
+
+struct LWorld {
+  World* w = nullptr;
+  RunContext* ctx = nullptr;
+  lua_State* running = nullptr;  // the thread inside w:run, for callbacks
+  int self_ref = LUA_NOREF;
+};
+struct LBall {
+  World* w;
+  Handle h;
+};
+struct LMat {
+  World* w;
+  std::int32_t idx;
+};
+struct LWall {
+  World* w;
+  std::size_t idx;
+};
+struct LSeries {
+  RunContext* ctx;
+  int id;
+};
+
+RunContext* g_ctx = nullptr;
+
+LWorld* check_world(lua_State* L, int idx) {
+  auto* p = static_cast<LWorld*>(luaL_testudata(L, idx, kWorldMT));
+  if (!p || !p->w) fail("expected a world (did you write w.f() instead of w:f()?)");
+  return p;
+}
+
+template <class T>
+T* push_child(lua_State* L, const char* mt, int world_idx, const T& v) {
+  world_idx = lua_absindex(L, world_idx);
+  auto* p = static_cast<T*>(lua_newuserdatauv(L, sizeof(T), 1));
+  *p = v;
+  luaL_setmetatable(L, mt);
+  // keep the world alive while a handle to one of its objects exists
+  lua_pushvalue(L, world_idx);
+  lua_setiuservalue(L, -2, 1);
+  return p;
+}
+
+void push_vec(lua_State* L, const Vec3& v) {
+  auto* p = static_cast<double*>(lua_newuserdatauv(L, 3 * sizeof(double), 0));
+  p[0] = v.x();
+  p[1] = v.y();
+  p[2] = v.z();
+  luaL_setmetatable(L, kVecMT);
+}
+
+bool to_vec(lua_State* L, int idx, Vec3& out) {
+  idx = lua_absindex(L, idx);
+  if (auto* p = static_cast<double*>(luaL_testudata(L, idx, kVecMT))) {
+    out = Vec3(p[0], p[1], p[2]);
+    return true;
+  }
+  if (lua_type(L, idx) != LUA_TTABLE) return false;
+  if (lua_rawlen(L, idx) == 3) {
+    for (int c = 0; c < 3; ++c) {
+      lua_rawgeti(L, idx, c + 1);
+      if (lua_type(L, -1) != LUA_TNUMBER) {
+        lua_pop(L, 1);
+        return false;
+      }
+      out[c] = lua_tonumber(L, -1);
+      lua_pop(L, 1);
+    }
+    return true;
+  }
+  const char* names[3] = {"x", "y", "z"};
+  for (int c = 0; c < 3; ++c) {
+    lua_getfield(L, idx, names[c]);
+    if (lua_type(L, -1) != LUA_TNUMBER) {
+      lua_pop(L, 1);
+      return false;
+    }
+    out[c] = lua_tonumber(L, -1);
+    lua_pop(L, 1);
+  }
+  return true;
+}
+
+Vec3 check_vec(lua_State* L, int idx, const std::string& what) {
+  Vec3 v;
+  if (!to_vec(L, idx, v)) fail(what + " must be a vector {x, y, z} (got " + describe(L, idx) + ")");
+  if (!v.allFinite()) fail(what + " must be finite");
+  return v;
+}
+
+std::int32_t to_material(lua_State* L, int idx, World& w, const std::string& what) {
+  if (auto* m = static_cast<LMat*>(luaL_testudata(L, idx, kMatMT))) {
+    if (m->w != &w) fail(what + ": the material belongs to another world");
+    return m->idx;
+  }
+  if (lua_type(L, idx) == LUA_TSTRING) {
+    const std::string name = lua_tostring(L, idx);
+    const std::int32_t i = w.materials().find(name);
+    if (i < 0) {
+      std::string known;
+      for (std::int32_t k = 0; k < w.materials().size(); ++k) known += (k ? ", " : "") + w.materials()[k].name;
+      fail(what + ": unknown material '" + name + "' (defined: " + known + ")");
+    }
+    return i;
+  }
+  fail(what + " must be a material or a material name (got " + describe(L, idx) + ")");
+}
+
+// ---------------------------------------------------------------- option tables
+
+/// Check an option table against its schema: unknown keys, types, ranges, required keys.
+void check_opts(lua_State* L, int idx, const CallSpec& spec) {
+  idx = lua_absindex(L, idx);
+  const std::string call(spec.name);
+  if (lua_type(L, idx) != LUA_TTABLE) fail(call + ": expected an option table { ... } (got " + describe(L, idx) + ")");
+  lua_pushnil(L);
+  while (lua_next(L, idx) != 0) {
+    if (lua_type(L, -2) != LUA_TSTRING) {
+      lua_pop(L, 2);
+      fail(call + ": option keys must be names (got " + describe(L, -1) + ")");
+    }
+    const std::string key = lua_tostring(L, -2);
+    const OptSpec* o = nullptr;
+    for (const OptSpec& s : spec.opts)
+      if (s.key == key) o = &s;
+    if (!o) {
+      std::string accepted;
+      for (const OptSpec& s : spec.opts) accepted += (accepted.empty() ? "" : ", ") + std::string(s.key);
+      lua_pop(L, 2);
+      fail(call + ": unknown option '" + key + "' (accepted: " + accepted + ")");
+    }
+    const int t = lua_type(L, -1);
+    bool ok = true;
+    std::string want;
+    switch (o->type) {
+      case OptType::number: ok = t == LUA_TNUMBER; want = "a number"; break;
+      case OptType::integer:
+        ok = t == LUA_TNUMBER && std::floor(lua_tonumber(L, -1)) == lua_tonumber(L, -1);
+        want = "an integer";
+        break;
+      case OptType::string: ok = t == LUA_TSTRING; want = "a string"; break;
+      case OptType::boolean: ok = t == LUA_TBOOLEAN; want = "true or false"; break;
+      case OptType::table: ok = t == LUA_TTABLE; want = "a table"; break;
+      case OptType::function: ok = t == LUA_TFUNCTION; want = "a function"; break;
+      case OptType::vec3: {
+        Vec3 v;
+        ok = to_vec(L, -1, v);
+        want = "a vector {x, y, z}";
+        break;
+      }
+      case OptType::material: ok = t == LUA_TSTRING || luaL_testudata(L, -1, kMatMT); want = "a material or material name"; break;
+      case OptType::number_or_auto:
+        ok = t == LUA_TNUMBER || (t == LUA_TSTRING && std::strcmp(lua_tostring(L, -1), "auto") == 0);
+        want = "a number or \"auto\"";
+        break;
+      case OptType::any: break;
+    }
+    if (!ok) {
+      const std::string got = describe(L, -1);
+      lua_pop(L, 2);
+      fail(call + ": " + key + " must be " + want + " (got " + got + ")");
+    }
+    if (t == LUA_TNUMBER && (o->type == OptType::number || o->type == OptType::integer || o->type == OptType::number_or_auto)) {
+      const double v = lua_tonumber(L, -1);
+      const bool below = o->lo_open ? !(v > o->lo) : !(v >= o->lo);
+      const bool above = o->hi_open ? !(v < o->hi) : !(v <= o->hi);
+      if (below || above) {
+        std::string rule;
+        if (below) rule = std::string(o->lo_open ? "> " : ">= ") + fmt_num(o->lo);
+        else rule = std::string(o->hi_open ? "< " : "<= ") + fmt_num(o->hi);
+        lua_pop(L, 2);
+        fail(call + ": " + key + " must be " + rule + " (got " + fmt_num(v) + ")");
+      }
+    }
+    lua_pop(L, 1);
+  }
+  for (const OptSpec& s : spec.opts) {
+    if (!s.required) continue;
+    lua_getfield(L, idx, std::string(s.key).c_str());
+    const bool missing = lua_isnil(L, -1);
+    lua_pop(L, 1);
+    if (missing) fail(call + ": missing required option '" + std::string(s.key) + "'");
+  }
+}
+
+const CallSpec& spec_of(const char* name) { return *find_call(name); }
+
+bool has(lua_State* L, int idx, const char* key) {
+  lua_getfield(L, idx, key);
+  const bool r = !lua_isnil(L, -1);
+  lua_pop(L, 1);
+  return r;
+}
+double opt_num(lua_State* L, int idx, const char* key, double def) {
+  lua_getfield(L, idx, key);
+  const double v = lua_isnil(L, -1) ? def : lua_tonumber(L, -1);
+  lua_pop(L, 1);
+  return v;
+}
+std::string opt_str(lua_State* L, int idx, const char* key, const std::string& def) {
+  lua_getfield(L, idx, key);
+  const std::string v = lua_isnil(L, -1) ? def : lua_tostring(L, -1);
+  lua_pop(L, 1);
+  return v;
+}
+Vec3 opt_vec(lua_State* L, int idx, const char* key, const Vec3& def, const std::string& call) {
+  lua_getfield(L, idx, key);
+  Vec3 v = def;
+  if (!lua_isnil(L, -1)) v = check_vec(L, -1, call + ": " + key);
+  lua_pop(L, 1);
+  return v;
+}
+std::int32_t opt_mat(lua_State* L, int idx, const char* key, World& w, std::int32_t def, const std::string& call) {
+  lua_getfield(L, idx, key);
+  std::int32_t m = def;
+  if (!lua_isnil(L, -1)) m = to_material(L, -1, w, call + ": " + key);
+  lua_pop(L, 1);
+  return m;
+}
+
+// ---------------------------------------------------------------- vec3
+
+double* check_vecud(lua_State* L, int idx) {
+  auto* p = static_cast<double*>(luaL_testudata(L, idx, kVecMT));
+  if (!p) fail("expected a vec3 (got " + describe(L, idx) + ")");
+  return p;
+}
+
+int l_vec3(lua_State* L) {
+  if (lua_gettop(L) == 1) {
+    push_vec(L, check_vec(L, 1, "vec3"));
+    return 1;
+  }
+  Vec3 v;
+  for (int c = 0; c < 3; ++c) {
+    if (lua_type(L, c + 1) != LUA_TNUMBER) fail("vec3: component " + std::to_string(c + 1) + " must be a number (got " + describe(L, c + 1) + ")");
+    v[c] = lua_tonumber(L, c + 1);
+  }
+  push_vec(L, v);
+  return 1;
+}
+int vec_index(lua_State* L) {
+  const double* p = check_vecud(L, 1);
+  if (lua_type(L, 2) == LUA_TNUMBER) {
+    const lua_Integer i = lua_tointeger(L, 2);
+    if (i < 1 || i > 3) fail("vec3 index must be 1, 2 or 3 (got " + describe(L, 2) + ")");
+    lua_pushnumber(L, p[i - 1]);
+    return 1;
+  }
+  const char* k = lua_tostring(L, 2);
+  if (!k) fail("vec3: bad key");
+  if (!std::strcmp(k, "x")) lua_pushnumber(L, p[0]);
+  else if (!std::strcmp(k, "y")) lua_pushnumber(L, p[1]);
+  else if (!std::strcmp(k, "z")) lua_pushnumber(L, p[2]);
+  else {
+    luaL_getmetatable(L, kVecMT);
+    lua_getfield(L, -1, "methods");
+    lua_getfield(L, -1, k);
+    if (lua_isnil(L, -1)) fail(std::string("vec3 has no field '") + k + "' (x, y, z, 1-3, norm, dot, cross, unit)");
+  }
+  return 1;
+}
+int vec_add(lua_State* L) {
+  push_vec(L, check_vec(L, 1, "vec3 +") + check_vec(L, 2, "vec3 +"));
+  return 1;
+}
+int vec_sub(lua_State* L) {
+  push_vec(L, check_vec(L, 1, "vec3 -") - check_vec(L, 2, "vec3 -"));
+  return 1;
+}
+int vec_mul(lua_State* L) {
+  if (lua_type(L, 1) == LUA_TNUMBER) push_vec(L, lua_tonumber(L, 1) * check_vec(L, 2, "vec3 *"));
+  else if (lua_type(L, 2) == LUA_TNUMBER) push_vec(L, lua_tonumber(L, 2) * check_vec(L, 1, "vec3 *"));
+  else fail("vec3 * needs a number on one side (use v:dot(u) or v:cross(u))");
+  return 1;
+}
+int vec_div(lua_State* L) {
+  if (lua_type(L, 2) != LUA_TNUMBER) fail("vec3 / needs a number divisor");
+  push_vec(L, check_vec(L, 1, "vec3 /") / lua_tonumber(L, 2));
+  return 1;
+}
+int vec_unm(lua_State* L) {
+  push_vec(L, -check_vec(L, 1, "vec3"));
+  return 1;
+}
+int vec_eq(lua_State* L) {
+  lua_pushboolean(L, check_vec(L, 1, "vec3") == check_vec(L, 2, "vec3"));
+  return 1;
+}
+int vec_tostring(lua_State* L) {
+  const double* p = check_vecud(L, 1);
+  char b[128];
+  std::snprintf(b, sizeof b, "vec3(%.9g, %.9g, %.9g)", p[0], p[1], p[2]);
+  lua_pushstring(L, b);
+  return 1;
+}
+int vec_len(lua_State* L) {
+  lua_pushinteger(L, 3);
+  return 1;
+}
+int vec_norm(lua_State* L) {
+  lua_pushnumber(L, check_vec(L, 1, "vec3").norm());
+  return 1;
+}
+int vec_dot(lua_State* L) {
+  lua_pushnumber(L, check_vec(L, 1, "vec3").dot(check_vec(L, 2, "dot: argument")));
+  return 1;
+}
+int vec_cross(lua_State* L) {
+  push_vec(L, check_vec(L, 1, "vec3").cross(check_vec(L, 2, "cross: argument")));
+  return 1;
+}
+int vec_unit(lua_State* L) {
+  const Vec3 v = check_vec(L, 1, "vec3");
+  if (v.norm() == 0) fail("vec3:unit() of a zero vector");
+  push_vec(L, v.normalized());
+  return 1;
+}
+
+// ---------------------------------------------------------------- world
+
+int l_world(lua_State* L) {
+  WorldOptions opt;
+  if (!lua_isnoneornil(L, 1)) {
+    check_opts(L, 1, spec_of("world"));
+    opt.gravity = opt_vec(L, 1, "gravity", opt.gravity, "world");
+    lua_getfield(L, 1, "dt");
+    if (lua_type(L, -1) == LUA_TNUMBER) {
+      opt.dt_auto = false;
+      opt.dt = lua_tonumber(L, -1);
+    }
+    lua_pop(L, 1);
+    opt.safety = opt_num(L, 1, "safety", opt.safety);
+    opt.seed = static_cast<std::uint64_t>(opt_num(L, 1, "seed", 1));
+    opt.skin = opt_num(L, 1, "skin", -1);
+    opt.max_overlap = opt_num(L, 1, "max_overlap", opt.max_overlap);
+    lua_getfield(L, 1, "energy");
+    opt.energy = lua_toboolean(L, -1);
+    lua_pop(L, 1);
+  }
+  auto* lw = static_cast<LWorld*>(lua_newuserdatauv(L, sizeof(LWorld), 0));
+  new (lw) LWorld();
+  luaL_setmetatable(L, kWorldMT);
+  lw->w = new World(opt);
+  lw->ctx = g_ctx;
+  if (g_ctx) {
+    g_ctx->file().meta_number("seed", static_cast<double>(opt.seed));
+    // progress on the terminal, or plain lines every 10 s in a log
+    RunContext* ctx = g_ctx;
+    World* w = lw->w;
+    auto t0 = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+    auto last_line = std::make_shared<double>(-1e9);
+    auto s0 = std::make_shared<std::int64_t>(0);
+    w->progress = [ctx, w, t0, last_line, s0](std::int64_t done, std::int64_t total) {
+      if (ctx->quiet) return;
+      if (done <= 1) {
+        *t0 = std::chrono::steady_clock::now();
+        *s0 = w->step_count();
+      }
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - *t0).count();
+      const bool finished = done >= total;
+      if (!ctx->progress_tty && !finished && el - *last_line < 10.0) return;
+      if (!ctx->progress_tty && finished && el < 10.0) return;  // short runs stay quiet in logs
+      *last_line = el;
+      const double rate = el > 0 ? static_cast<double>(w->step_count() - *s0) / el : 0;
+      const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0;
+      std::fprintf(stderr, "%sstep %lld (%lld/%lld)  t = %.5g s  balls %zu  %.0f steps/s  ETA %.0f s%s", ctx->progress_tty ? "\r" : "",
+                   static_cast<long long>(w->step_count()), static_cast<long long>(done), static_cast<long long>(total), w->time(),
+                   w->balls().size(), rate, eta, ctx->progress_tty ? (finished ? "\n" : "   ") : "\n");
+      std::fflush(stderr);
+    };
+  }
+  return 1;
+}
+
+int world_gc(lua_State* L) {
+  auto* lw = static_cast<LWorld*>(luaL_testudata(L, 1, kWorldMT));
+  if (lw && lw->w) {
+    delete lw->w;
+    lw->w = nullptr;
+  }
+  return 0;
+}
+
+void write_tables_meta(World& w, RunContext* ctx) {
+  if (!ctx) return;
+  std::ostringstream m, p;
+  const MaterialTable& mt = w.materials();
+  for (std::int32_t i = 0; i < mt.size(); ++i) {
+    const Material& x = mt[i];
+    m << x.name << ": density=" << x.density << " kn=" << x.kn << " ks=" << x.ks << " friction=" << x.friction
+      << " local_damping=" << x.local_damping << " young=" << x.young << " poisson=" << x.poisson << "\n";
+  }
+  for (const ContactSpec& s : mt.contacts()) {
+    p << mt[s.a].name << "-" << mt[s.b].name << ": model=" << s.model;
+    if (s.kn) p << " kn=" << *s.kn;
+    if (s.ks) p << " ks=" << *s.ks;
+    if (s.friction) p << " friction=" << *s.friction;
+    p << " damping_normal=" << s.damping_normal << " damping_shear=" << s.damping_shear << "\n";
+  }
+  ctx->file().meta_string("materials", m.str());
+  ctx->file().meta_string("pairs", p.str());
+  ctx->file().meta_number("dt", w.dt());
+}
+
+int w_material(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("material"));
+  Material m;
+  m.name = opt_str(L, 2, "name", "");
+  if (m.name.empty()) fail("material: name must not be empty");
+  m.density = opt_num(L, 2, "density", 0);
+  m.kn = opt_num(L, 2, "kn", 0);
+  m.ks = opt_num(L, 2, "ks", m.kn);
+  m.friction = opt_num(L, 2, "friction", 0.5);
+  m.local_damping = opt_num(L, 2, "local_damping", 0);
+  m.young = opt_num(L, 2, "young", NAN);
+  m.poisson = opt_num(L, 2, "poisson", NAN);
+  if (!(m.kn > 0)) fail("material '" + m.name + "': the linear model needs kn > 0 (got " + fmt_num(m.kn) + ")");
+  const std::int32_t idx = lw->w->add_material(m);
+  push_child(L, kMatMT, 1, LMat{lw->w, idx});
+  return 1;
+}
+
+int w_contact(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("contact"));
+  World& w = *lw->w;
+  ContactSpec s;
+  lua_getfield(L, 2, "between");
+  if (lua_rawlen(L, -1) != 2) fail("contact: between must list two materials (got " + std::to_string(lua_rawlen(L, -1)) + ")");
+  lua_rawgeti(L, -1, 1);
+  s.a = to_material(L, -1, w, "contact: between[1]");
+  lua_pop(L, 1);
+  lua_rawgeti(L, -1, 2);
+  s.b = to_material(L, -1, w, "contact: between[2]");
+  lua_pop(L, 2);
+  s.model = opt_str(L, 2, "model", "linear");
+  (void)contact_model_index(s.model);  // names the registered ones if unknown
+  if (has(L, 2, "kn")) s.kn = opt_num(L, 2, "kn", 0);
+  if (has(L, 2, "ks")) s.ks = opt_num(L, 2, "ks", 0);
+  if (has(L, 2, "friction")) s.friction = opt_num(L, 2, "friction", 0);
+  lua_getfield(L, 2, "damping");
+  if (!lua_isnil(L, -1)) {
+    const int d = lua_gettop(L);
+    lua_pushnil(L);
+    while (lua_next(L, d)) {
+      const char* k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
+      if (std::strcmp(k, "viscous") != 0) fail(std::string("contact: damping: unknown option '") + k + "' (accepted: viscous)");
+      lua_pop(L, 1);
+    }
+    lua_getfield(L, d, "viscous");
+    auto ratio = [&](int idx, const char* what) {
+      if (lua_type(L, idx) != LUA_TNUMBER) fail(std::string("contact: damping ") + what + " must be a number (got " + describe(L, idx) + ")");
+      const double z = lua_tonumber(L, idx);
+      if (!(z >= 0 && z <= 1)) fail(std::string("contact: damping ") + what + " must be a critical-damping ratio in [0, 1] (got " + fmt_num(z) + ")");
+      return z;
+    };
+    if (lua_type(L, -1) == LUA_TNUMBER) {
+      s.damping_normal = s.damping_shear = ratio(-1, "viscous");
+    } else if (lua_type(L, -1) == LUA_TTABLE) {
+      const int v = lua_gettop(L);
+      lua_pushnil(L);
+      while (lua_next(L, v)) {
+        const char* k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
+        if (std::strcmp(k, "normal") && std::strcmp(k, "shear")) fail(std::string("contact: damping.viscous: unknown option '") + k + "' (accepted: normal, shear)");
+        lua_pop(L, 1);
+      }
+      lua_getfield(L, v, "normal");
+      if (!lua_isnil(L, -1)) s.damping_normal = ratio(-1, "viscous.normal");
+      lua_getfield(L, v, "shear");
+      if (!lua_isnil(L, -1)) s.damping_shear = ratio(-1, "viscous.shear");
+      lua_pop(L, 2);
+    } else if (!lua_isnil(L, -1)) {
+      fail("contact: damping.viscous must be a number or { normal = , shear = } (got " + describe(L, -1) + ")");
+    }
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  w.set_contact(s);
+  return 0;
+}
+
+void push_ball(lua_State* L, int world_idx, World* w, Handle h) { push_child(L, kBallMT, world_idx, LBall{w, h}); }
+
+int w_ball(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("ball"));
+  BallSpec s;
+  s.pos = opt_vec(L, 2, "pos", Vec3::Zero(), "ball");
+  s.radius = opt_num(L, 2, "radius", 0);
+  s.material = opt_mat(L, 2, "material", *lw->w, -1, "ball");
+  if (s.material == 0) fail("ball: material 'rigid' is for walls");
+  s.vel = opt_vec(L, 2, "vel", Vec3::Zero(), "ball");
+  s.spin = opt_vec(L, 2, "spin", Vec3::Zero(), "ball");
+  if (!(lw->w->materials()[s.material].density > 0)) fail("ball: material density must be > 0");
+  const Handle h = lw->w->add_ball(s);
+  push_ball(L, 1, lw->w, h);
+  return 1;
+}
+
+void push_group(lua_State* L, int world_idx, World* w, const std::vector<Handle>& hs) {
+  world_idx = lua_absindex(L, world_idx);
+  lua_createtable(L, static_cast<int>(hs.size()), 0);
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    push_ball(L, world_idx, w, hs[i]);
+    lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+  }
+  luaL_setmetatable(L, kGroupMT);
+}
+
+int w_generate(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("generate"));
+  GenerateSpec s;
+  lua_getfield(L, 2, "region");
+  s.lo = opt_vec(L, -1, "min", Vec3::Zero(), "generate: region");
+  s.hi = opt_vec(L, -1, "max", Vec3::Zero(), "generate: region");
+  if (!has(L, -1, "min") || !has(L, -1, "max")) fail("generate: region needs min and max corners");
+  lua_pop(L, 1);
+  s.material = opt_mat(L, 2, "material", *lw->w, -1, "generate");
+  if (s.material == 0) fail("generate: material 'rigid' is for walls");
+  lua_getfield(L, 2, "radius");
+  if (lua_type(L, -1) == LUA_TNUMBER) {
+    s.rmin = s.rmax = lua_tonumber(L, -1);
+  } else if (lua_type(L, -1) == LUA_TTABLE && lua_rawlen(L, -1) == 2) {
+    lua_rawgeti(L, -1, 1);
+    lua_rawgeti(L, -2, 2);
+    if (lua_type(L, -1) != LUA_TNUMBER || lua_type(L, -2) != LUA_TNUMBER) fail("generate: radius range must be two numbers { min, max }");
+    s.rmin = lua_tonumber(L, -2);
+    s.rmax = lua_tonumber(L, -1);
+    lua_pop(L, 2);
+  } else {
+    fail("generate: radius must be a number or a range { min, max } (got " + describe(L, -1) + ")");
+  }
+  lua_pop(L, 1);
+  const bool c = has(L, 2, "count"), p = has(L, 2, "porosity");
+  if (c == p) fail("generate: give exactly one of count and porosity");
+  s.count = c ? static_cast<std::int64_t>(opt_num(L, 2, "count", 0)) : -1;
+  s.porosity = p ? opt_num(L, 2, "porosity", 0) : -1;
+  s.vel = opt_vec(L, 2, "vel", Vec3::Zero(), "generate");
+  s.attempts = static_cast<std::int64_t>(opt_num(L, 2, "attempts", 0));
+  if (!(lw->w->materials()[s.material].density > 0)) fail("generate: material density must be > 0");
+  const GenerateResult r = generate_balls(*lw->w, s);
+  push_group(L, 1, lw->w, r.balls);
+  lua_pushnumber(L, r.porosity);
+  lua_setfield(L, -2, "porosity");
+  return 1;
+}
+
+int w_plane(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("plane"));
+  const Vec3 pt = opt_vec(L, 2, "point", Vec3::Zero(), "plane");
+  const Vec3 n = opt_vec(L, 2, "normal", Vec3::UnitZ(), "plane");
+  if (n.norm() == 0) fail("plane: normal must not be the zero vector");
+  const std::int32_t m = opt_mat(L, 2, "material", *lw->w, 0, "plane");
+  const Vec3 v = opt_vec(L, 2, "vel", Vec3::Zero(), "plane");
+  const std::size_t idx = lw->w->add_plane(pt, n, m, v);
+  push_child(L, kWallMT, 1, LWall{lw->w, idx});
+  return 1;
+}
+
+int w_box(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("box"));
+  const Vec3 lo = opt_vec(L, 2, "min", Vec3::Zero(), "box"), hi = opt_vec(L, 2, "max", Vec3::Zero(), "box");
+  if (!((hi - lo).array() > 0).all()) fail("box: max must exceed min on every axis");
+  const std::int32_t m = opt_mat(L, 2, "material", *lw->w, 0, "box");
+  const char* faces[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
+  bool open[6] = {false, false, false, false, false, false};
+  lua_getfield(L, 2, "open");
+  auto mark = [&](int idx) {
+    if (lua_type(L, idx) != LUA_TSTRING) fail("box: open must name faces: top, bottom, x-, x+, y-, y+ (got " + describe(L, idx) + ")");
+    std::string f = lua_tostring(L, idx);
+    if (f == "top") f = "z+";
+    if (f == "bottom") f = "z-";
+    for (int k = 0; k < 6; ++k)
+      if (f == faces[k]) {
+        open[k] = true;
+        return;
+      }
+    fail("box: unknown face '" + f + "' (accepted: top, bottom, x-, x+, y-, y+)");
+  };
+  if (lua_type(L, -1) == LUA_TTABLE) {
+    for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++i) {
+      lua_rawgeti(L, -1, i);
+      mark(-1);
+      lua_pop(L, 1);
+    }
+  } else if (!lua_isnil(L, -1)) {
+    mark(-1);
+  }
+  lua_pop(L, 1);
+  lua_newtable(L);
+  int k = 0;
+  for (int f = 0; f < 6; ++f) {
+    if (open[f]) continue;
+    const int axis = f / 2;
+    Vec3 pt = (f % 2) ? hi : lo;
+    Vec3 n = Vec3::Zero();
+    n[axis] = (f % 2) ? -1.0 : 1.0;  // pointing into the box
+    const std::size_t idx = lw->w->add_plane(pt, n, m);
+    push_child(L, kWallMT, 1, LWall{lw->w, idx});
+    lua_rawseti(L, -2, ++k);
+  }
+  return 1;
+}
+
+void write_row_meta_once(LWorld* lw) {
+  if (lw->ctx) write_tables_meta(*lw->w, lw->ctx);
+}
+
+int w_run(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("run"));
+  const bool s = has(L, 2, "steps"), t = has(L, 2, "time");
+  if (s == t) fail("run: give exactly one of steps and time");
+  write_row_meta_once(lw);
+  lua_State* prev = lw->running;
+  lw->running = L;
+  struct Restore {
+    LWorld* lw;
+    lua_State* prev;
+    ~Restore() {
+      lw->running = prev;
+      if (lw->ctx && lw->ctx->h5) lw->ctx->h5->maybe_flush(0.0);
+    }
+  } restore{lw, prev};
+  if (s) lw->w->run_steps(static_cast<std::int64_t>(opt_num(L, 2, "steps", 0)));
+  else lw->w->run_time(opt_num(L, 2, "time", 0));
+  return 0;
+}
+
+int w_solve(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("solve"));
+  const double ratio = opt_num(L, 2, "ratio", 1e-5);
+  const auto max_steps = static_cast<std::int64_t>(opt_num(L, 2, "max_steps", 1e7));
+  write_row_meta_once(lw);
+  lua_State* prev = lw->running;
+  lw->running = L;
+  struct Restore {
+    LWorld* lw;
+    lua_State* prev;
+    ~Restore() { lw->running = prev; }
+  } restore{lw, prev};
+  const std::int64_t n = lw->w->solve(ratio, max_steps);
+  const double r = lw->w->unbalanced_ratio();
+  if (r >= ratio)
+    log_line(LogLevel::warn, strf("solve: ratio %.3g not reached after %lld steps (now %.3g)", ratio, static_cast<long long>(n), r));
+  lua_pushinteger(L, n);
+  return 1;
+}
+
+int w_every(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  Schedule sched;
+  if (lua_type(L, 2) == LUA_TNUMBER) {
+    const double n = lua_tonumber(L, 2);
+    if (!(n >= 1) || std::floor(n) != n) fail("every: the step interval must be an integer >= 1 (got " + fmt_num(n) + ")");
+    sched.steps = static_cast<std::int64_t>(n);
+  } else if (lua_type(L, 2) == LUA_TTABLE) {
+    check_opts(L, 2, spec_of("every"));
+    const bool s = has(L, 2, "steps"), t = has(L, 2, "time");
+    if (s == t) fail("every: give exactly one of steps and time");
+    sched.steps = static_cast<std::int64_t>(opt_num(L, 2, "steps", 0));
+    sched.time = opt_num(L, 2, "time", 0);
+  } else {
+    fail("every: first argument must be a step count or { steps = N } / { time = T } (got " + describe(L, 2) + ")");
+  }
+  if (lua_type(L, 3) != LUA_TFUNCTION) fail("every: second argument must be a function (got " + describe(L, 3) + ")");
+  luaL_where(L, 1);
+  std::string where = lua_tostring(L, -1);
+  lua_pop(L, 1);
+  while (!where.empty() && (where.back() == ' ' || where.back() == ':')) where.pop_back();
+  lua_pushvalue(L, 3);
+  const int fref = luaL_ref(L, LUA_REGISTRYINDEX);
+  if (lw->self_ref == LUA_NOREF) {
+    lua_pushvalue(L, 1);
+    lw->self_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  }
+  World* w = lw->w;
+  lw->w->every(sched, [lw, w, fref, where]() {
+    lua_State* T = lw->running;
+    if (!T) return;
+    lua_rawgeti(T, LUA_REGISTRYINDEX, fref);
+    lua_rawgeti(T, LUA_REGISTRYINDEX, lw->self_ref);
+    if (lua_pcall(T, 1, 0, 0) != LUA_OK) {
+      std::string msg = lua_type(T, -1) == LUA_TSTRING ? lua_tostring(T, -1) : "(error object is not a string)";
+      lua_pop(T, 1);
+      throw LocatedError(msg + " (in the callback registered at " + where + ", at step " + std::to_string(w->step_count()) + ")");
+    }
+  });
+  return 0;
+}
+
+int w_delete(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  if (auto* b = static_cast<LBall*>(luaL_testudata(L, 2, kBallMT))) {
+    lw->w->delete_ball(b->h);
+  } else if (lua_type(L, 2) == LUA_TTABLE) {
+    const auto n = static_cast<lua_Integer>(lua_rawlen(L, 2));
+    for (lua_Integer i = 1; i <= n; ++i) {
+      lua_rawgeti(L, 2, i);
+      auto* bb = static_cast<LBall*>(luaL_testudata(L, -1, kBallMT));
+      if (!bb) fail("delete: group element " + std::to_string(i) + " is not a ball");
+      if (lw->w->alive(bb->h)) lw->w->delete_ball(bb->h);
+      lua_pop(L, 1);
+    }
+  } else {
+    fail("delete: expected a ball or a group (got " + describe(L, 2) + ")");
+  }
+  return 0;
+}
+
+int w_balls(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  std::vector<Handle> hs;
+  for (std::size_t r = 0; r < lw->w->balls().size(); ++r) hs.push_back(lw->w->handle_of_row(r));
+  push_group(L, 1, lw->w, hs);
+  return 1;
+}
+
+int w_energy(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  if (!lw->w->energy().tracking) {
+    lw->w->enable_energy();
+    log_line(LogLevel::info, strf("energy tracking starts at step %lld: friction, damping and boundary accumulate from here",
+                                  static_cast<long long>(lw->w->step_count())));
+  }
+  const Energy e = lw->w->energy();
+  lua_createtable(L, 0, 7);
+  auto set = [&](const char* k, double v) {
+    lua_pushnumber(L, v);
+    lua_setfield(L, -2, k);
+  };
+  set("kinetic", e.kinetic);
+  set("gravity", e.gravity);
+  set("strain", e.strain);
+  set("friction", e.friction);
+  set("damping", e.damping);
+  set("boundary", e.boundary);
+  set("total", e.kinetic + e.gravity + e.strain + e.friction + e.damping - e.boundary);
+  return 1;
+}
+
+int w_critical_dt(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  const CriticalStep c = lw->w->critical_step();
+  lua_pushnumber(L, c.dt);
+  lua_createtable(L, 0, 5);
+  lua_pushinteger(L, c.ball_id);
+  lua_setfield(L, -2, "ball");
+  if (c.material >= 0) {
+    lua_pushstring(L, lw->w->materials()[c.material].name.c_str());
+    lua_setfield(L, -2, "material");
+    lua_pushstring(L, lw->w->materials()[c.other].name.c_str());
+    lua_setfield(L, -2, "other");
+  }
+  lua_pushstring(L, c.rotational ? "shear" : "normal");
+  lua_setfield(L, -2, "mode");
+  lua_pushnumber(L, c.stiffness);
+  lua_setfield(L, -2, "stiffness");
+  return 2;
+}
+
+int w_summary(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  const Balls& b = lw->w->balls();
+  double kt = 0, kr = 0, m = 0, zmax = -kInf;
+  Vec3 com = Vec3::Zero();
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    kt += 0.5 * b.mass[i] * b.vel[i].squaredNorm();
+    kr += 0.5 / b.inv_inertia[i] * b.spin[i].squaredNorm();
+    com += b.mass[i] * b.pos[i];
+    m += b.mass[i];
+    zmax = std::max(zmax, b.pos[i].z());
+  }
+  lua_createtable(L, 0, 6);
+  lua_pushnumber(L, kt);
+  lua_setfield(L, -2, "kinetic_translation");
+  lua_pushnumber(L, kr);
+  lua_setfield(L, -2, "kinetic_rotation");
+  push_vec(L, m > 0 ? Vec3(com / m) : Vec3::Zero());
+  lua_setfield(L, -2, "com");
+  lua_pushnumber(L, b.size() ? zmax : 0.0);
+  lua_setfield(L, -2, "max_z");
+  lua_pushnumber(L, m);
+  lua_setfield(L, -2, "mass");
+  lua_pushnumber(L, b.size() ? 2.0 * static_cast<double>(lw->w->ball_contact_count()) / static_cast<double>(b.size()) : 0.0);
+  lua_setfield(L, -2, "coordination");
+  return 1;
+}
+
+int l_clock(lua_State* L) {
+  lua_pushnumber(L, std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count());
+  return 1;
+}
+
+int w_unbalanced(lua_State* L) {
+  lua_pushnumber(L, check_world(L, 1)->w->unbalanced_ratio());
+  return 1;
+}
+
+int w_series(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  if (lua_type(L, 2) != LUA_TSTRING) fail("series: name must be a string (got " + describe(L, 2) + ")");
+  const std::string name = lua_tostring(L, 2);
+  if (name.empty() || name.find('/') != std::string::npos) fail("series: name must be non-empty and contain no '/' (got \"" + name + "\")");
+  if (!lw->ctx) fail("series: no run file (scree run opens one)");
+  write_tables_meta(*lw->w, lw->ctx);
+  const int id = lw->ctx->file().series(name);
+  push_child(L, kSeriesMT, 1, LSeries{lw->ctx, id});
+  return 1;
+}
+
+int series_row(lua_State* L) {
+  auto* s = static_cast<LSeries*>(luaL_testudata(L, 1, kSeriesMT));
+  if (!s) fail("row: expected a series (write log:row{...})");
+  if (lua_type(L, 2) != LUA_TTABLE) fail("row: expected a table { column = number, ... } (got " + describe(L, 2) + ")");
+  std::vector<std::pair<std::string, double>> row;
+  lua_pushnil(L);
+  while (lua_next(L, 2)) {
+    if (lua_type(L, -2) != LUA_TSTRING) fail("row: column names must be strings");
+    const std::string k = lua_tostring(L, -2);
+    double v;
+    if (lua_type(L, -1) == LUA_TNUMBER) v = lua_tonumber(L, -1);
+    else if (lua_type(L, -1) == LUA_TBOOLEAN) v = lua_toboolean(L, -1) ? 1 : 0;
+    else fail("row: column '" + k + "' must be a number (got " + describe(L, -1) + ")");
+    row.emplace_back(k, v);
+    lua_pop(L, 1);
+  }
+  if (row.empty()) fail("row: a row needs at least one column");
+  std::sort(row.begin(), row.end());
+  s->ctx->file().append(s->id, row);
+  s->ctx->file().maybe_flush();
+  return 0;
+}
+
+template <class T>
+void frame_field(io::H5Run& f, int k, const char* name, const std::vector<T>& v, const char* unit) {
+  if constexpr (std::is_same_v<T, Vec3>) {
+    std::vector<double> flat(3 * v.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      for (int c = 0; c < 3; ++c) flat[3 * i + static_cast<std::size_t>(c)] = v[i][c];
+    f.frame_field(k, name, flat.data(), v.size(), 3, unit);
+  } else if constexpr (std::is_same_v<T, double>) {
+    f.frame_field(k, name, v.data(), v.size(), 1, unit);
+  } else {
+    std::vector<long long> iv(v.begin(), v.end());
+    f.frame_field_i64(k, name, iv.data(), iv.size(), unit);
+  }
+}
+
+int w_frame(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  if (!lw->ctx) fail("frame: no run file (scree run opens one)");
+  write_tables_meta(*lw->w, lw->ctx);
+  io::H5Run& f = lw->ctx->file();
+  const int k = f.frame_begin(lw->w->time(), lw->w->step_count());
+  const Balls& b = lw->w->balls();
+#define SCREE_FRAME(name, type, comps, unit, flags, doc) \
+  if ((flags) & kFieldFrame) frame_field(f, k, #name, b.name, unit);
+  SCREE_BALL_FIELDS(SCREE_FRAME)
+#undef SCREE_FRAME
+  f.flush();
+  lua_pushinteger(L, k);
+  return 1;
+}
+
+int world_index(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  const char* k = lua_tostring(L, 2);
+  if (!k) fail("world: bad key " + describe(L, 2));
+  luaL_getmetatable(L, kWorldMT);
+  lua_getfield(L, -1, "methods");
+  lua_getfield(L, -1, k);
+  if (!lua_isnil(L, -1)) return 1;
+  lua_pop(L, 3);
+  World& w = *lw->w;
+  const std::string key = k;
+  if (key == "time") lua_pushnumber(L, w.time());
+  else if (key == "step") lua_pushinteger(L, w.step_count());
+  else if (key == "dt") lua_pushnumber(L, w.dt());
+  else if (key == "safety") lua_pushnumber(L, w.safety());
+  else if (key == "ball_count") lua_pushinteger(L, static_cast<lua_Integer>(w.balls().size()));
+  else if (key == "contacts") lua_pushinteger(L, static_cast<lua_Integer>(w.contact_count()));
+  else if (key == "gravity") push_vec(L, w.gravity());
+  else if (key == "seed") lua_pushinteger(L, static_cast<lua_Integer>(w.seed()));
+  else if (key == "neighbor_builds") lua_pushinteger(L, w.neighbor_builds());
+  else
+    fail("world has no field or method '" + key +
+         "' (fields: time, step, dt, safety, ball_count, contacts, gravity, seed, neighbor_builds; scree help lists the methods)");
+  return 1;
+}
+
+int world_newindex(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "dt") {
+    if (lua_type(L, 3) == LUA_TSTRING && std::string(lua_tostring(L, 3)) == "auto") lw->w->set_dt_auto(lw->w->safety());
+    else if (lua_type(L, 3) == LUA_TNUMBER) {
+      if (!(lua_tonumber(L, 3) > 0)) fail("dt must be > 0 (got " + fmt_num(lua_tonumber(L, 3)) + ")");
+      lw->w->set_dt(lua_tonumber(L, 3));
+    } else fail("dt must be a number or \"auto\" (got " + describe(L, 3) + ")");
+  } else if (k == "safety") {
+    if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("safety must be a number > 0 (got " + describe(L, 3) + ")");
+    lw->w->set_dt_auto(lua_tonumber(L, 3));
+  } else {
+    fail("world field '" + k + "' cannot be set (settable: dt, safety)");
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------- ball
+
+LBall* check_ball(lua_State* L, int idx) {
+  auto* b = static_cast<LBall*>(luaL_testudata(L, idx, kBallMT));
+  if (!b) fail("expected a ball (got " + describe(L, idx) + ")");
+  return b;
+}
+
+void push_field(lua_State* L, const Vec3& v) { push_vec(L, v); }
+void push_field(lua_State* L, double v) { lua_pushnumber(L, v); }
+void push_field(lua_State* L, std::int32_t v) { lua_pushinteger(L, v); }
+void push_field(lua_State* L, std::int64_t v) { lua_pushinteger(L, v); }
+
+int ball_index(lua_State* L) {
+  LBall* b = check_ball(L, 1);
+  const char* k = lua_tostring(L, 2);
+  if (!k) fail("ball: bad key " + describe(L, 2));
+  const std::string key = k;
+  if (key == "alive") {
+    lua_pushboolean(L, b->w->alive(b->h));
+    return 1;
+  }
+  const std::size_t r = b->w->row(b->h);
+  const Balls& bs = b->w->balls();
+  if (key == "material") {
+    lua_pushstring(L, b->w->materials()[bs.material[r]].name.c_str());
+    return 1;
+  }
+#define SCREE_READ(name, type, comps, unit, flags, doc) \
+  if (((flags) & kFieldLuaRead) && key == #name) {       \
+    push_field(L, bs.name[r]);                           \
+    return 1;                                            \
+  }
+  SCREE_BALL_FIELDS(SCREE_READ)
+#undef SCREE_READ
+  std::string known;
+  for (const FieldInfo& f : ball_fields())
+    if (f.flags & kFieldLuaRead) known += (known.empty() ? "" : ", ") + std::string(f.name);
+  fail("ball has no field '" + key + "' (fields: " + known + ", alive)");
+}
+
+int ball_newindex(lua_State* L) {
+  LBall* b = check_ball(L, 1);
+  const std::string key = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  const std::size_t r = b->w->row(b->h);
+  Balls& bs = b->w->balls();
+  if (key == "pos" || key == "vel" || key == "spin") {
+    const Vec3 v = check_vec(L, 3, "ball." + key);
+    (key == "pos" ? bs.pos : key == "vel" ? bs.vel : bs.spin)[r] = v;
+  } else if (key == "radius") {
+    if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("ball.radius must be a number > 0 (got " + describe(L, 3) + ")");
+    const double rad = lua_tonumber(L, 3);
+    const double m = 4.0 / 3.0 * kPi * rad * rad * rad * b->w->materials()[bs.material[r]].density;
+    bs.radius[r] = rad;
+    bs.mass[r] = m;
+    bs.inv_mass[r] = 1 / m;
+    bs.inv_inertia[r] = 1 / (0.4 * m * rad * rad);
+  } else {
+    fail("ball field '" + key + "' cannot be set (settable: pos, vel, spin, radius)");
+  }
+  b->w->touch_balls();
+  return 0;
+}
+
+int ball_tostring(lua_State* L) {
+  LBall* b = check_ball(L, 1);
+  if (!b->w->alive(b->h)) {
+    lua_pushstring(L, "ball (deleted)");
+  } else {
+    const std::size_t r = b->w->row(b->h);
+    lua_pushfstring(L, "ball %d", static_cast<int>(b->w->balls().id[r]));
+  }
+  return 1;
+}
+
+int ball_eq(lua_State* L) {
+  auto* a = static_cast<LBall*>(luaL_testudata(L, 1, kBallMT));
+  auto* c = static_cast<LBall*>(luaL_testudata(L, 2, kBallMT));
+  lua_pushboolean(L, a && c && a->w == c->w && a->h.slot == c->h.slot && a->h.gen == c->h.gen);
+  return 1;
+}
+
+// ---------------------------------------------------------------- material, wall
+
+int mat_index(lua_State* L) {
+  auto* m = static_cast<LMat*>(luaL_testudata(L, 1, kMatMT));
+  if (!m) fail("expected a material");
+  const Material& x = m->w->materials()[m->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "name") lua_pushstring(L, x.name.c_str());
+  else if (k == "density") lua_pushnumber(L, x.density);
+  else if (k == "kn") lua_pushnumber(L, x.kn);
+  else if (k == "ks") lua_pushnumber(L, x.ks);
+  else if (k == "friction") lua_pushnumber(L, x.friction);
+  else if (k == "local_damping") lua_pushnumber(L, x.local_damping);
+  else if (k == "young") lua_pushnumber(L, x.young);
+  else if (k == "poisson") lua_pushnumber(L, x.poisson);
+  else fail("material has no field '" + k + "' (fields: name, density, kn, ks, friction, local_damping, young, poisson)");
+  return 1;
+}
+
+int mat_newindex(lua_State* L) {
+  auto* m = static_cast<LMat*>(luaL_testudata(L, 1, kMatMT));
+  if (!m) fail("expected a material");
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (lua_type(L, 3) != LUA_TNUMBER) fail("material." + k + " must be a number (got " + describe(L, 3) + ")");
+  const double v = lua_tonumber(L, 3);
+  Material& x = m->w->materials().mutable_material(m->idx);
+  if (k == "friction") {
+    if (!(v >= 0)) fail("material.friction must be >= 0 (got " + fmt_num(v) + ")");
+    x.friction = v;
+  } else if (k == "local_damping") {
+    if (!(v >= 0 && v < 1)) fail("material.local_damping must be in [0, 1) (got " + fmt_num(v) + ")");
+    x.local_damping = v;
+  } else if (k == "kn" || k == "ks") {
+    if (!(v > 0)) fail("material." + k + " must be > 0 (got " + fmt_num(v) + ")");
+    (k == "kn" ? x.kn : x.ks) = v;
+  } else {
+    fail("material field '" + k + "' cannot be set (settable: friction, local_damping, kn, ks)");
+  }
+  m->w->touch_balls();
+  return 0;
+}
+
+int wall_index(lua_State* L) {
+  auto* w = static_cast<LWall*>(luaL_testudata(L, 1, kWallMT));
+  if (!w) fail("expected a wall");
+  const Plane& p = w->w->planes()[w->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "point") push_vec(L, p.point);
+  else if (k == "normal") push_vec(L, p.normal);
+  else if (k == "vel") push_vec(L, p.vel);
+  else if (k == "force") push_vec(L, p.force);
+  else if (k == "id") lua_pushinteger(L, p.id);
+  else fail("wall has no field '" + k + "' (fields: point, normal, vel, force, id)");
+  return 1;
+}
+
+int wall_newindex(lua_State* L) {
+  auto* w = static_cast<LWall*>(luaL_testudata(L, 1, kWallMT));
+  if (!w) fail("expected a wall");
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k != "vel") fail("wall field '" + k + "' cannot be set (settable: vel)");
+  w->w->planes()[w->idx].vel = check_vec(L, 3, "wall.vel");
+  return 0;
+}
+
+// ---------------------------------------------------------------- group
+
+int group_count(lua_State* L) {
+  lua_pushinteger(L, static_cast<lua_Integer>(lua_rawlen(L, 1)));
+  return 1;
+}
+
+int l_help(lua_State* L) {
+  const char* topic = lua_tostring(L, 1);
+  lua_pushstring(L, help_text(topic ? topic : "").c_str());
+  return 1;
+}
+
+void make_meta(lua_State* L, const char* name, std::initializer_list<luaL_Reg> meta, std::initializer_list<luaL_Reg> methods) {
+  luaL_newmetatable(L, name);
+  for (const luaL_Reg& r : meta) {
+    lua_pushcfunction(L, r.func);
+    lua_setfield(L, -2, r.name);
+  }
+  lua_newtable(L);
+  for (const luaL_Reg& r : methods) {
+    lua_pushcfunction(L, r.func);
+    lua_setfield(L, -2, r.name);
+  }
+  lua_setfield(L, -2, "methods");
+  lua_pop(L, 1);
+}
+
+}  // namespace
+
+void open_scree(lua_State* L, RunContext* ctx) {
+  g_ctx = ctx;
+  make_meta(L, kWorldMT, {{"__index", guarded<world_index>}, {"__newindex", guarded<world_newindex>}, {"__gc", world_gc}},
+            {{"material", guarded<w_material>},
+             {"contact", guarded<w_contact>},
+             {"ball", guarded<w_ball>},
+             {"generate", guarded<w_generate>},
+             {"plane", guarded<w_plane>},
+             {"box", guarded<w_box>},
+             {"run", guarded<w_run>},
+             {"solve", guarded<w_solve>},
+             {"every", guarded<w_every>},
+             {"delete", guarded<w_delete>},
+             {"balls", guarded<w_balls>},
+             {"energy", guarded<w_energy>},
+             {"critical_dt", guarded<w_critical_dt>},
+             {"unbalanced", guarded<w_unbalanced>},
+             {"summary", guarded<w_summary>},
+             {"series", guarded<w_series>},
+             {"frame", guarded<w_frame>}});
+  make_meta(L, kBallMT, {{"__index", guarded<ball_index>}, {"__newindex", guarded<ball_newindex>}, {"__tostring", guarded<ball_tostring>}, {"__eq", ball_eq}}, {});
+  make_meta(L, kMatMT, {{"__index", guarded<mat_index>}, {"__newindex", guarded<mat_newindex>}}, {});
+  make_meta(L, kWallMT, {{"__index", guarded<wall_index>}, {"__newindex", guarded<wall_newindex>}}, {});
+  make_meta(L, kVecMT,
+            {{"__index", guarded<vec_index>},
+             {"__add", guarded<vec_add>},
+             {"__sub", guarded<vec_sub>},
+             {"__mul", guarded<vec_mul>},
+             {"__div", guarded<vec_div>},
+             {"__unm", guarded<vec_unm>},
+             {"__eq", guarded<vec_eq>},
+             {"__len", vec_len},
+             {"__tostring", guarded<vec_tostring>}},
+            {{"norm", guarded<vec_norm>}, {"dot", guarded<vec_dot>}, {"cross", guarded<vec_cross>}, {"unit", guarded<vec_unit>}});
+  make_meta(L, kSeriesMT, {}, {{"row", guarded<series_row>}});
+  luaL_getmetatable(L, kSeriesMT);
+  lua_getfield(L, -1, "methods");
+  lua_setfield(L, -2, "__index");
+  lua_pop(L, 1);
+  make_meta(L, kGroupMT, {}, {{"count", group_count}});
+  luaL_getmetatable(L, kGroupMT);
+  lua_getfield(L, -1, "methods");
+  lua_setfield(L, -2, "__index");
+  lua_pop(L, 1);
+
+  lua_newtable(L);
+  lua_pushcfunction(L, guarded<l_world>);
+  lua_setfield(L, -2, "world");
+  lua_pushcfunction(L, guarded<l_vec3>);
+  lua_setfield(L, -2, "vec3");
+  lua_pushcfunction(L, l_clock);
+  lua_setfield(L, -2, "clock");
+  lua_pushcfunction(L, guarded<l_help>);
+  lua_setfield(L, -2, "help");
+  lua_pushstring(L, SCREE_VERSION);
+  lua_setfield(L, -2, "version");
+  lua_newtable(L);
+  if (ctx) {
+    for (const auto& [k, v] : ctx->args) {
+      char* end = nullptr;
+      const double d = std::strtod(v.c_str(), &end);
+      if (!v.empty() && end && *end == '\0') {
+        if (std::floor(d) == d && std::abs(d) < 9e15) lua_pushinteger(L, static_cast<lua_Integer>(d));
+        else lua_pushnumber(L, d);
+      } else if (v == "true" || v == "false") {
+        lua_pushboolean(L, v == "true");
+      } else {
+        lua_pushstring(L, v.c_str());
+      }
+      lua_setfield(L, -2, k.c_str());
+    }
+  }
+  lua_setfield(L, -2, "args");
+  lua_pushstring(L, ctx ? ctx->out_dir.c_str() : "out");
+  lua_setfield(L, -2, "out");
+  lua_pushinteger(L, omp_get_max_threads());
+  lua_setfield(L, -2, "threads");
+  lua_setglobal(L, "scree");
+}
+
+}  // namespace scree::lua

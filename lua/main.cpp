@@ -1,0 +1,136 @@
+// The `scree` command: run a Lua scenario, or print help generated from the schema.
+#include <omp.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "engine/core/error.hpp"
+#include "lua/binding.hpp"
+#include "lua/schema.hpp"
+
+namespace {
+
+int usage(FILE* f) {
+  std::fputs("usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet]\n"
+             "       scree help [topic]        documentation of every call (scree help --markdown: the API reference)\n"
+             "       scree --version\n",
+             f);
+  return f == stderr ? 2 : 0;
+}
+
+// appends a traceback to errors that carry no location (runtime errors in scripts do)
+int msghandler(lua_State* L) {
+  const char* msg = lua_tostring(L, 1);
+  if (!msg) msg = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
+  lua_pushstring(L, msg);
+  return 1;
+}
+
+int run(int argc, char** argv) {
+  scree::lua::RunContext ctx;
+  int threads = 0;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&](const char* what) -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "scree: %s needs a value\n", what);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--threads") {
+      const std::string v = next("--threads");
+      char* end = nullptr;
+      threads = static_cast<int>(std::strtol(v.c_str(), &end, 10));
+      if (!end || *end || threads < 1) {
+        std::fprintf(stderr, "scree: --threads must be a positive integer (got '%s')\n", v.c_str());
+        return 2;
+      }
+    } else if (a == "--out") {
+      ctx.out_dir = next("--out");
+    } else if (a == "--set") {
+      const std::string kv = next("--set");
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        std::fprintf(stderr, "scree: --set expects name=value (got '%s')\n", kv.c_str());
+        return 2;
+      }
+      ctx.args.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    } else if (a == "--quiet") {
+      ctx.quiet = true;
+    } else if (ctx.script_path.empty() && a.rfind("--", 0) != 0) {
+      ctx.script_path = a;
+    } else {
+      std::fprintf(stderr, "scree: unknown option '%s'\n", a.c_str());
+      return usage(stderr);
+    }
+  }
+  if (ctx.script_path.empty()) return usage(stderr);
+  if (threads > 0) omp_set_num_threads(threads);
+  std::ifstream in(ctx.script_path, std::ios::binary);
+  if (!in) {
+    std::fprintf(stderr, "scree: cannot open script '%s'\n", ctx.script_path.c_str());
+    return 1;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  ctx.script_text = ss.str();
+  ctx.progress_tty = isatty(2) != 0;
+
+  lua_State* L = luaL_newstate();
+  luaL_openlibs(L);
+  scree::lua::open_scree(L, &ctx);
+  int rc = 0;
+  lua_pushcfunction(L, msghandler);
+  const int base = lua_gettop(L);
+  if (luaL_loadbufferx(L, ctx.script_text.data(), ctx.script_text.size(), ("@" + ctx.script_path).c_str(), "t") != LUA_OK ||
+      lua_pcall(L, 0, 0, base) != LUA_OK) {
+    const char* msg = lua_tostring(L, -1);
+    std::fprintf(stderr, "%s\n", msg ? msg : "(error)");
+    rc = 1;
+  }
+  // close the run file before Lua (the worlds) goes: everything written so far stays readable
+  try {
+    if (ctx.h5) ctx.h5->flush();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "scree: %s\n", e.what());
+    rc = 1;
+  }
+  lua_close(L);
+  ctx.h5.reset();
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage(stderr);
+  const std::string cmd = argv[1];
+  if (cmd == "--version") {
+    std::printf("scree %s\n", SCREE_VERSION);
+    return 0;
+  }
+  if (cmd == "help" || cmd == "--help" || cmd == "-h") {
+    if (argc > 2 && std::string(argv[2]) == "--markdown") {
+      std::fputs(scree::lua::reference_markdown().c_str(), stdout);
+      return 0;
+    }
+    const std::string topic = argc > 2 ? argv[2] : "";
+    std::fputs(scree::lua::help_text(topic).c_str(), stdout);
+    return (topic.empty() || scree::lua::find_call(topic) || topic == "models") ? 0 : 1;
+  }
+  if (cmd == "run") {
+    try {
+      return run(argc, argv);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "scree: %s\n", e.what());
+      return 1;
+    }
+  }
+  std::fprintf(stderr, "scree: unknown command '%s'\n", cmd.c_str());
+  return usage(stderr);
+}

@@ -1,0 +1,241 @@
+#include "lua/schema.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "engine/contact/registry.hpp"
+
+namespace scree::lua {
+
+namespace {
+constexpr double kI = std::numeric_limits<double>::infinity();
+using T = OptType;
+
+std::string type_name(OptType t) {
+  switch (t) {
+    case T::number: return "number";
+    case T::integer: return "integer";
+    case T::string: return "string";
+    case T::boolean: return "boolean";
+    case T::vec3: return "vec3";
+    case T::table: return "table";
+    case T::function: return "function";
+    case T::material: return "material or name";
+    case T::number_or_auto: return "number or \"auto\"";
+    case T::any: return "any";
+  }
+  return "?";
+}
+
+std::string range_text(const OptSpec& o) {
+  if (o.type != T::number && o.type != T::integer && o.type != T::number_or_auto) return "";
+  const bool has_lo = std::isfinite(o.lo), has_hi = std::isfinite(o.hi);
+  std::ostringstream s;
+  if (has_lo && has_hi)
+    s << (o.lo_open ? "(" : "[") << o.lo << ", " << o.hi << (o.hi_open ? ")" : "]");
+  else if (has_lo)
+    s << (o.lo_open ? "> " : ">= ") << o.lo;
+  else if (has_hi)
+    s << (o.hi_open ? "< " : "<= ") << o.hi;
+  return s.str();
+}
+}  // namespace
+
+const std::vector<CallSpec>& calls() {
+  static const std::vector<CallSpec> rows = {
+      {"world", "scree.world{ ... } -> world",
+       "Create a world. Gravity in m/s^2 (z is up); dt \"auto\" is safety x the critical step of the stiffest "
+       "contact each ball can make (thesis eq. 2.2.1).",
+       {
+           {"gravity", T::vec3, false, -kI, kI, false, false, "gravitational acceleration, m/s^2 (default {0, 0, -9.81})"},
+           {"dt", T::number_or_auto, false, 0, kI, true, false, "time step in s, or \"auto\" (default)"},
+           {"safety", T::number, false, 0, 2, true, false, "safety factor on the critical step (default 0.8)"},
+           {"seed", T::integer, false, 0, 9.007199254740992e15, false, false, "seed of the world's random generator (default 1)"},
+           {"skin", T::number, false, 0, kI, false, false, "Verlet skin, m (default 0.1 x the mean ball diameter)"},
+           {"max_overlap", T::number, false, 0, kI, true, false,
+            "stop the run when an overlap exceeds this fraction of the smaller radius (default 0.5)"},
+           {"energy", T::boolean, false, 0, 0, false, false, "track dissipated energy from step 0 (default false: from the first w:energy())"},
+       }},
+      {"material", "w:material{ ... } -> material",
+       "Define a material. kn and ks are the material's stiffnesses; a contact uses their series combination "
+       "(thesis eq. 2.3.4). Walls given no material are rigid.",
+       {
+           {"name", T::string, true, 0, 0, false, false, "unique name"},
+           {"density", T::number, true, 0, kI, true, false, "kg/m^3"},
+           {"kn", T::number, false, 0, kI, true, false, "normal stiffness, N/m (needed by the linear model)"},
+           {"ks", T::number, false, 0, kI, true, false, "shear stiffness, N/m (default: kn)"},
+           {"friction", T::number, false, 0, kI, false, false, "Coulomb friction coefficient (default 0.5)"},
+           {"local_damping", T::number, false, 0, 1, false, true, "PFC local damping alpha, thesis eq. 2.4.1 (default 0)"},
+           {"young", T::number, false, 0, kI, true, false, "Young's modulus, Pa (Hertzian models)"},
+           {"poisson", T::number, false, 0, 0.5, false, true, "Poisson's ratio (Hertzian models)"},
+       }},
+      {"contact", "w:contact{ between = {a, b}, model = \"linear\", ... }",
+       "Assign a contact model and its parameters to a material pair (PFC's contact-model table). A pair with "
+       "no entry uses \"linear\" with series-combined kn, ks and the smaller friction, and no dashpots. "
+       "`scree help models` lists the models and their parameters.",
+       {
+           {"between", T::table, true, 0, 0, false, false, "two materials (handles or names)"},
+           {"model", T::string, false, 0, 0, false, false, "a registered model name (default \"linear\")"},
+           {"kn", T::number, false, 0, kI, true, false, "normal contact stiffness, N/m"},
+           {"ks", T::number, false, 0, kI, true, false, "shear contact stiffness, N/m"},
+           {"friction", T::number, false, 0, kI, false, false, "Coulomb friction coefficient"},
+           {"damping", T::table, false, 0, 0, false, false,
+            "{ viscous = zeta } or { viscous = { normal = zeta_n, shear = zeta_s } }: critical-damping ratios in [0, 1]"},
+       }},
+      {"ball", "w:ball{ ... } -> ball",
+       "Create one ball. Fields are properties: pos vel spin force torque radius mass id material; pos, vel, "
+       "spin and radius are writable.",
+       {
+           {"pos", T::vec3, true, 0, 0, false, false, "centre, m"},
+           {"radius", T::number, true, 0, kI, true, false, "m"},
+           {"material", T::material, true, 0, 0, false, false, "material handle or name"},
+           {"vel", T::vec3, false, 0, 0, false, false, "velocity, m/s (default 0)"},
+           {"spin", T::vec3, false, 0, 0, false, false, "angular velocity, rad/s (default 0)"},
+       }},
+      {"generate", "w:generate{ ... } -> group",
+       "Place balls at random without overlap, each wholly inside a box region, seeded by the world's seed. "
+       "Give count or porosity. Random placement jams near porosity 0.62: make denser beds by settling.",
+       {
+           {"region", T::table, true, 0, 0, false, false, "{ min = vec3, max = vec3 }"},
+           {"material", T::material, true, 0, 0, false, false, "material handle or name"},
+           {"radius", T::any, true, 0, 0, false, false, "a radius, or a uniform range { min, max }, m"},
+           {"count", T::integer, false, 0, 1e9, false, false, "number of balls"},
+           {"porosity", T::number, false, 0, 1, true, true, "target porosity of the region"},
+           {"vel", T::vec3, false, 0, 0, false, false, "initial velocity, m/s (default 0)"},
+           {"attempts", T::integer, false, 1, 1e12, false, false, "placement tries (default 200 per ball + 10000)"},
+       }},
+      {"plane", "w:plane{ ... } -> wall",
+       "An infinite plane wall acting on both sides. Wall fields: point, normal, vel (writable), force.",
+       {
+           {"point", T::vec3, true, 0, 0, false, false, "a point on the plane, m"},
+           {"normal", T::vec3, true, 0, 0, false, false, "normal (any length > 0)"},
+           {"material", T::material, false, 0, 0, false, false, "material (default: rigid)"},
+           {"vel", T::vec3, false, 0, 0, false, false, "prescribed velocity, m/s (default 0)"},
+       }},
+      {"box", "w:box{ ... } -> { walls }",
+       "Six planes bounding a box (x-, x+, y-, y+, z-, z+), with any faces left open.",
+       {
+           {"min", T::vec3, true, 0, 0, false, false, "lower corner, m"},
+           {"max", T::vec3, true, 0, 0, false, false, "upper corner, m"},
+           {"material", T::material, false, 0, 0, false, false, "material (default: rigid)"},
+           {"open", T::any, false, 0, 0, false, false, "a face or list of faces left open: \"top\", \"bottom\", \"x-\", \"x+\", \"y-\", \"y+\""},
+       }},
+      {"run", "w:run{ steps = N } or w:run{ time = T }", "Advance the world, running callbacks between steps.",
+       {
+           {"steps", T::integer, false, 0, 1e15, false, false, "number of steps"},
+           {"time", T::number, false, 0, kI, false, false, "simulated seconds"},
+       }},
+      {"solve", "w:solve{ ratio = 1e-5 } -> steps",
+       "Run until the mean unbalanced-force ratio (mean |resultant| / mean |contact force|) falls below ratio.",
+       {
+           {"ratio", T::number, true, 0, 1, true, false, "target ratio"},
+           {"max_steps", T::integer, false, 1, 1e15, false, false, "give up after this many steps (default 1e7); a warning says so"},
+       }},
+      {"every", "w:every(N, fn) or w:every({ steps = N } | { time = T }, fn) -> nil",
+       "Call fn(w) every N steps or every T seconds of simulated time, between steps. Adding or deleting "
+       "objects from fn is allowed and takes effect at the next step.",
+       {
+           {"steps", T::integer, false, 1, 1e15, false, false, "interval in steps"},
+           {"time", T::number, false, 0, kI, true, false, "interval in simulated seconds"},
+       }},
+      {"series", "w:series(name) -> series; series:row{ col = value, ... }",
+       "An HDF5 time-series table /series/<name>. The first row fixes the columns (stored in alphabetical order).",
+       {}},
+      {"frame", "w:frame() -> k", "Write a ball snapshot /frames/<k> (pos, vel, spin, force, radius, material, id) into the run file.", {}},
+      {"energy", "w:energy() -> { kinetic, gravity, strain, friction, damping, boundary }",
+       "Energy budget in J. friction, damping and boundary accumulate from the first call (or from step 0 with "
+       "scree.world{ energy = true }); kinetic + gravity + strain + friction + damping - boundary stays constant.",
+       {}},
+      {"critical_dt", "w:critical_dt() -> dt, info",
+       "Critical step without the safety factor; info = { ball = id, material, other, mode = \"normal\"|\"shear\", stiffness }.", {}},
+      {"delete", "w:delete(ball | group)", "Remove balls at the start of the next step.", {}},
+      {"balls", "w:balls() -> group", "A group of every ball.", {}},
+      {"unbalanced", "w:unbalanced() -> ratio", "The mean unbalanced-force ratio of the last step.", {}},
+      {"summary", "w:summary() -> { kinetic_translation, kinetic_rotation, com, max_z, mass, coordination }",
+       "Bulk figures of the balls: kinetic energies (J), centre of mass (m), highest centre (m), total mass (kg), "
+       "ball-ball contacts per ball.",
+       {}},
+      {"clock", "scree.clock() -> seconds", "Wall-clock seconds (monotonic) for timing a script.", {}},
+      {"vec3", "scree.vec3(x, y, z) -> vec3",
+       "A 3-vector: v.x, v[1], + - * /, -v, v:norm(), v:dot(u), v:cross(u), tostring(v). A table {x, y, z} works "
+       "wherever a vector is taken.",
+       {}},
+  };
+  return rows;
+}
+
+const CallSpec* find_call(std::string_view name) {
+  for (const CallSpec& c : calls())
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+namespace {
+std::string models_text(bool md) {
+  std::ostringstream s;
+  for (const auto& m : contact_models()) {
+    s << (md ? "### model `" : "model ") << m.name << (md ? "`\n\n" : "\n  ") << m.doc << "\n\n";
+    if (md) s << "| parameter | unit | range | when omitted | meaning |\n|---|---|---|---|---|\n";
+    for (const auto& p : m.params) {
+      if (md)
+        s << "| `" << p.name << "` | " << p.unit << " | [" << p.lo << ", " << (p.hi > 1e299 ? std::string("inf") : std::to_string(p.hi))
+          << "] | " << p.deflt << " | " << p.doc << " |\n";
+      else
+        s << "  " << p.name << (p.unit.empty() ? "" : " [" + std::string(p.unit) + "]") << ": " << p.doc << " (default: " << p.deflt << ")\n";
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+}  // namespace
+
+std::string help_text(std::string_view topic) {
+  std::ostringstream s;
+  if (topic.empty()) {
+    s << "Scree " << SCREE_VERSION << " - DEM workbench scripted from Lua\n\n"
+      << "usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...]\n"
+      << "       scree help [topic]\n\ncalls (scree help <name> for options):\n";
+    for (const CallSpec& c : calls()) s << "  " << c.signature << "\n";
+    s << "\nother topics: models (contact models and their parameters)\n";
+    return s.str();
+  }
+  if (topic == "models") return models_text(false);
+  const CallSpec* c = find_call(topic);
+  if (!c) {
+    s << "no help on '" << topic << "'. Topics: models";
+    for (const CallSpec& k : calls()) s << ", " << k.name;
+    s << "\n";
+    return s.str();
+  }
+  s << c->signature << "\n\n" << c->doc << "\n";
+  if (!c->opts.empty()) s << "\noptions:\n";
+  for (const OptSpec& o : c->opts) {
+    s << "  " << o.key << " (" << type_name(o.type) << (o.required ? ", required" : "") << ")";
+    const std::string r = range_text(o);
+    if (!r.empty()) s << " " << r;
+    s << ": " << o.doc << "\n";
+  }
+  return s.str();
+}
+
+std::string reference_markdown() {
+  std::ostringstream s;
+  s << "# Lua API reference\n\n"
+    << "Generated by `scree help --markdown` from the schema that validates every option table "
+       "(lua/schema.cpp); a test keeps this file equal to that output. Units are SI, z is up.\n\n";
+  for (const CallSpec& c : calls()) {
+    s << "## `" << c.signature << "`\n\n" << c.doc << "\n\n";
+    if (!c.opts.empty()) {
+      s << "| option | type | required | range | meaning |\n|---|---|---|---|---|\n";
+      for (const OptSpec& o : c.opts)
+        s << "| `" << o.key << "` | " << type_name(o.type) << " | " << (o.required ? "yes" : "") << " | " << range_text(o) << " | " << o.doc
+          << " |\n";
+      s << "\n";
+    }
+  }
+  s << "## Contact models\n\n" << models_text(true);
+  return s.str();
+}
+
+}  // namespace scree::lua

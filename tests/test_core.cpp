@@ -1,0 +1,106 @@
+// Core data structures: the cell list against brute force, handles, the field table.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "engine/collision/neighbors.hpp"
+#include "engine/core/error.hpp"
+#include "helpers.hpp"
+
+using namespace scree;
+
+namespace {
+std::set<std::pair<std::int64_t, std::int64_t>> pair_set(const Balls& b, const PairList& p) {
+  std::set<std::pair<std::int64_t, std::int64_t>> s;
+  for (std::size_t i = 0; i + 1 < p.start.size(); ++i)
+    for (std::int32_t k = p.start[i]; k < p.start[i + 1]; ++k) {
+      const auto a = b.id[i], c = b.id[static_cast<std::size_t>(p.other[static_cast<std::size_t>(k)])];
+      s.insert({std::min(a, c), std::max(a, c)});
+    }
+  return s;
+}
+}  // namespace
+
+TEST_CASE("cell list finds exactly the brute-force pairs", "[core]") {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  Balls b;
+  // polydisperse, size ratio 5, clustered so cells are uneven
+  for (int i = 0; i < 3000; ++i) {
+    const std::size_t r = b.push_back_default();
+    b.pos[r] = Vec3(u(rng), u(rng), 0.3 * u(rng) * u(rng));
+    b.radius[r] = 0.004 + 0.016 * u(rng) * u(rng);
+    b.id[r] = i + 1;
+  }
+  const double skin = 0.003;
+  double rmax = 0;
+  for (double r : b.radius) rmax = std::max(rmax, r);
+  CellGrid g;
+  g.build(b.pos, 2 * rmax + skin);
+  PairList fast, brute;
+  build_pair_list(b, g, skin, fast);
+  build_pair_list_brute(b, skin, brute);
+  REQUIRE(fast.size() == brute.size());
+  REQUIRE(pair_set(b, fast) == pair_set(b, brute));
+  // the reverse rows name every pair exactly once
+  std::vector<int> seen(fast.size(), 0);
+  for (std::int32_t k : fast.rpair) ++seen[static_cast<std::size_t>(k)];
+  REQUIRE(std::all_of(seen.begin(), seen.end(), [](int v) { return v == 1; }));
+}
+
+TEST_CASE("cell grid caps its cell count when one ball is far away", "[core]") {
+  std::vector<Vec3> pos = {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(1e4, 1e4, 1e4)};
+  CellGrid g;
+  g.build(pos, 0.02);
+  REQUIRE(g.cells() <= 128);
+}
+
+TEST_CASE("handles: stale handles name the deleted ball and the step", "[core]") {
+  World w = test::make_world(1e-5);
+  const auto m = w.add_material(test::make_material("rock", 2650, 1e6, 1e6, 0.5));
+  BallSpec s;
+  s.radius = 0.01;
+  s.material = m;
+  s.pos = Vec3(0, 0, 0);
+  const Handle a = w.add_ball(s);
+  s.pos = Vec3(1, 0, 0);
+  const Handle b = w.add_ball(s);
+  const std::int64_t id_a = w.balls().id[w.row(a)];
+  w.delete_ball(a);
+  REQUIRE(w.alive(a));  // deferred to the next step
+  w.step();
+  REQUIRE_FALSE(w.alive(a));
+  REQUIRE(w.alive(b));
+  REQUIRE(w.balls().pos[w.row(b)].x() == Approx(1.0));
+  try {
+    (void)w.row(a);
+    FAIL("expected an error");
+  } catch (const Error& e) {
+    REQUIRE(std::string(e.what()) == "ball " + std::to_string(id_a) + " was deleted at step 0");
+  }
+  // a new ball reusing the slot does not revive the old handle
+  s.pos = Vec3(2, 0, 0);
+  const Handle c = w.add_ball(s);
+  REQUIRE(c.slot == a.slot);
+  REQUIRE_FALSE(w.alive(a));
+  REQUIRE(w.alive(c));
+}
+
+TEST_CASE("field table lists every per-ball array once", "[core]") {
+  const auto& f = ball_fields();
+  std::set<std::string_view> names;
+  for (const auto& x : f) names.insert(x.name);
+  REQUIRE(names.size() == f.size());
+  for (const char* need : {"pos", "vel", "spin", "force", "radius", "material", "id"}) REQUIRE(names.count(need) == 1);
+  Balls b;
+  b.push_back_default();
+  b.push_back_default();
+  b.id[0] = 5;
+  b.id[1] = 9;
+  b.swap_remove(0);
+  REQUIRE(b.size() == 1);
+  REQUIRE(b.id[0] == 9);
+  REQUIRE(b.radius.size() == 1);
+}
