@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -108,6 +109,13 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenMP threads that spin while waiting collapse on a shared machine (one descheduled thread
+  // stalls every barrier), so Scree waits passively unless the user chose a policy. libgomp reads
+  // the variable when it loads, hence the re-exec.
+  if (!std::getenv("OMP_WAIT_POLICY")) {
+    ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    ::execv("/proc/self/exe", argv);  // returns only on failure: then carry on as we are
+  }
   if (argc < 2) return usage(stderr);
   const std::string cmd = argv[1];
   if (cmd == "--version") {

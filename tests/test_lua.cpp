@@ -1,0 +1,173 @@
+// The Lua host as a user meets it: errors name the script line and the value, option tables are
+// checked against the schema, callbacks report their step, and the run file survives a failure.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+fs::path temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("scree_lua_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+Result run_cmd(const std::string& cmd) {
+  Result r{0, ""};
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  REQUIRE(p != nullptr);
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
+  const int st = ::pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+// write `text` to script.lua in a fresh folder and run it
+Result run_script(const std::string& text, const std::string& extra = "") {
+  const fs::path d = temp_dir();
+  const fs::path s = d / "script.lua";
+  std::ofstream(s) << text;
+  return run_cmd("cd " + d.string() + " && " + SCREE_BINARY + " run script.lua --quiet --out out " + extra);
+}
+
+const char* kHead =
+    "local w = scree.world{ gravity = {0, 0, -9.81} }\n"                                        // 1
+    "local m = w:material{ name = 'rock', density = 2650, kn = 1e6, ks = 1e6, friction = 0.5 }\n";  // 2
+
+}  // namespace
+
+TEST_CASE("a bad value names the script line, the call and the value", "[lua]") {
+  const Result r = run_script(std::string(kHead) + "w:ball{ pos = {0, 0, 1}, radius = -0.01, material = m }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ball: radius must be > 0 (got -0.01)"));
+}
+
+TEST_CASE("an unknown option is named with the accepted list", "[lua]") {
+  const Result r = run_script(std::string(kHead) + "w:ball{ pos = {0, 0, 1}, radus = 0.01, material = m }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ball: unknown option 'radus' (accepted: pos, radius, material, vel, spin)"));
+}
+
+TEST_CASE("types, materials and ranges are checked", "[lua]") {
+  Result r = run_script("local w = scree.world{ dt = 'fast' }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:1: world: dt must be a number or \"auto\" (got \"fast\")"));
+  r = run_script(std::string(kHead) + "w:ball{ pos = {0, 0, 1}, radius = 0.01, material = 'sand' }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ball: material: unknown material 'sand' (defined: rigid, rock)"));
+  r = run_script("local w = scree.world{}\nw:material{ name = 'x', density = 1000, kn = 1e5, friction = -0.1 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: material: friction must be >= 0 (got -0.1)"));
+  r = run_script("local w = scree.world{}\nw:material{ name = 'x', density = 0, kn = 1e5 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: material: density must be > 0 (got 0)"));
+  r = run_script("local w = scree.world{}\nw:material{ name = 'x', density = 1000, kn = -5 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: material: kn must be > 0 (got -5)"));
+  r = run_script(std::string(kHead) + "w:contact{ between = { m, m }, model = 'hooke' }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: unknown contact model 'hooke' (registered: linear)"));
+  r = run_script(std::string(kHead) + "w:contact{ between = { m, m }, damping = { viscous = 1.5 } }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: damping viscous must be a critical-damping ratio in [0, 1] (got 1.5)"));
+}
+
+TEST_CASE("a region too small for the count is a clear error", "[lua]") {
+  const Result r = run_script(std::string(kHead) +
+                              "w:generate{ region = { min = {0,0,0}, max = {0.05,0.05,0.05} }, material = m, radius = 0.01, count = 100 }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: generate: the region is too small"));
+}
+
+TEST_CASE("an error inside a callback names its line and the step", "[lua]") {
+  const Result r = run_script(std::string(kHead) +
+                              "w:ball{ pos = {0, 0, 1}, radius = 0.01, material = m }\n"   // 3
+                              "w:every(10, function(w)\n"                                   // 4
+                              "  if w.step >= 30 then error('boom') end\n"                  // 5
+                              "end)\n"                                                      // 6
+                              "w:run{ steps = 100 }\n");                                    // 7
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: boom (in the callback registered at script.lua:4, at step 30)"));
+}
+
+TEST_CASE("a deleted ball is named when used", "[lua]") {
+  const Result r = run_script(std::string(kHead) +
+                              "local b = w:ball{ pos = {0, 0, 1}, radius = 0.01, material = m }\n"
+                              "w:delete(b)\nw:run{ steps = 5 }\nprint(b.pos)\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:6: ball 1 was deleted at step 0"));
+}
+
+TEST_CASE("the run file stays readable after a failing script", "[lua][io]") {
+  const Result r = run_script(std::string(kHead) +
+                              "local b = w:ball{ pos = {0, 0, 1}, radius = 0.01, material = m }\n"
+                              "local log = w:series('fall')\n"
+                              "w:every(10, function(w) log:row{ t = w.time, z = b.pos.z } end)\n"
+                              "w:run{ steps = 200 }\n"
+                              "w:frame()\n"
+                              "error('stop here')\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:8: stop here"));
+  const fs::path h5 = temp_dir() / "out" / "script.h5";
+  REQUIRE(fs::exists(h5));
+  const Result d = run_cmd("h5dump -d /series/fall/z " + h5.string());
+  REQUIRE(d.code == 0);
+  REQUIRE_THAT(d.out, Catch::Contains("DATASPACE  SIMPLE { ( 20 ) / ( H5S_UNLIMITED ) }"));
+  const Result meta = run_cmd("h5dump -a /meta/script " + h5.string());
+  REQUIRE_THAT(meta.out, Catch::Contains("stop here"));
+  const Result frame = run_cmd("h5dump -H -d /frames/0/pos " + h5.string());
+  REQUIRE(frame.code == 0);
+}
+
+TEST_CASE("--set values reach scree.args with their types", "[lua]") {
+  const Result r = run_script("print(scree.args.n + 1, scree.args.name, scree.args.flag == true)\n",
+                              "--set n=41 --set name=bed --set flag=true");
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("42\tbed\ttrue"));
+}
+
+TEST_CASE("vec3 values behave like vectors", "[lua]") {
+  const Result r = run_script(
+      "local v = scree.vec3(1, 2, 3)\nlocal u = v + {1, 1, 1}\n"
+      "assert(u.x == 2 and u[3] == 4 and (2 * v).y == 4 and (v / 2).z == 1.5 and (-v).x == -1)\n"
+      "assert(math.abs(scree.vec3(3, 4, 0):norm() - 5) < 1e-15 and v:dot(v) == 14)\n"
+      "assert(scree.vec3(1,0,0):cross({0,1,0}) == scree.vec3(0,0,1))\nprint(tostring(v))\n");
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("vec3(1, 2, 3)"));
+}
+
+// the dashpot's work is summed with half-step velocities: first order in omega dt (0.06 here)
+TEST_CASE("ball fields read and write as properties; energy balance from Lua", "[lua]") {
+  const Result r = run_script(std::string(kHead) +
+                              "w.safety = 0.1\nw:contact{ between = { m, 'rigid' }, damping = { viscous = 0.5 } }\n"
+                              "w:plane{ point = {0, 0, 0}, normal = {0, 0, 1} }\n"
+                              "local b = w:ball{ pos = {0, 0, 0.05}, radius = 0.01, material = m }\n"
+                              "b.vel = {1, 0, 0}\nassert(b.vel.x == 1 and b.material == 'rock' and b.id == 1)\n"
+                              "local e0 = w:energy()\nw:run{ time = 0.5 }\nlocal e = w:energy()\n"
+                              "assert(e.friction > 0 and e.damping > 0)\n"
+                              "assert(math.abs(e.total - e0.total) < 5e-2 * (e.friction + e.damping), e.total .. ' ' .. e0.total)\n"
+                              "assert(b.pos.z < 0.0101 and w.contacts == 1)\nprint('ok', b.mass)\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("ok"));
+}
+
+TEST_CASE("scree help documents every call from the schema; docs/lua-api.md matches it", "[lua]") {
+  const Result h = run_cmd(std::string(SCREE_BINARY) + " help ball");
+  REQUIRE(h.code == 0);
+  REQUIRE_THAT(h.out, Catch::Contains("radius (number, required) > 0"));
+  const Result md = run_cmd(std::string(SCREE_BINARY) + " help --markdown");
+  std::ifstream f(std::string(SCREE_SOURCE_DIR) + "/docs/lua-api.md");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  // regenerate with: build/scree help --markdown > docs/lua-api.md
+  REQUIRE(md.out == ss.str());
+}
