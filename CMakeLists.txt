@@ -11,8 +11,9 @@ endif()
 option(SCREE_WERROR "treat warnings as errors" ON)
 option(SCREE_NATIVE "tune for the building CPU (-march=native)" OFF)
 
-# gcc 12 reports false maybe-uninitialized warnings inside Eigen fixed-size expressions
-set(SCREE_WARN -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-maybe-uninitialized)
+# gcc 12 reports false maybe-uninitialized warnings inside Eigen fixed-size expressions and false
+# -Wrestrict ones inside std::string at -O3 (GCC PR 105329)
+set(SCREE_WARN -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-maybe-uninitialized -Wno-restrict)
 if(SCREE_WERROR)
   list(APPEND SCREE_WARN -Werror)
 endif()

@@ -75,11 +75,6 @@ std::uint64_t key_of(std::int64_t a, std::int64_t b) {
   return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
 }
 
-struct KeyedHistory {
-  std::uint64_t key;
-  ContactHistory h;
-};
-
 inline double sgn(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
 
 }  // namespace
@@ -327,11 +322,16 @@ void World::update_neighbors(bool force_rebuild) {
     for (double v : we_fric_) acc_.friction += v;
     for (double v : we_bound_) acc_.boundary += v;
   }
-  // keep the touching histories, keyed by stable ids (rows move on removal and sorting)
-  std::vector<KeyedHistory> old;
-  std::vector<KeyedHistory> old_wall;
-  if (list_valid_ || !hist_.empty()) {
-    old.reserve(pairs_.size() / 2);
+  // every 16th build, reorder the balls along the cells so that neighbours sit close in memory
+  const bool permute = builds_ % 16 == 1 && n > 1000;
+  // when no row moved since the last build, histories carry over by merging each row's old and
+  // new (sorted) partner lists; otherwise through keys of stable ids
+  const bool rows_same = !permute && old_ids_.size() == n && old_ids_ == balls_.id;
+  std::vector<KeyedHistory>& old = keyed_;
+  std::vector<KeyedHistory>& old_wall = keyed_wall_;
+  old.clear();
+  old_wall.clear();
+  if (!rows_same && (list_valid_ || !hist_.empty())) {
     for (std::size_t i = 0; i + 1 < pairs_.start.size() && i < old_ids_.size(); ++i) {
       for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) {
         if (!touch_[static_cast<std::size_t>(k)]) continue;
@@ -352,11 +352,19 @@ void World::update_neighbors(bool force_rebuild) {
     std::sort(old.begin(), old.end(), by_key);
     std::sort(old_wall.begin(), old_wall.end(), by_key);
   }
+  if (rows_same) {
+    std::swap(old_pairs_, pairs_);
+    std::swap(old_hist_, hist_);
+    std::swap(old_touch_, touch_);
+    std::swap(old_wstart_, wstart_);
+    std::swap(old_wplane_, wplane_);
+    std::swap(old_whist_, whist_);
+    std::swap(old_wtouch_, wtouch_);
+  }
   double rmax = 0;
   for (double r : balls_.radius) rmax = std::max(rmax, r);
   grid_.build(balls_.pos, 2 * rmax + skin_);
-  // every 16th build, reorder the balls along the cells so that neighbours sit close in memory
-  if (builds_ % 16 == 1 && n > 1000) {
+  if (permute) {
     std::vector<std::int32_t> perm(grid_.order.begin(), grid_.order.end());
     balls_.permute(perm);
     for (std::size_t r = 0; r < n; ++r) row_of_slot_[static_cast<std::size_t>(balls_.slot[r])] = static_cast<std::int32_t>(r);
@@ -387,7 +395,7 @@ void World::update_neighbors(bool force_rebuild) {
   const std::size_t nw = wplane_.size();
   whist_.assign(nw, ContactHistory{});
   wtouch_.assign(nw, 0);
-  wfn_.assign(nw, 0);
+  wf_.assign(nw, Vec3::Zero());
   if (acc_.tracking) {
     we_strain_.assign(nw, 0);
     we_damp_.assign(nw, 0);
@@ -422,6 +430,31 @@ void World::update_neighbors(bool force_rebuild) {
           wtouch_[static_cast<std::size_t>(k)] = 1;
         }
   }
+  if (rows_same) {
+    // merge each row's sorted old and new partner lists
+    par_for(n, [&](std::size_t i) {
+      std::int32_t a = old_pairs_.start[i];
+      const std::int32_t a_end = old_pairs_.start[i + 1];
+      for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1] && a < a_end; ++k) {
+        const std::int32_t j = pairs_.other[static_cast<std::size_t>(k)];
+        while (a < a_end && old_pairs_.other[static_cast<std::size_t>(a)] < j) ++a;
+        if (a < a_end && old_pairs_.other[static_cast<std::size_t>(a)] == j && old_touch_[static_cast<std::size_t>(a)]) {
+          hist_[static_cast<std::size_t>(k)] = old_hist_[static_cast<std::size_t>(a)];
+          touch_[static_cast<std::size_t>(k)] = 1;
+        }
+      }
+      std::int32_t b = old_wstart_[i];
+      const std::int32_t b_end = old_wstart_[i + 1];
+      for (std::int32_t k = wstart_[i]; k < wstart_[i + 1] && b < b_end; ++k) {
+        const std::int32_t w = wplane_[static_cast<std::size_t>(k)];
+        while (b < b_end && old_wplane_[static_cast<std::size_t>(b)] < w) ++b;
+        if (b < b_end && old_wplane_[static_cast<std::size_t>(b)] == w && old_wtouch_[static_cast<std::size_t>(b)]) {
+          whist_[static_cast<std::size_t>(k)] = old_whist_[static_cast<std::size_t>(b)];
+          wtouch_[static_cast<std::size_t>(k)] = 1;
+        }
+      }
+    });
+  }
   old_ids_ = balls_.id;
   par_for(n, [&](std::size_t i) { balls_.pos0[i] = balls_.pos[i]; });
   for (Plane& p : planes_) p.point0 = p.point;
@@ -438,76 +471,50 @@ void World::compute_forces(double dt_hist) {
   auto& rad = balls_.radius;
   auto& mat = balls_.material;
   const auto& mass = balls_.mass;
-  double max_rel = 0;
   std::optional<ScopedPhase> phase(std::in_place, times_, Phase::contact_forces, timing_);
-  // ball-ball contacts: each pair writes only its own slots
-  max_rel = par_max(
-      n,
-      [&](std::size_t i) {
-        double row_max = 0;
-    for (std::int32_t kk = pairs_.start[i]; kk < pairs_.start[i + 1]; ++kk) {
-      const auto k = static_cast<std::size_t>(kk);
-      const auto j = static_cast<std::size_t>(pairs_.other[k]);
-      const Vec3 d = pos[i] - pos[j];
-      const double rsum = rad[i] + rad[j];
-      const double d2 = d.squaredNorm();
-      if (d2 >= rsum * rsum) {
-        // apart: forget the history; the gather skips pairs that do not touch
-        if (touch_[k]) {
-          touch_[k] = 0;
-          hist_[k] = ContactHistory{};
-          if (track) pe_strain_[k] = 0;
-        }
-        continue;
+  // one ball-ball contact: pair k of row i; false when apart
+  auto pair_contact = [&](std::size_t i, std::size_t k, Vec3& F, Vec3& ti, Vec3& tj, double& row_max) -> bool {
+    const auto j = static_cast<std::size_t>(pairs_.other[k]);
+    const Vec3 d = pos[i] - pos[j];
+    const double rsum = rad[i] + rad[j];
+    const double d2 = d.squaredNorm();
+    if (d2 >= rsum * rsum) {
+      // apart: forget the history; the gather skips pairs that do not touch
+      if (touch_[k]) {
+        touch_[k] = 0;
+        hist_[k] = ContactHistory{};
+        if (track) pe_strain_[k] = 0;
       }
-      const double dist = std::sqrt(d2);
-      ContactFrame f;
-      f.n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
-      f.overlap = rsum - dist;
-      const double ci = rad[i] - 0.5 * f.overlap, cj = rad[j] - 0.5 * f.overlap;
-      const Vec3 vrel = vel[i] - vel[j];
-      f.vn = vrel.dot(f.n);
-      f.vt = vrel - f.vn * f.n - (ci * spin[i] + cj * spin[j]).cross(f.n);
-      f.r_eff = rad[i] * rad[j] / rsum;
-      f.m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
-      f.dt = dt_hist;
-      touch_[k] = 1;
-      const PairParams& p = mats_.pair(mat[i], mat[j]);
-      const ContactResult r = linear_force(f, p, hist_[k]);
-      pf_[k] = r.force;
-      const Vec3 nxt = f.n.cross(r.ft);
-      pti_[k] = -ci * nxt;
-      ptj_[k] = -cj * nxt;
-      if (track) {
-        pe_strain_[k] = r.strain;
-        pe_damp_[k] += r.damping_work;
-        pe_fric_[k] += r.friction_work;
-      }
-      row_max = std::max(row_max, f.overlap / std::min(rad[i], rad[j]));
+      return false;
     }
-        return row_max;
-      },
-      true);
-  // gather per ball in a fixed order, plus gravity and wall contacts
-  phase.emplace(times_, Phase::gather, timing_);
-  const Vec3 g = opt_.gravity;
-  for (Plane& p : planes_) p.force.setZero();
-  double max_rel_w = 0;
-  max_rel_w = par_max(n, [&](std::size_t i) {
-    double row_max = 0;
-    Vec3 fsum = mass[i] * g;
-    Vec3 tsum = Vec3::Zero();
-    for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) {
-      if (!touch_[static_cast<std::size_t>(k)]) continue;
-      fsum += pf_[static_cast<std::size_t>(k)];
-      tsum += pti_[static_cast<std::size_t>(k)];
+    const double dist = std::sqrt(d2);
+    ContactFrame f;
+    f.n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
+    f.overlap = rsum - dist;
+    const double ci = rad[i] - 0.5 * f.overlap, cj = rad[j] - 0.5 * f.overlap;
+    const Vec3 vrel = vel[i] - vel[j];
+    f.vn = vrel.dot(f.n);
+    f.vt = vrel - f.vn * f.n - (ci * spin[i] + cj * spin[j]).cross(f.n);
+    f.r_eff = rad[i] * rad[j] / rsum;
+    f.m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
+    f.dt = dt_hist;
+    touch_[k] = 1;
+    const PairParams& p = mats_.pair(mat[i], mat[j]);
+    const ContactResult r = linear_force(f, p, hist_[k]);
+    F = r.force;
+    const Vec3 nxt = f.n.cross(r.ft);
+    ti = -ci * nxt;
+    tj = -cj * nxt;
+    if (track) {
+      pe_strain_[k] = r.strain;
+      pe_damp_[k] += r.damping_work;
+      pe_fric_[k] += r.friction_work;
     }
-    for (std::int32_t q = pairs_.rstart[i]; q < pairs_.rstart[i + 1]; ++q) {
-      const auto k = static_cast<std::size_t>(pairs_.rpair[static_cast<std::size_t>(q)]);
-      if (!touch_[k]) continue;
-      fsum -= pf_[k];
-      tsum += ptj_[k];
-    }
+    row_max = std::max(row_max, f.overlap / std::min(rad[i], rad[j]));
+    return true;
+  };
+  // the wall contacts of ball i, added to its sums
+  auto wall_contacts = [&](std::size_t i, Vec3& fsum, Vec3& tsum, double& row_max) {
     for (std::int32_t kk = wstart_[i]; kk < wstart_[i + 1]; ++kk) {
       const auto k = static_cast<std::size_t>(kk);
       const Plane& pl = planes_[static_cast<std::size_t>(wplane_[k])];
@@ -519,7 +526,7 @@ void World::compute_forces(double dt_hist) {
           whist_[k] = ContactHistory{};
           if (track) we_strain_[k] = 0;
         }
-        wfn_[k] = 0;
+        wf_[k].setZero();
         continue;
       }
       ContactFrame f;
@@ -537,7 +544,7 @@ void World::compute_forces(double dt_hist) {
       const ContactResult r = linear_force(f, p, whist_[k]);
       fsum += r.force;
       tsum += -ci * f.n.cross(r.ft);
-      wfn_[k] = r.force.norm();
+      wf_[k] = r.force;
       if (track) {
         we_strain_[k] = r.strain;
         we_damp_[k] += r.damping_work;
@@ -547,19 +554,72 @@ void World::compute_forces(double dt_hist) {
       }
       row_max = std::max(row_max, overlap / rad[i]);
     }
-    balls_.force[i] = fsum;
-    balls_.torque[i] = tsum;
-    return row_max;
-  });
-  // wall reactions (sequential, cheap: only touching wall contacts)
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::int32_t kk = wstart_[i]; kk < wstart_[i + 1]; ++kk)
-      if (wtouch_[static_cast<std::size_t>(kk)]) {
-        const Plane& pl = planes_[static_cast<std::size_t>(wplane_[static_cast<std::size_t>(kk)])];
-        const double dd = (pos[i] - pl.point).dot(pl.normal);
-        planes_[static_cast<std::size_t>(wplane_[static_cast<std::size_t>(kk)])].force -=
-            (dd >= 0 ? 1.0 : -1.0) * wfn_[static_cast<std::size_t>(kk)] * pl.normal;  // normal part only
+  };
+  const Vec3 g = opt_.gravity;
+  double max_rel = 0;
+  // Every ball sums, in this order: gravity, its pairs as the partner j (ascending i), its pairs
+  // as i (ascending j), its walls. One thread scatters in that order directly; several threads
+  // store per-pair results and gather them in the same order, so the bits are the same.
+  const bool serial = n <= kParMin || omp_get_max_threads() == 1;
+  if (serial) {
+    for (std::size_t i = 0; i < n; ++i) {
+      balls_.force[i] = mass[i] * g;
+      balls_.torque[i].setZero();
+    }
+    Vec3 F, ti, tj;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::int32_t kk = pairs_.start[i]; kk < pairs_.start[i + 1]; ++kk) {
+        const auto k = static_cast<std::size_t>(kk);
+        if (!pair_contact(i, k, F, ti, tj, max_rel)) continue;
+        pf_[k] = F;  // for the unbalanced-force ratio
+        const auto j = static_cast<std::size_t>(pairs_.other[k]);
+        balls_.force[i] += F;
+        balls_.torque[i] += ti;
+        balls_.force[j] -= F;
+        balls_.torque[j] += tj;
       }
+      wall_contacts(i, balls_.force[i], balls_.torque[i], max_rel);
+    }
+  } else {
+    // ball-ball contacts: each pair writes only its own slots
+    max_rel = par_max(
+        n,
+        [&](std::size_t i) {
+          double row_max = 0;
+          for (std::int32_t kk = pairs_.start[i]; kk < pairs_.start[i + 1]; ++kk) {
+            const auto k = static_cast<std::size_t>(kk);
+            pair_contact(i, k, pf_[k], pti_[k], ptj_[k], row_max);
+          }
+          return row_max;
+        },
+        true);
+    phase.emplace(times_, Phase::gather, timing_);
+    max_rel = std::max(max_rel, par_max(n, [&](std::size_t i) {
+      double row_max = 0;
+      Vec3 fsum = mass[i] * g;
+      Vec3 tsum = Vec3::Zero();
+      for (std::int32_t q = pairs_.rstart[i]; q < pairs_.rstart[i + 1]; ++q) {
+        const auto k = static_cast<std::size_t>(pairs_.rpair[static_cast<std::size_t>(q)]);
+        if (!touch_[k]) continue;
+        fsum -= pf_[k];
+        tsum += ptj_[k];
+      }
+      for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) {
+        if (!touch_[static_cast<std::size_t>(k)]) continue;
+        fsum += pf_[static_cast<std::size_t>(k)];
+        tsum += pti_[static_cast<std::size_t>(k)];
+      }
+      wall_contacts(i, fsum, tsum, row_max);
+      balls_.force[i] = fsum;
+      balls_.torque[i] = tsum;
+      return row_max;
+    }));
+  }
+  // wall reactions (sequential, cheap: only the wall contacts)
+  for (Plane& p : planes_) p.force.setZero();
+  for (std::size_t k = 0; k < wf_.size(); ++k)
+    if (wtouch_[k]) planes_[static_cast<std::size_t>(wplane_[k])].force -= wf_[k];
+  const double max_rel_w = 0;
   max_rel_overlap_ = std::max(max_rel, max_rel_w);
   // local damping (thesis eq. 2.4.1 per component): opposes each velocity component with a
   // fraction of that component of the unbalanced force
@@ -802,7 +862,8 @@ void World::enable_energy() {
   we_damp_.assign(wplane_.size(), 0);
   we_fric_.assign(wplane_.size(), 0);
   we_bound_.assign(wplane_.size(), 0);
-  forces_valid_ = false;  // refill the strain terms
+  // fill the strain terms now, without advancing any history (nothing moves)
+  if (list_valid_ && !balls_.empty()) compute_forces(0.0);
 }
 
 Energy World::energy() {
@@ -839,9 +900,9 @@ double World::unbalanced_ratio() const {
       csum += pf_[k].norm();
       ++nc;
     }
-  for (std::size_t k = 0; k < wfn_.size(); ++k)
+  for (std::size_t k = 0; k < wf_.size(); ++k)
     if (wtouch_[k]) {
-      csum += wfn_[k];
+      csum += wf_[k].norm();
       ++nc;
     }
   if (nc == 0 || csum == 0) return kInf;

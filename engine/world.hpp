@@ -89,7 +89,11 @@ class World {
   Balls& balls() { return balls_; }
   const Balls& balls() const { return balls_; }
   /// Call after writing ball state directly (radius, velocity...): invalidates cached forces and dt.
-  void touch_balls() { forces_valid_ = false; dt_dirty_ = true; }
+  void touch_balls() {
+    forces_valid_ = false;
+    list_valid_ = false;
+    dt_dirty_ = true;
+  }
 
   // walls
   std::size_t add_plane(const Vec3& point, const Vec3& normal, std::int32_t material, const Vec3& vel = Vec3::Zero());
@@ -126,7 +130,7 @@ class World {
   // measures
   Energy energy();
   void enable_energy();
-  /// Mean unbalanced force over mean contact force (PFC's ratio); 0 when nothing touches.
+  /// Mean unbalanced force over mean contact force (PFC's ratio); infinite when nothing touches, 0 with no balls.
   double unbalanced_ratio() const;
   /// Number of touching ball-ball and ball-wall contacts.
   std::size_t contact_count() const;
@@ -176,12 +180,22 @@ class World {
   std::vector<ContactHistory> whist_;
   std::vector<std::uint8_t> wtouch_;
   std::vector<double> we_strain_, we_damp_, we_fric_, we_bound_;
-  std::vector<double> wfn_;  // |force| of each wall contact (unbalanced ratio)
+  std::vector<Vec3> wf_;  // force on the ball of each wall contact
   // local damping force of the last evaluation (only when some material uses it)
   std::vector<Vec3> fdamp_, tdamp_;
   bool any_local_damping_ = false;
 
   std::vector<std::int64_t> old_ids_;  // ball ids by row at the last build
+  // the previous build's lists, kept to carry histories over (and reuse their memory)
+  PairList old_pairs_;
+  std::vector<ContactHistory> old_hist_, old_whist_;
+  std::vector<std::uint8_t> old_touch_, old_wtouch_;
+  std::vector<std::int32_t> old_wstart_, old_wplane_;
+  struct KeyedHistory {
+    std::uint64_t key;
+    ContactHistory h;
+  };
+  std::vector<KeyedHistory> keyed_, keyed_wall_;
   double skin_ = -1;
   bool list_valid_ = false;
   bool forces_valid_ = false;

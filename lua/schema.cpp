@@ -194,7 +194,7 @@ std::string help_text(std::string_view topic) {
   std::ostringstream s;
   if (topic.empty()) {
     s << "Scree " << SCREE_VERSION << " - DEM workbench scripted from Lua\n\n"
-      << "usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...]\n"
+      << "usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet]\n"
       << "       scree help [topic]\n\ncalls (scree help <name> for options):\n";
     for (const CallSpec& c : calls()) s << "  " << c.signature << "\n";
     s << "\nother topics: models (contact models and their parameters)\n";

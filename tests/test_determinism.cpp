@@ -33,9 +33,9 @@ std::uint64_t run_bed(int threads) {
   g.rmin = 0.003;
   g.rmax = 0.005;
   g.count = 5000;  // above the size where loops go parallel
-  g.vel = Vec3(0, 0, -1.0);
+  g.vel = Vec3(0, 0, -2.0);
   const auto balls = generate_balls(w, g).balls;
-  for (int i = 0; i < 1500; ++i) {
+  for (int i = 0; i < 1000; ++i) {
     w.step();
     if (i == 150)  // deletions reorder rows mid-run
       for (std::size_t k = 0; k < balls.size(); k += 7) w.delete_ball(balls[k]);

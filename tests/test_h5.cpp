@@ -132,6 +132,13 @@ TEST_CASE("H5Run series round trip through flushes and close", "[io]") {
         run.append(energy, {{"step", double(i)}, {"time", t}, {"kinetic", std::sin(t)}});
       if (i == 999 || i == 2047) run.flush();
     }
+    // wider than HDF5's default of 8 links kept in a group's header
+    const int wide = run.series("wide");
+    for (int r = 0; r < 3; ++r) {
+      std::vector<std::pair<std::string, double>> row;
+      for (int c = 0; c < 20; ++c) row.emplace_back("c" + std::to_string(c), 100.0 * r + c);
+      run.append(wide, row);
+    }
     CHECK(run.rows(energy) == std::size_t(n_rows));
     CHECK(run.rows(other) == 0);
     CHECK(run.columns(energy) == std::vector<std::string>{"time", "kinetic", "step"});
@@ -160,6 +167,8 @@ TEST_CASE("H5Run series round trip through flushes and close", "[io]") {
     all_equal = all_equal && time[k] == t && kinetic[k] == std::sin(t) && step[k] == double(i);
   }
   CHECK(all_equal);
+  CHECK(read_doubles(f, "/series/wide/c0") == std::vector<double>{0, 100, 200});
+  CHECK(read_doubles(f, "/series/wide/c19") == std::vector<double>{19, 119, 219});
   CHECK(read_string_attr(f, "/meta", "script") == "-- héllo\nprint(1)\n");
   CHECK(read_string_attr(f, "/meta", "version") == "0.1");
   CHECK(read_scalar_attr<double>(f, "/meta", "seed", H5T_NATIVE_DOUBLE) == 7.0);
@@ -181,7 +190,26 @@ TEST_CASE("H5Run series round trip through flushes and close", "[io]") {
     H5Aclose(a);
   }
   H5Fclose(f);
+  CHECK_FALSE(fs::exists(path + ".partial"));
   if (have_h5dump()) CHECK(std::system(("h5dump -H '" + path + "' >/dev/null 2>&1").c_str()) == 0);
+}
+
+TEST_CASE("H5Run replaces the file of an earlier run", "[io]") {
+  TempDir tmp("replace");
+  const std::string path = tmp.file("run.h5");
+  {
+    H5Run first(path);
+    first.append(first.series("old"), {{"x", 1.0}});
+  }
+  {
+    H5Run second(path);
+    second.meta_string("script", "second");
+  }
+  hid_t f = open_ro(path);
+  REQUIRE(f >= 0);
+  CHECK_FALSE(exists(f, "/series/old"));
+  CHECK(read_string_attr(f, "/meta", "script") == "second");
+  H5Fclose(f);
 }
 
 TEST_CASE("H5Run maybe_flush writes rows only when due", "[io]") {
@@ -274,8 +302,12 @@ TEST_CASE("H5Run on an unwritable path raises scree::Error naming the path", "[i
   } catch (const scree::Error& e) {
     CHECK_THAT(std::string(e.what()), Catch::Contains(missing) && Catch::Contains("does not exist"));
   }
-  // a directory in the way of the file
-  CHECK_THROWS_WITH(H5Run(tmp.dir.string()), Catch::Contains("cannot create " + tmp.dir.string()));
+  // a directory in the way of the file is neither replaced nor leaves debris
+  const std::string in_the_way = tmp.file("subdir");
+  fs::create_directories(in_the_way);
+  CHECK_THROWS_WITH(H5Run(in_the_way), Catch::Contains("cannot create " + in_the_way));
+  CHECK(fs::is_directory(in_the_way));
+  CHECK_FALSE(fs::exists(in_the_way + ".partial"));
   // a read-only directory (root ignores permissions, so only check as a normal user)
   if (::geteuid() != 0) {
     const fs::path ro = tmp.dir / "ro";

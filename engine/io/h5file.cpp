@@ -1,9 +1,9 @@
 // H5Run: the run's HDF5 file, written so that a run killed at any moment leaves a readable
-// file (docs/hdf5.md, "Crash safety").
+// file (docs/hdf5.md, "Flushing, and what survives a crash").
 //
 // HDF5 without SWMR writes its metadata in no particular order during a flush, so a kill
-// inside a flush can leave a link or index pointing at a block not yet written. Two rules keep
-// that window from ever exposing a half-made object:
+// inside a flush can leave a link or index pointing at a block not yet written. Two rules
+// shrink that window to rare events (listed in the doc):
 //  1. The library is touched only in short bursts, each ending in H5Fflush(GLOBAL); between
 //     bursts HDF5 writes nothing, so the file on disk is whole.
 //  2. Within a burst, what readers can already reach changes only in place: new objects are

@@ -41,6 +41,7 @@ struct Balls {
 
   /// Number of balls.
   std::size_t size() const { return pos.size(); }
+  bool empty() const { return pos.empty(); }
   /// Append one row with every field value-initialised; returns its row index.
   std::size_t push_back_default();
   /// Remove row i by moving the last row into it (the caller fixes the slot map).
