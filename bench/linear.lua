@@ -50,4 +50,10 @@ while done < steps do
   thermo(t0)
 end
 local loop = scree.clock() - t0
+local t = w:timers()
+local parts = {}
+for _, k in ipairs{ "edits", "integrate_positions", "neighbors", "contact_forces", "gather", "integrate_velocities", "checks", "callbacks" } do
+  parts[#parts + 1] = string.format("%s %.0f%%", k, 100 * t[k] / loop)
+end
+print("Phases: " .. table.concat(parts, " "))
 print(string.format("Loop time of %.6g on %d procs for %d steps with %d atoms", loop, scree.threads, steps, n))

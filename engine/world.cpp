@@ -372,10 +372,13 @@ void World::update_neighbors(bool force_rebuild) {
   }
   build_pair_list(balls_, grid_, skin_, pairs_);
   const std::size_t np = pairs_.size();
+  // the row that halves the pair count (the two halves of compute_forces)
+  split_ = static_cast<std::size_t>(std::lower_bound(pairs_.start.begin(), pairs_.start.end(), static_cast<std::int32_t>(np / 2)) -
+                                    pairs_.start.begin());
+  split_ = std::min(split_, n);
   hist_.assign(np, ContactHistory{});
   touch_.assign(np, 0);
   pf_.resize(np);
-  pti_.resize(np);
   ptj_.resize(np);
   if (acc_.tracking) {
     pe_strain_.assign(np, 0);
@@ -471,7 +474,7 @@ void World::compute_forces(double dt_hist) {
   auto& rad = balls_.radius;
   auto& mat = balls_.material;
   const auto& mass = balls_.mass;
-  std::optional<ScopedPhase> phase(std::in_place, times_, Phase::contact_forces, timing_);
+  std::optional<ScopedPhase> phase(std::in_place, times_, Phase::contact_forces);
   // one ball-ball contact: pair k of row i; false when apart
   auto pair_contact = [&](std::size_t i, std::size_t k, Vec3& F, Vec3& ti, Vec3& tj, double& row_max) -> bool {
     const auto j = static_cast<std::size_t>(pairs_.other[k]);
@@ -556,65 +559,70 @@ void World::compute_forces(double dt_hist) {
     }
   };
   const Vec3 g = opt_.gravity;
-  double max_rel = 0;
-  // Every ball sums, in this order: gravity, its pairs as the partner j (ascending i), its pairs
-  // as i (ascending j), its walls. One thread scatters in that order directly; several threads
-  // store per-pair results and gather them in the same order, so the bits are the same.
-  const bool serial = n <= kParMin || omp_get_max_threads() == 1;
-  if (serial) {
-    for (std::size_t i = 0; i < n; ++i) {
+  // The rows are split at split_ into two halves of about equal pair counts (fixed by the list,
+  // not by the thread count). A half scatters the pairs that stay inside it; a pair from the
+  // lower half to the upper one (a cross pair) is stored and added afterwards. Every ball sums,
+  // in this order: gravity, its in-half pairs as the partner j (ascending i), its pairs as i
+  // (ascending j, as one row sum), its cross pairs as j (ascending i), its walls. The halves
+  // write disjoint balls, so they run on two threads at once and the bits never depend on the
+  // thread count.
+  const std::size_t m = std::min(split_, n);
+  const std::int32_t cross_end = pairs_.start.empty() ? 0 : pairs_.start[m];  // pairs of the lower half
+  auto half = [&](std::size_t lo, std::size_t hi, bool upper) {
+    double row_max = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
       balls_.force[i] = mass[i] * g;
       balls_.torque[i].setZero();
     }
     Vec3 F, ti, tj;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      Vec3 fo = Vec3::Zero(), to = Vec3::Zero();
       for (std::int32_t kk = pairs_.start[i]; kk < pairs_.start[i + 1]; ++kk) {
         const auto k = static_cast<std::size_t>(kk);
-        if (!pair_contact(i, k, F, ti, tj, max_rel)) continue;
-        pf_[k] = F;  // for the unbalanced-force ratio
+        if (!pair_contact(i, k, F, ti, tj, row_max)) continue;
+        pf_[k] = F;
         const auto j = static_cast<std::size_t>(pairs_.other[k]);
-        balls_.force[i] += F;
-        balls_.torque[i] += ti;
-        balls_.force[j] -= F;
-        balls_.torque[j] += tj;
+        fo += F;
+        to += ti;
+        if (j < hi) {
+          balls_.force[j] -= F;
+          balls_.torque[j] += tj;
+        } else {
+          ptj_[k] = tj;  // a cross pair: added to j after both halves
+        }
       }
-      wall_contacts(i, balls_.force[i], balls_.torque[i], max_rel);
+      // every in-half contribution to row i came from an earlier row, so it is complete here
+      balls_.force[i] += fo;
+      balls_.torque[i] += to;
+      if (!upper) wall_contacts(i, balls_.force[i], balls_.torque[i], row_max);
     }
+    return row_max;
+  };
+  double rel[2] = {0, 0};
+  if (n > kParMin && omp_get_max_threads() > 1) {
+#pragma omp parallel for schedule(static, 1) num_threads(2)
+    for (int h = 0; h < 2; ++h) rel[h] = h == 0 ? half(0, m, false) : half(m, n, true);
   } else {
-    // ball-ball contacts: each pair writes only its own slots
-    max_rel = par_max(
-        n,
-        [&](std::size_t i) {
-          double row_max = 0;
-          for (std::int32_t kk = pairs_.start[i]; kk < pairs_.start[i + 1]; ++kk) {
-            const auto k = static_cast<std::size_t>(kk);
-            pair_contact(i, k, pf_[k], pti_[k], ptj_[k], row_max);
-          }
-          return row_max;
-        },
-        true);
-    phase.emplace(times_, Phase::gather, timing_);
-    max_rel = std::max(max_rel, par_max(n, [&](std::size_t i) {
-      double row_max = 0;
-      Vec3 fsum = mass[i] * g;
-      Vec3 tsum = Vec3::Zero();
-      for (std::int32_t q = pairs_.rstart[i]; q < pairs_.rstart[i + 1]; ++q) {
-        const auto k = static_cast<std::size_t>(pairs_.rpair[static_cast<std::size_t>(q)]);
-        if (!touch_[k]) continue;
-        fsum -= pf_[k];
-        tsum += ptj_[k];
-      }
-      for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) {
-        if (!touch_[static_cast<std::size_t>(k)]) continue;
-        fsum += pf_[static_cast<std::size_t>(k)];
-        tsum += pti_[static_cast<std::size_t>(k)];
-      }
-      wall_contacts(i, fsum, tsum, row_max);
-      balls_.force[i] = fsum;
-      balls_.torque[i] = tsum;
-      return row_max;
-    }));
+    rel[0] = half(0, m, false);
+    rel[1] = half(m, n, true);
   }
+  double max_rel = std::max(rel[0], rel[1]);
+  // the upper half's cross pairs (a prefix of each reverse row: they come from the lowest rows)
+  // and walls
+  phase.emplace(times_, Phase::gather);
+  max_rel = std::max(max_rel, par_max(n - m, [&](std::size_t q) {
+    const std::size_t i = m + q;
+    double row_max = 0;
+    for (std::int32_t r = pairs_.rstart[i]; r < pairs_.rstart[i + 1]; ++r) {
+      const std::int32_t k = pairs_.rpair[static_cast<std::size_t>(r)];
+      if (k >= cross_end) break;
+      if (!touch_[static_cast<std::size_t>(k)]) continue;
+      balls_.force[i] -= pf_[static_cast<std::size_t>(k)];
+      balls_.torque[i] += ptj_[static_cast<std::size_t>(k)];
+    }
+    wall_contacts(i, balls_.force[i], balls_.torque[i], row_max);
+    return row_max;
+  }));
   // wall reactions (sequential, cheap: only the wall contacts)
   for (Plane& p : planes_) p.force.setZero();
   for (std::size_t k = 0; k < wf_.size(); ++k)
@@ -624,8 +632,8 @@ void World::compute_forces(double dt_hist) {
   // local damping (thesis eq. 2.4.1 per component): opposes each velocity component with a
   // fraction of that component of the unbalanced force
   any_local_damping_ = false;
-  for (std::int32_t m = 1; m < mats_.size(); ++m)
-    if (mats_[m].local_damping > 0) any_local_damping_ = true;
+  for (std::int32_t mi = 1; mi < mats_.size(); ++mi)
+    if (mats_[mi].local_damping > 0) any_local_damping_ = true;
   if (any_local_damping_) {
     fdamp_.resize(n);
     tdamp_.resize(n);
@@ -723,9 +731,8 @@ void World::check_state() {
 }
 
 void World::step() {
-  timing_ = (step_ % ScopedPhase::kSampleEvery) == 0;
   {
-    ScopedPhase t(times_, Phase::edits, timing_);
+    ScopedPhase t(times_, Phase::edits);
     apply_edits();
     if (dt_dirty_) recompute_dt();
     if (!forces_valid_) {
@@ -737,22 +744,22 @@ void World::step() {
   }
   const double dt = dt_;
   {
-    ScopedPhase t(times_, Phase::integrate_positions, timing_);
+    ScopedPhase t(times_, Phase::integrate_positions);
     integrate_first_half(dt);
   }
   {
-    ScopedPhase t(times_, Phase::neighbors, timing_);
+    ScopedPhase t(times_, Phase::neighbors);
     update_neighbors(false);
   }
   compute_forces(dt);
   {
-    ScopedPhase t(times_, Phase::integrate_velocities, timing_);
+    ScopedPhase t(times_, Phase::integrate_velocities);
     integrate_second_half(dt);
   }
   time_ += dt;
   ++step_;
   {
-    ScopedPhase t(times_, Phase::checks, timing_);
+    ScopedPhase t(times_, Phase::checks);
     check_state();
   }
 }
@@ -769,7 +776,7 @@ int World::every(const Schedule& s, std::function<void()> fn) {
 }
 
 void World::run_callbacks() {
-  ScopedPhase t(times_, Phase::callbacks, timing_);
+  ScopedPhase t(times_, Phase::callbacks);
   // callbacks may register new callbacks: iterate by index over the ones that existed
   const std::size_t count = callbacks_.size();
   for (std::size_t c = 0; c < count; ++c) {

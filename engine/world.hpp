@@ -173,7 +173,8 @@ class World {
   PairList pairs_;
   std::vector<ContactHistory> hist_;
   std::vector<std::uint8_t> touch_;
-  std::vector<Vec3> pf_, pti_, ptj_;
+  std::vector<Vec3> pf_, ptj_;  // per pair: force on i; torque on j (cross pairs only)
+  std::size_t split_ = 0;       // first row of the upper half (see compute_forces)
   std::vector<double> pe_strain_, pe_damp_, pe_fric_;
   // ball-wall contacts, in rows by ball
   std::vector<std::int32_t> wstart_, wplane_;
@@ -207,7 +208,6 @@ class World {
   std::int64_t next_id_ = 1;
   std::int64_t next_wall_id_ = 1;
   double max_rel_overlap_ = 0;
-  bool timing_ = false;           // this step is one of the sampled, timed ones
   double max_disp2_ = 0;          // largest squared displacement since the last build (from the drift)
   std::size_t first_bad_ = 0;     // first row with a non-finite state, or n
 

@@ -898,6 +898,17 @@ int w_summary(lua_State* L) {
   return 1;
 }
 
+int w_timers(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  const PhaseTimes& t = lw->w->phase_times();
+  lua_createtable(L, 0, static_cast<int>(Phase::count));
+  for (int k = 0; k < static_cast<int>(Phase::count); ++k) {
+    lua_pushnumber(L, t.seconds(static_cast<Phase>(k)));
+    lua_setfield(L, -2, std::string(kPhaseNames[static_cast<std::size_t>(k)]).c_str());
+  }
+  return 1;
+}
+
 int l_clock(lua_State* L) {
   lua_pushnumber(L, std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count());
   return 1;
@@ -1213,6 +1224,7 @@ void open_scree(lua_State* L, RunContext* ctx) {
              {"critical_dt", guarded<w_critical_dt>},
              {"unbalanced", guarded<w_unbalanced>},
              {"summary", guarded<w_summary>},
+             {"timers", guarded<w_timers>},
              {"series", guarded<w_series>},
              {"frame", guarded<w_frame>}});
   make_meta(L, kBallMT, {{"__index", guarded<ball_index>}, {"__newindex", guarded<ball_newindex>}, {"__tostring", guarded<ball_tostring>}, {"__eq", ball_eq}}, {});

@@ -156,6 +156,8 @@ const std::vector<CallSpec>& calls() {
        "Bulk figures of the balls: kinetic energies (J), centre of mass (m), highest centre (m), total mass (kg), "
        "ball-ball contacts per ball.",
        {}},
+      {"timers", "w:timers() -> { edits, integrate_positions, neighbors, contact_forces, gather, integrate_velocities, checks, callbacks }",
+       "Wall-clock seconds spent in each phase of the step so far (time-stamp counter, calibrated against the steady clock).", {}},
       {"clock", "scree.clock() -> seconds", "Wall-clock seconds (monotonic) for timing a script.", {}},
       {"vec3", "scree.vec3(x, y, z) -> vec3",
        "A 3-vector: v.x, v[1], + - * /, -v, v:norm(), v:dot(u), v:cross(u), tostring(v). A table {x, y, z} works "
