@@ -372,14 +372,31 @@ void World::update_neighbors(bool force_rebuild) {
   }
   build_pair_list(balls_, grid_, skin_, pairs_);
   const std::size_t np = pairs_.size();
-  // the row that halves the pair count (the two halves of compute_forces)
-  split_ = static_cast<std::size_t>(std::lower_bound(pairs_.start.begin(), pairs_.start.end(), static_cast<std::int32_t>(np / 2)) -
-                                    pairs_.start.begin());
-  split_ = std::min(split_, n);
+  // the row that halves the work of compute_forces: a touching pair costs about four apart ones
+  // (the weights are fixed numbers, so the split never depends on timing or threads)
+  split_ = 0;
+  if (n > 0) {
+    std::vector<std::uint32_t>& cost = row_cost_;
+    cost.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t c = 0;
+      for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(pairs_.other[static_cast<std::size_t>(k)]);
+        const double rs = balls_.radius[i] + balls_.radius[j];
+        c += (balls_.pos[i] - balls_.pos[j]).squaredNorm() < rs * rs ? 4u : 1u;
+      }
+      cost[i + 1] = cost[i] + c;
+    }
+    split_ = static_cast<std::size_t>(std::lower_bound(cost.begin(), cost.end(), cost[n] / 2) - cost.begin());
+    split_ = std::min(split_, n);
+  }
   hist_.assign(np, ContactHistory{});
   touch_.assign(np, 0);
-  pf_.resize(np);
-  ptj_.resize(np);
+  // only cross pairs write these: untouched pages of a default-initialised buffer stay unmapped
+  if (pf_.size() < np) {
+    pf_ = std::vector<Vec3, NoInitAllocator<Vec3>>(np);
+    ptj_ = std::vector<Vec3, NoInitAllocator<Vec3>>(np);
+  }
   if (acc_.tracking) {
     pe_strain_.assign(np, 0);
     pe_damp_.assign(np, 0);
@@ -476,7 +493,7 @@ void World::compute_forces(double dt_hist) {
   const auto& mass = balls_.mass;
   std::optional<ScopedPhase> phase(std::in_place, times_, Phase::contact_forces);
   // one ball-ball contact: pair k of row i; false when apart
-  auto pair_contact = [&](std::size_t i, std::size_t k, Vec3& F, Vec3& ti, Vec3& tj, double& row_max) -> bool {
+  auto pair_contact = [&](std::size_t i, std::size_t k, Vec3& F, Vec3& ti, Vec3& tj, double& fn, double& row_max) -> bool {
     const auto j = static_cast<std::size_t>(pairs_.other[k]);
     const Vec3 d = pos[i] - pos[j];
     const double rsum = rad[i] + rad[j];
@@ -505,6 +522,7 @@ void World::compute_forces(double dt_hist) {
     const PairParams& p = mats_.pair(mat[i], mat[j]);
     const ContactResult r = linear_force(f, p, hist_[k]);
     F = r.force;
+    fn += r.normal;
     const Vec3 nxt = f.n.cross(r.ft);
     ti = -ci * nxt;
     tj = -cj * nxt;
@@ -517,7 +535,7 @@ void World::compute_forces(double dt_hist) {
     return true;
   };
   // the wall contacts of ball i, added to its sums
-  auto wall_contacts = [&](std::size_t i, Vec3& fsum, Vec3& tsum, double& row_max) {
+  auto wall_contacts = [&](std::size_t i, Vec3& fsum, Vec3& tsum, double& fn, double& row_max) {
     for (std::int32_t kk = wstart_[i]; kk < wstart_[i + 1]; ++kk) {
       const auto k = static_cast<std::size_t>(kk);
       const Plane& pl = planes_[static_cast<std::size_t>(wplane_[k])];
@@ -547,6 +565,7 @@ void World::compute_forces(double dt_hist) {
       const ContactResult r = linear_force(f, p, whist_[k]);
       fsum += r.force;
       tsum += -ci * f.n.cross(r.ft);
+      fn += r.normal;
       wf_[k] = r.force;
       if (track) {
         we_strain_[k] = r.strain;
@@ -567,6 +586,7 @@ void World::compute_forces(double dt_hist) {
   // write disjoint balls, so they run on two threads at once and the bits never depend on the
   // thread count.
   const std::size_t m = std::min(split_, n);
+  row_fn_.resize(n);
   const std::int32_t cross_end = pairs_.start.empty() ? 0 : pairs_.start[m];  // pairs of the lower half
   auto half = [&](std::size_t lo, std::size_t hi, bool upper) {
     double row_max = 0;
@@ -577,10 +597,10 @@ void World::compute_forces(double dt_hist) {
     Vec3 F, ti, tj;
     for (std::size_t i = lo; i < hi; ++i) {
       Vec3 fo = Vec3::Zero(), to = Vec3::Zero();
+      double fn = 0;
       for (std::int32_t kk = pairs_.start[i]; kk < pairs_.start[i + 1]; ++kk) {
         const auto k = static_cast<std::size_t>(kk);
-        if (!pair_contact(i, k, F, ti, tj, row_max)) continue;
-        pf_[k] = F;
+        if (!pair_contact(i, k, F, ti, tj, fn, row_max)) continue;
         const auto j = static_cast<std::size_t>(pairs_.other[k]);
         fo += F;
         to += ti;
@@ -588,13 +608,16 @@ void World::compute_forces(double dt_hist) {
           balls_.force[j] -= F;
           balls_.torque[j] += tj;
         } else {
-          ptj_[k] = tj;  // a cross pair: added to j after both halves
+          // a cross pair: added to j after both halves
+          pf_[k] = F;
+          ptj_[k] = tj;
         }
       }
       // every in-half contribution to row i came from an earlier row, so it is complete here
       balls_.force[i] += fo;
       balls_.torque[i] += to;
-      if (!upper) wall_contacts(i, balls_.force[i], balls_.torque[i], row_max);
+      if (!upper) wall_contacts(i, balls_.force[i], balls_.torque[i], fn, row_max);
+      row_fn_[i] = fn;
     }
     return row_max;
   };
@@ -620,7 +643,7 @@ void World::compute_forces(double dt_hist) {
       balls_.force[i] -= pf_[static_cast<std::size_t>(k)];
       balls_.torque[i] += ptj_[static_cast<std::size_t>(k)];
     }
-    wall_contacts(i, balls_.force[i], balls_.torque[i], row_max);
+    wall_contacts(i, balls_.force[i], balls_.torque[i], row_fn_[i], row_max);
     return row_max;
   }));
   // wall reactions (sequential, cheap: only the wall contacts)
@@ -899,19 +922,10 @@ Energy World::energy() {
 double World::unbalanced_ratio() const {
   const std::size_t n = balls_.size();
   if (n == 0) return 0;
-  double fsum = 0, csum = 0;
-  std::size_t nc = 0;
-  for (std::size_t i = 0; i < n; ++i) fsum += balls_.force[i].norm();
-  for (std::size_t k = 0; k < pf_.size(); ++k)
-    if (touch_[k]) {
-      csum += pf_[k].norm();
-      ++nc;
-    }
-  for (std::size_t k = 0; k < wf_.size(); ++k)
-    if (wtouch_[k]) {
-      csum += wf_[k].norm();
-      ++nc;
-    }
+  // mean |resultant| over mean |normal contact force| (PFC's ratio, with normal forces)
+  const double fsum = det_sum(n, [&](std::size_t i) { return balls_.force[i].norm(); });
+  const double csum = row_fn_.size() == n ? det_sum(n, [&](std::size_t i) { return row_fn_[i]; }) : 0.0;
+  const std::size_t nc = contact_count();
   if (nc == 0 || csum == 0) return kInf;
   return (fsum / static_cast<double>(n)) / (csum / static_cast<double>(nc));
 }

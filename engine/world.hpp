@@ -3,6 +3,8 @@
 // step as a list of named, timed phases (DESIGN §4, docs/architecture.md).
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <utility>
 #include <random>
 #include <string>
 #include <vector>
@@ -16,6 +18,27 @@
 #include "engine/state/walls.hpp"
 
 namespace scree {
+
+/// An allocator whose construct() default-initialises: Eigen vectors stay uninitialised, so the
+/// pages of a large buffer are only mapped where something is written.
+template <class T>
+struct NoInitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = NoInitAllocator<U>;
+  };
+  NoInitAllocator() = default;
+  template <class U>
+  NoInitAllocator(const NoInitAllocator<U>&) {}
+  template <class U>
+  void construct(U* p) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
 
 /// Options of scree.world{...}.
 struct WorldOptions {
@@ -173,8 +196,10 @@ class World {
   PairList pairs_;
   std::vector<ContactHistory> hist_;
   std::vector<std::uint8_t> touch_;
-  std::vector<Vec3> pf_, ptj_;  // per pair: force on i; torque on j (cross pairs only)
+  std::vector<Vec3, NoInitAllocator<Vec3>> pf_, ptj_;  // per pair: force on i, torque on j (cross pairs only)
+  std::vector<double> row_fn_;  // per ball: sum of |normal force| of its pairs as i and its walls
   std::size_t split_ = 0;       // first row of the upper half (see compute_forces)
+  std::vector<std::uint32_t> row_cost_;  // prefix sums of the estimated pair work per row
   std::vector<double> pe_strain_, pe_damp_, pe_fric_;
   // ball-wall contacts, in rows by ball
   std::vector<std::int32_t> wstart_, wplane_;

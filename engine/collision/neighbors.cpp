@@ -69,10 +69,13 @@ void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, Pair
   // contiguous blocks of rows are searched independently and joined in order, so the list is
   // the same for any thread count (and for any number of blocks)
   const std::size_t nb = n > 2048 ? static_cast<std::size_t>(std::max(1, omp_get_max_threads())) * 4 : 1;
-  std::vector<std::vector<std::int32_t>> part_other(nb);
+  // fresh buffers every build would fault in new pages each time
+  std::vector<std::vector<std::int32_t>>& part_other = out.scratch;
+  part_other.resize(nb);
   auto search_block = [&](std::size_t blk) {
     const std::size_t lo = n * blk / nb, hi = n * (blk + 1) / nb;
     auto& mine = part_other[blk];
+    mine.clear();
     mine.reserve((hi - lo) * 8);
     for (std::size_t i = lo; i < hi; ++i) {
       const int c = grid.cell_of[i];

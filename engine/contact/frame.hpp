@@ -19,13 +19,13 @@ struct ContactFrame {
 /// Per-contact history, kept between steps and reset on separation.
 struct ContactHistory {
   Vec3 ft = Vec3::Zero();  ///< shear spring force on i, world frame, N
-  double aux[3] = {0, 0, 0};
 };
 
 /// What a model returns for one contact.
 struct ContactResult {
   Vec3 force = Vec3::Zero();  ///< total force on i, N
   Vec3 ft = Vec3::Zero();     ///< its tangential part (for the torque), N
+  double normal = 0;          ///< magnitude of the normal force, N (for the unbalanced-force ratio)
   double strain = 0;          ///< stored elastic energy, J
   double damping_work = 0;    ///< energy the dashpots dissipated this step, J
   double friction_work = 0;   ///< energy slip dissipated this step, J

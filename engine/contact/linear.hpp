@@ -47,6 +47,7 @@ namespace scree {
   r.damping_work += cn * f.vn * f.vn * f.dt;
   r.force = fn * f.n + ft_total;
   r.ft = ft_total;
+  r.normal = std::abs(fn);
   r.strain = 0.5 * fn_spring * f.overlap + (p.ks > 0 ? 0.5 * fs.squaredNorm() / p.ks : 0.0);
   return r;
 }
