@@ -28,6 +28,8 @@ for line in f:lines() do
     if id then
       w:ball{ pos = { tonumber(x), tonumber(y), tonumber(z) }, radius = tonumber(d) / 2, material = m }
       n = n + 1
+      -- keep the option tables and discarded handles from piling up before the run
+      if n % 2000 == 0 then collectgarbage() end
     end
   end
 end

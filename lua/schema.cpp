@@ -127,7 +127,7 @@ const std::vector<CallSpec>& calls() {
            {"time", T::number, false, 0, kI, false, false, "simulated seconds"},
        }},
       {"solve", "w:solve{ ratio = 1e-5 } -> steps",
-       "Run until the mean unbalanced-force ratio (mean |resultant| / mean |contact force|) falls below ratio.",
+       "Run until the mean unbalanced-force ratio (mean |resultant| / mean |normal contact force|) falls below ratio.",
        {
            {"ratio", T::number, true, 0, 1, true, false, "target ratio"},
            {"max_steps", T::integer, false, 1, 1e15, false, false, "give up after this many steps (default 1e7); a warning says so"},
