@@ -650,8 +650,7 @@ void World::compute_forces(double dt_hist) {
   for (Plane& p : planes_) p.force.setZero();
   for (std::size_t k = 0; k < wf_.size(); ++k)
     if (wtouch_[k]) planes_[static_cast<std::size_t>(wplane_[k])].force -= wf_[k];
-  const double max_rel_w = 0;
-  max_rel_overlap_ = std::max(max_rel, max_rel_w);
+  max_rel_overlap_ = max_rel;
   // local damping (thesis eq. 2.4.1 per component): opposes each velocity component with a
   // fraction of that component of the unbalanced force
   any_local_damping_ = false;

@@ -111,10 +111,11 @@ class World {
   void delete_ball(Handle h);
   Balls& balls() { return balls_; }
   const Balls& balls() const { return balls_; }
-  /// Call after writing ball state directly (radius, velocity...): invalidates cached forces and dt.
-  void touch_balls() {
+  /// Call after writing ball state directly: invalidates the cached forces and dt, and the
+  /// neighbour list too when positions or radii changed (`geometry`).
+  void touch_balls(bool geometry = true) {
     forces_valid_ = false;
-    list_valid_ = false;
+    if (geometry) list_valid_ = false;
     dt_dirty_ = true;
   }
 

@@ -1005,9 +1005,10 @@ int world_index(lua_State* L) {
   else if (key == "gravity") push_vec(L, w.gravity());
   else if (key == "seed") lua_pushinteger(L, static_cast<lua_Integer>(w.seed()));
   else if (key == "neighbor_builds") lua_pushinteger(L, w.neighbor_builds());
+  else if (key == "pairs") lua_pushinteger(L, static_cast<lua_Integer>(w.pair_count()));
   else
     fail("world has no field or method '" + key +
-         "' (fields: time, step, dt, safety, ball_count, contacts, gravity, seed, neighbor_builds; scree help lists the methods)");
+         "' (fields: time, step, dt, safety, ball_count, contacts, pairs, gravity, seed, neighbor_builds; scree help lists the methods)");
   return 1;
 }
 
@@ -1089,7 +1090,7 @@ int ball_newindex(lua_State* L) {
   } else {
     fail("ball field '" + key + "' cannot be set (settable: pos, vel, spin, radius)");
   }
-  b->w->touch_balls();
+  b->w->touch_balls(key == "pos" || key == "radius");
   return 0;
 }
 
@@ -1149,7 +1150,7 @@ int mat_newindex(lua_State* L) {
   } else {
     fail("material field '" + k + "' cannot be set (settable: friction, local_damping, kn, ks)");
   }
-  m->w->touch_balls();
+  m->w->touch_balls(false);
   return 0;
 }
 
