@@ -8,7 +8,7 @@
 #include <cstring>
 #include <optional>
 
-#include "engine/contact/linear.hpp"
+#include "engine/contact/models.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
 
@@ -202,8 +202,17 @@ CriticalStep World::critical_step() {
   // the materials present: every ball material and every wall material
   const std::int32_t nm = mats_.size();
   std::vector<std::uint8_t> present(static_cast<std::size_t>(nm), 0);
-  for (std::int32_t m : balls_.material) present[static_cast<std::size_t>(m)] = 1;
+  std::vector<std::size_t> count(static_cast<std::size_t>(nm), 0);
+  for (std::int32_t m : balls_.material) {
+    present[static_cast<std::size_t>(m)] = 1;
+    ++count[static_cast<std::size_t>(m)];
+  }
   for (const Plane& p : planes_) present[static_cast<std::size_t>(p.material)] = 1;
+  // a pair can occur between two present materials, and within one only if two objects have it
+  auto can_meet = [&](std::int32_t a, std::int32_t b) {
+    return present[static_cast<std::size_t>(a)] && present[static_cast<std::size_t>(b)] &&
+           (a != b || count[static_cast<std::size_t>(a)] >= 2 || std::any_of(planes_.begin(), planes_.end(), [&](const Plane& p) { return p.material == a; }));
+  };
   // stiffest contact each material can make, with the dashpot's reduction of the stable step
   std::vector<double> kn_max(static_cast<std::size_t>(nm), 0), ks_max(static_cast<std::size_t>(nm), 0);
   std::vector<std::int32_t> kn_arg(static_cast<std::size_t>(nm), -1), ks_arg(static_cast<std::size_t>(nm), -1);
@@ -211,6 +220,7 @@ CriticalStep World::critical_step() {
   for (std::int32_t a = 1; a < nm; ++a) {
     if (!present[static_cast<std::size_t>(a)]) continue;
     for (std::int32_t b = 0; b < nm; ++b) {
+      // conservative: a lone ball's own material counts, it may meet a ball added later
       if (!present[static_cast<std::size_t>(b)]) continue;
       const PairParams& p = mats_.pair(a, b);
       // a dashpot of ratio zeta shortens the stable step by sqrt(1 + zeta^2) - zeta
@@ -228,8 +238,39 @@ CriticalStep World::critical_step() {
       }
     }
   }
+  // every pair that can occur must have what its model reads
+  std::vector<std::uint8_t> hertz(static_cast<std::size_t>(nm), 0);
+  for (std::int32_t a = 1; a < nm; ++a) {
+    for (std::int32_t b = 0; b < nm; ++b) {
+      if (!can_meet(a, b)) continue;
+      const PairParams& p = mats_.pair(a, b);
+      const std::string pair = mats_[a].name + "-" + mats_[b].name;
+      if (p.model == kModelHertzMindlin) {
+        hertz[static_cast<std::size_t>(a)] = 1;
+        for (std::int32_t c : {a, b}) {
+          const Material& mc = mats_[c];
+          if (!(mc.young > 0)) throw Error("contact " + pair + " uses model 'hertz_mindlin', which needs young of material '" + mc.name + "'");
+          if (!(mc.poisson >= 0 && mc.poisson < 0.5))
+            throw Error("contact " + pair + " uses model 'hertz_mindlin', which needs poisson in [0, 0.5) of material '" + mc.name + "'");
+        }
+      } else if (!(p.kn > 0) || !(p.ks > 0)) {
+        throw Error("contact " + pair + " uses model 'linear', which needs kn and ks (give material '" +
+                    (mats_[a].kn > 0 ? mats_[b].name : mats_[a].name) + "' kn, or assign another model with w:contact)");
+      }
+    }
+  }
   CriticalStep best;
   for (std::size_t i = 0; i < balls_.size(); ++i) {
+    if (hertz[static_cast<std::size_t>(balls_.material[i])]) {
+      // Rayleigh time pi R sqrt(rho/G) / (0.1631 nu + 0.8766) of the ball's material
+      const Material& mm = mats_[balls_.material[i]];
+      const double g = mm.young / (2 * (1 + mm.poisson));
+      const double t = kPi * balls_.radius[i] * std::sqrt(mm.density / g) / (0.1631 * mm.poisson + 0.8766);
+      if (t < best.dt) best = CriticalStep{t, balls_.id[i], balls_.material[i], balls_.material[i], false, 0.0};
+    }
+  }
+  for (std::size_t i = 0; i < balls_.size(); ++i) {
+    if (hertz[static_cast<std::size_t>(balls_.material[i])]) continue;
     const auto a = static_cast<std::size_t>(balls_.material[i]);
     const double m = balls_.mass[i];
     const double r = balls_.radius[i];
@@ -257,7 +298,10 @@ void World::recompute_dt() {
       return;
     }
     const double nd = opt_.safety * c.dt;
-    if (nd != dt_)
+    if (nd != dt_ && c.stiffness == 0)
+      log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): the Rayleigh time of ball %lld (%s)", nd, opt_.safety, c.dt,
+                                    static_cast<long long>(c.ball_id), mats_[c.material].name.c_str()));
+    else if (nd != dt_)
       log_line(LogLevel::info,
                strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by ball %lld (%s) against %s, %s stiffness %.4g N/m",
                     nd, opt_.safety, c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
@@ -520,7 +564,7 @@ void World::compute_forces(double dt_hist) {
     f.dt = dt_hist;
     touch_[k] = 1;
     const PairParams& p = mats_.pair(mat[i], mat[j]);
-    const ContactResult r = linear_force(f, p, hist_[k]);
+    const ContactResult r = contact_force(f, p, hist_[k]);
     F = r.force;
     fn += r.normal;
     const Vec3 nxt = f.n.cross(r.ft);
@@ -562,7 +606,7 @@ void World::compute_forces(double dt_hist) {
       f.dt = dt_hist;
       wtouch_[k] = 1;
       const PairParams& p = mats_.pair(mat[i], pl.material);
-      const ContactResult r = linear_force(f, p, whist_[k]);
+      const ContactResult r = contact_force(f, p, whist_[k]);
       fsum += r.force;
       tsum += -ci * f.n.cross(r.ft);
       fn += r.normal;

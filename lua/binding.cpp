@@ -521,7 +521,8 @@ int w_material(lua_State* L) {
   m.local_damping = opt_num(L, 2, "local_damping", 0);
   m.young = opt_num(L, 2, "young", NAN);
   m.poisson = opt_num(L, 2, "poisson", NAN);
-  if (!(m.kn > 0)) fail("material '" + m.name + "': the linear model needs kn > 0 (got " + fmt_num(m.kn) + ")");
+  if (!(m.kn > 0) && !(m.young > 0))
+    fail("material '" + m.name + "': give kn (linear model) or young and poisson (Hertzian models)");
   const std::int32_t idx = lw->w->add_material(m);
   push_child(L, kMatMT, 1, LMat{lw->w, idx});
   return 1;
@@ -541,7 +542,18 @@ int w_contact(lua_State* L) {
   s.b = to_material(L, -1, w, "contact: between[2]");
   lua_pop(L, 2);
   s.model = opt_str(L, 2, "model", "linear");
-  (void)contact_model_index(s.model);  // names the registered ones if unknown
+  const auto& row = contact_models()[static_cast<std::size_t>(contact_model_index(s.model))];  // names the registered ones if unknown
+  for (const char* k : {"kn", "ks", "friction", "damping", "restitution"}) {
+    if (!has(L, 2, k)) continue;
+    bool takes = false;
+    std::string list;
+    for (const auto& prm : row.params) {
+      takes = takes || prm.name == k;
+      list += (list.empty() ? "" : ", ") + std::string(prm.name);
+    }
+    if (!takes) fail("contact: model '" + s.model + "' does not take " + k + " (it takes: " + list + ")");
+  }
+  if (has(L, 2, "restitution")) s.restitution = opt_num(L, 2, "restitution", 1);
   if (has(L, 2, "kn")) s.kn = opt_num(L, 2, "kn", 0);
   if (has(L, 2, "ks")) s.ks = opt_num(L, 2, "ks", 0);
   if (has(L, 2, "friction")) s.friction = opt_num(L, 2, "friction", 0);

@@ -63,7 +63,7 @@ const std::vector<CallSpec>& calls() {
        {
            {"name", T::string, true, 0, 0, false, false, "unique name"},
            {"density", T::number, true, 0, kI, true, false, "kg/m^3"},
-           {"kn", T::number, false, 0, kI, true, false, "normal stiffness, N/m (needed by the linear model)"},
+           {"kn", T::number, false, 0, kI, true, false, "normal stiffness, N/m (the linear model; give kn or young)"},
            {"ks", T::number, false, 0, kI, true, false, "shear stiffness, N/m (default: kn)"},
            {"friction", T::number, false, 0, kI, false, false, "Coulomb friction coefficient (default 0.5)"},
            {"local_damping", T::number, false, 0, 1, false, true, "PFC local damping alpha, thesis eq. 2.4.1 (default 0)"},
@@ -82,6 +82,7 @@ const std::vector<CallSpec>& calls() {
            {"friction", T::number, false, 0, kI, false, false, "Coulomb friction coefficient"},
            {"damping", T::table, false, 0, 0, false, false,
             "{ viscous = zeta } or { viscous = { normal = zeta_n, shear = zeta_s } }: critical-damping ratios in [0, 1]"},
+           {"restitution", T::number, false, 0, 1, true, false, "coefficient of restitution (hertz_mindlin)"},
        }},
       {"ball", "w:ball{ ... } -> ball",
        "Create one ball. Fields are properties: pos vel spin force torque radius mass id material; pos, vel, "

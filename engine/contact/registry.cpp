@@ -19,6 +19,17 @@ const std::vector<ContactModelInfo>& contact_models() {
        },
        {"kn", "ks", "friction"},
        3},
+      {"hertz_mindlin",
+       "Hertz normal force (4/3) E* sqrt(R*) overlap^(3/2) (thesis eqs. 2.3.5-2.3.7), Mindlin no-slip tangential "
+       "stiffness 8 G* sqrt(R* overlap) on the accumulated tangential displacement, Coulomb slip, and a nonlinear "
+       "dashpot 2 sqrt(5/6) |beta| sqrt(S m*) set by the restitution (the EDEM/LIGGGHTS form), exact at every "
+       "impact speed because the contact ends at zero overlap. The critical step is the Rayleigh time.",
+       {
+           {"restitution", "", 0, 1, "1 (elastic)", "coefficient of restitution e in (0, 1]"},
+           {"friction", "", 0, 1e300, "the smaller of the two materials' friction", "Coulomb friction coefficient"},
+       },
+       {"young", "poisson", "density", "friction"},
+       3},
   };
   return rows;
 }

@@ -1,11 +1,24 @@
 #include "engine/state/materials.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "engine/contact/registry.hpp"
 #include "engine/core/error.hpp"
 
 namespace scree {
+
+namespace {
+double young_term(const Material& m) { return std::isinf(m.young) ? 0.0 : (1 - m.poisson * m.poisson) / m.young; }
+double shear_term(const Material& m) {
+  if (std::isinf(m.young)) return 0.0;
+  const double g = m.young / (2 * (1 + m.poisson));
+  return (2 - m.poisson) / g;
+}
+}  // namespace
+
+double effective_young(const Material& a, const Material& b) { return 1.0 / (young_term(a) + young_term(b)); }
+double effective_shear(const Material& a, const Material& b) { return 1.0 / (shear_term(a) + shear_term(b)); }
 
 MaterialTable::MaterialTable() {
   // index 0: the rigid wall material, used by walls given no material
@@ -57,6 +70,8 @@ void MaterialTable::resolve() {
       p.kn = series(ma.kn, mb.kn);
       p.ks = series(ma.ks, mb.ks);
       p.mu = std::min(ma.friction, mb.friction);
+      p.e_star = effective_young(ma, mb);
+      p.g_star = effective_shear(ma, mb);
       dense_[a * n_ + b] = p;
     }
   }
@@ -69,6 +84,10 @@ void MaterialTable::resolve() {
     if (s.friction) p.mu = *s.friction;
     p.zeta_n = s.damping_normal;
     p.zeta_s = s.damping_shear;
+    if (s.restitution && *s.restitution < 1) {
+      const double le = std::log(*s.restitution);
+      p.beta = le / std::sqrt(le * le + kPi * kPi);
+    }
     dense_[a * n_ + b] = p;
     dense_[b * n_ + a] = p;
   }

@@ -30,6 +30,7 @@ struct ContactSpec {
   std::optional<double> kn, ks, friction;
   double damping_normal = 0;          ///< critical-damping ratio of the normal dashpot
   double damping_shear = 0;           ///< critical-damping ratio of the shear dashpot
+  std::optional<double> restitution;  ///< coefficient of restitution (hertz_mindlin)
 };
 
 /// The resolved parameters the force kernel reads for one material pair.
@@ -38,7 +39,15 @@ struct PairParams {
   double kn = 0, ks = 0;   ///< contact stiffnesses, N/m
   double mu = 0;           ///< friction coefficient
   double zeta_n = 0, zeta_s = 0;
+  double e_star = 0;  ///< effective modulus 1/E* = (1-v1^2)/E1 + (1-v2^2)/E2, Pa (Hertzian models)
+  double g_star = 0;  ///< effective shear modulus 1/G* = (2-v1)/G1 + (2-v2)/G2, Pa
+  double beta = 0;    ///< ln e / sqrt(ln^2 e + pi^2) (< 0; 0 when elastic)
 };
+
+/// Effective modulus of two materials (an infinite modulus acts as rigid); NaN if one is missing.
+double effective_young(const Material& a, const Material& b);
+/// Effective shear modulus of two materials; NaN if one is missing.
+double effective_shear(const Material& a, const Material& b);
 
 /// Series combination k_a k_b / (k_a + k_b), with an infinite stiffness acting as rigid.
 inline double series(double ka, double kb) {

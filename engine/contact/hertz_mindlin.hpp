@@ -1,0 +1,60 @@
+#pragma once
+// Hertz-Mindlin (thesis eqs. 2.3.5-2.3.7 with the effective quantities of VALIDATION.md §0):
+// Hertz normal force (4/3) E* sqrt(R*) d^(3/2), Mindlin no-slip tangential stiffness
+// 8 G* sqrt(R* d) acting on the accumulated tangential displacement, Coulomb slip, and the
+// nonlinear dashpot c = 2 sqrt(5/6) |beta| sqrt(S m*) (the EDEM/LIGGGHTS form), which gives the
+// set restitution at every impact speed when the contact ends at zero overlap.
+#include <cmath>
+
+#include "engine/contact/frame.hpp"
+
+namespace scree {
+
+/// Force on body i from the Hertz-Mindlin model. The history holds the tangential displacement.
+[[gnu::always_inline]] inline ContactResult hertz_mindlin_force(const ContactFrame& f, const PairParams& p, ContactHistory& h) {
+  ContactResult r;
+  const double a = std::sqrt(f.r_eff * f.overlap);  // contact radius
+  const double sn = 2.0 * p.e_star * a;              // normal tangent stiffness dF/dd
+  const double kt = 8.0 * p.g_star * a;              // Mindlin no-slip tangential stiffness
+  const double fn_spring = 2.0 / 3.0 * sn * f.overlap;
+  const double damp = -2.0 * std::sqrt(5.0 / 6.0) * p.beta;  // >= 0
+  const double gn = damp * std::sqrt(sn * f.m_eff);
+  const double gt = damp * std::sqrt(kt * f.m_eff);
+  const double fn = fn_spring - gn * f.vn;
+  // tangential displacement, kept in the contact plane with its length
+  Vec3 xi = h.ft;
+  const double old2 = xi.squaredNorm();
+  xi -= xi.dot(f.n) * f.n;
+  if (old2 > 0) {
+    const double new2 = xi.squaredNorm();
+    if (new2 > 0) xi *= std::sqrt(old2 / new2);
+  }
+  const Vec3 xi_old = xi;
+  xi += f.vt * f.dt;
+  const Vec3 trial = -kt * xi - gt * f.vt;
+  const double limit = p.mu * std::abs(fn);
+  const double mag = trial.norm();
+  Vec3 ft;
+  if (mag > limit) {
+    // slip: the spring carries the capped force, no tangential dashpot
+    ft = mag > 0 ? Vec3(trial * (limit / mag)) : Vec3::Zero();
+    const Vec3 xi_new = kt > 0 ? Vec3(-ft / kt) : Vec3::Zero();
+    // slip displacement = imposed minus elastic increment
+    const Vec3 slip = f.vt * f.dt - (xi_new - xi_old);
+    r.friction_work = -0.5 * (-kt * xi_old + ft).dot(slip);
+    xi = xi_new;
+  } else {
+    ft = trial;
+    r.damping_work = gt * f.vt.squaredNorm() * f.dt;
+  }
+  h.ft = xi;
+  r.damping_work += gn * f.vn * f.vn * f.dt;
+  r.force = fn * f.n + ft;
+  r.ft = ft;
+  r.normal = std::abs(fn);
+  // Hertz: the spring energy is (2/5) F d; tangential (1/2) kt |xi|^2
+  r.strain = 0.4 * fn_spring * f.overlap + 0.5 * kt * xi.squaredNorm();
+  return r;
+}
+
+}  // namespace scree

@@ -1,0 +1,160 @@
+// Hertz-Mindlin against the closed-form elastic impact and Chung & Ooi (2011) tests 1-3
+// (VALIDATION.md §0 and §1).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "engine/core/error.hpp"
+#include "helpers.hpp"
+
+using namespace scree;
+
+namespace {
+
+struct Elastic {
+  double delta_max, f_max, t_c;
+};
+
+// classical Hertz impact at approach speed v (VALIDATION §0)
+Elastic hertz_theory(double m_eff, double r_eff, double e_star, double v) {
+  const double dmax = std::pow(15.0 * m_eff * v * v / (16.0 * e_star * std::sqrt(r_eff)), 0.4);
+  return {dmax, 4.0 / 3.0 * e_star * std::sqrt(r_eff) * std::pow(dmax, 1.5), 2.9432 * dmax / v};
+}
+
+Material elastic(const char* name, double young, double poisson, double rho) {
+  Material m;
+  m.name = name;
+  m.density = rho;
+  m.young = young;
+  m.poisson = poisson;
+  m.friction = 0.0;
+  return m;
+}
+
+struct Measured {
+  double delta_max = 0, f_max = 0, t_c = 0, e = 0;
+};
+
+// one impact; wall = sphere onto a rigid plane, else two identical spheres head-on at +-v/2
+Measured impact(const Material& mat, double r, double v, bool wall, double restitution, double steps_per_contact) {
+  const double m = test::sphere_mass(r, mat.density);
+  const double m_eff = wall ? m : m / 2, r_eff = wall ? r : r / 2;
+  const double e_star = wall ? mat.young / (1 - mat.poisson * mat.poisson) : mat.young / (2 * (1 - mat.poisson * mat.poisson));
+  const Elastic th = hertz_theory(m_eff, r_eff, e_star, v);
+  World w = test::make_world(th.t_c / steps_per_contact);
+  const auto id = w.add_material(mat);
+  ContactSpec cs;
+  cs.a = id;
+  cs.b = wall ? 0 : id;
+  cs.model = "hertz_mindlin";
+  cs.restitution = restitution;
+  w.set_contact(cs);
+  BallSpec s;
+  s.material = id;
+  s.radius = r;
+  Handle a, b;
+  if (wall) {
+    w.add_plane(Vec3::Zero(), Vec3::UnitZ(), 0);
+    s.pos = Vec3(0, 0, r + 1e-9);
+    s.vel = Vec3(0, 0, -v);
+    a = w.add_ball(s);
+  } else {
+    s.pos = Vec3(0, 0, r + 1e-9);
+    s.vel = Vec3(0, 0, -v / 2);
+    a = w.add_ball(s);
+    s.pos = Vec3(0, 0, -r - 1e-9);
+    s.vel = Vec3(0, 0, v / 2);
+    b = w.add_ball(s);
+  }
+  Measured out;
+  double t0 = -1;
+  for (int i = 0; i < 10000000; ++i) {
+    w.step();
+    const Balls& bs = w.balls();
+    const std::size_t ia = w.row(a);
+    const double gap = wall ? bs.pos[ia].z() - r : (bs.pos[ia].z() - bs.pos[w.row(b)].z()) - 2 * r;
+    if (gap < 0) {
+      if (t0 < 0) t0 = w.time() - w.dt() * (gap / (gap - v * w.dt()));  // interpolated touch time
+      out.delta_max = std::max(out.delta_max, -gap);
+      out.f_max = std::max(out.f_max, std::abs(bs.force[ia].z()));
+    } else if (t0 >= 0) {
+      out.t_c = w.time() - t0;
+      const double va = bs.vel[ia].z(), vb = wall ? 0.0 : bs.vel[w.row(b)].z();
+      out.e = (va - vb) / v;
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Chung & Ooi T1: elastic impact of two glass spheres", "[physics]") {
+  const Material glass = elastic("glass", 4.8e10, 0.2, 2800);
+  // the closed form reproduces the published numbers (m* = 5.8643e-3 kg, R* = 5e-3 m, E* = 2.5e10 Pa)
+  const Elastic th = hertz_theory(test::sphere_mass(0.01, 2800) / 2, 0.005, 2.5e10, 20.0);
+  REQUIRE(th.delta_max == Approx(274.1e-6).epsilon(1e-3));
+  REQUIRE(th.f_max == Approx(10.697e3).epsilon(1e-3));
+  REQUIRE(th.t_c == Approx(40.34e-6).epsilon(1e-3));
+  const Measured m = impact(glass, 0.01, 20.0, false, 1.0, 400);
+  REQUIRE(m.delta_max == Approx(th.delta_max).epsilon(5e-3));
+  REQUIRE(m.f_max == Approx(th.f_max).epsilon(5e-3));
+  REQUIRE(m.t_c == Approx(th.t_c).epsilon(5e-3));
+  REQUIRE(m.e == Approx(1.0).margin(1e-3));
+}
+
+TEST_CASE("Chung & Ooi T2: elastic impact of a sphere on a rigid plane", "[physics]") {
+  struct Case {
+    Material mat;
+    double dmax, fmax, tc;
+  };
+  const Case cases[] = {{elastic("al_alloy", 7.0e10, 0.30, 2699), 49.72e-6, 11.37e3, 731.7e-6},
+                        {elastic("mg_alloy", 4.0e10, 0.35, 1800), 52.12e-6, 7.233e3, 767.1e-6}};
+  for (const Case& c : cases) {
+    CAPTURE(c.mat.name);
+    const Measured m = impact(c.mat, 0.1, 0.2, true, 1.0, 400);
+    REQUIRE(m.delta_max == Approx(c.dmax).epsilon(5e-3));
+    REQUIRE(m.f_max == Approx(c.fmax).epsilon(5e-3));
+    REQUIRE(m.t_c == Approx(c.tc).epsilon(5e-3));
+  }
+}
+
+TEST_CASE("Chung & Ooi T3: the restitution is reproduced at any set value", "[physics]") {
+  const Material mats[] = {elastic("al_oxide", 3.8e11, 0.23, 4000), elastic("cast_iron", 1.0e11, 0.25, 7000)};
+  for (const Material& mat : mats) {
+    for (double e : {0.2, 0.4, 0.6, 0.8, 1.0}) {
+      CAPTURE(mat.name, e);
+      const Measured m = impact(mat, 0.0025, 3.9, true, e, 400);
+      REQUIRE(m.e == Approx(e).margin(5e-3));
+    }
+  }
+}
+
+TEST_CASE("hertz_mindlin restitution does not depend on the impact speed", "[physics]") {
+  const Material mat = elastic("al_oxide", 3.8e11, 0.23, 4000);
+  for (double v : {0.1, 1.0, 10.0}) {
+    CAPTURE(v);
+    REQUIRE(impact(mat, 0.0025, v, true, 0.5, 400).e == Approx(0.5).margin(5e-3));
+  }
+}
+
+TEST_CASE("hertz_mindlin: missing properties are named; the step is the Rayleigh time", "[physics]") {
+  World w = test::make_world(1e-7);
+  Material glass = elastic("glass", 4.8e10, 0.2, 2800);
+  glass.young = NAN;
+  const auto id = w.add_material(glass);
+  ContactSpec cs;
+  cs.a = cs.b = id;
+  cs.model = "hertz_mindlin";
+  w.set_contact(cs);
+  BallSpec s;
+  s.material = id;
+  s.radius = 0.01;
+  w.add_ball(s);
+  s.pos = Vec3(0.1, 0, 0);
+  w.add_ball(s);
+  REQUIRE_THROWS_WITH(w.critical_step(), Catch::Contains("needs young of material 'glass'"));
+  w.materials().mutable_material(id).young = 4.8e10;
+  // Rayleigh time pi R sqrt(rho/G)/(0.1631 nu + 0.8766); VALIDATION §0 gives 1.293e-5 s for T1 glass
+  REQUIRE(w.critical_step().dt == Approx(1.293e-5).epsilon(2e-3));
+}
