@@ -1,4 +1,5 @@
--- The "linear" benchmark scene of ../shared/peers/PEERS.md §2.4, run the way LIGGGHTS runs it:
+-- The "linear" benchmark scene of ../shared/peers/PEERS.md §2.4 (or, with --set model=hertz_mindlin,
+-- the "settle" scene of §2.3), run the way LIGGGHTS runs it:
 -- same initial lattice (read from gen_scene.py's data file), same parameters, fixed dt = 4e-5 s,
 -- 10 000 steps, thermo line every 1000 steps. Prints LIGGGHTS-style lines so that one parser
 -- reads both codes' logs (bench/summarize.py).
@@ -10,11 +11,19 @@ local steps = a.steps or 10000
 local model = a.model or "linear"
 
 local w = scree.world{ gravity = {0, 0, -9.81}, dt = 4.0e-5, skin = 0.002 }
--- particle-particle kn = 2e4 N/m from two materials of 4e4 in series; the walls get the same
--- material, so every contact has kn = 2e4, kt = 1e4 (PEERS §2.4)
-local m = w:material{ name = "grain", density = 2650, kn = 4.0e4, ks = 2.0e4, friction = 0.5 }
--- zeta = -ln(e)/sqrt(pi^2 + ln^2 e) for e = 0.5; c_n = 2 zeta sqrt(m* kn); no shear dashpot
-w:contact{ between = { m, m }, model = model, damping = { viscous = { normal = 0.21545376, shear = 0 } } }
+local m
+if model == "hertz_mindlin" then
+  -- the "settle" scene (PEERS §2.3): E = 5e7 Pa, nu = 0.3, e = 0.5, mu = 0.5; the walls are of the
+  -- same material (not rigid), as in LIGGGHTS' in.settle
+  m = w:material{ name = "grain", density = 2650, young = 5.0e7, poisson = 0.3, friction = 0.5 }
+  w:contact{ between = { m, m }, model = model, restitution = 0.5 }
+else
+  -- particle-particle kn = 2e4 N/m from two materials of 4e4 in series; the walls get the same
+  -- material, so every contact has kn = 2e4, kt = 1e4 (PEERS §2.4)
+  m = w:material{ name = "grain", density = 2650, kn = 4.0e4, ks = 2.0e4, friction = 0.5 }
+  -- zeta = -ln(e)/sqrt(pi^2 + ln^2 e) for e = 0.5; c_n = 2 zeta sqrt(m* kn); no shear dashpot
+  w:contact{ between = { m, m }, model = model, damping = { viscous = { normal = 0.21545376, shear = 0 } } }
+end
 w:box{ min = {0, 0, 0}, max = {lx, ly, 1.0}, material = m, open = "top" }
 
 local n = 0
