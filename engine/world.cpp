@@ -564,12 +564,17 @@ void World::compute_forces(double dt_hist) {
     f.dt = dt_hist;
     touch_[k] = 1;
     const PairParams& p = mats_.pair(mat[i], mat[j]);
-    const ContactResult r = contact_force(f, p, hist_[k]);
+    ContactResult r = contact_force(f, p, hist_[k]);
     F = r.force;
     fn += r.normal;
     const Vec3 nxt = f.n.cross(r.ft);
     ti = -ci * nxt;
     tj = -cj * nxt;
+    if (p.mu_roll > 0) {
+      const Vec3 mr = rolling_moment(f, p, spin[i] - spin[j], r);
+      ti += mr;
+      tj -= mr;
+    }
     if (track) {
       pe_strain_[k] = r.strain;
       pe_damp_[k] += r.damping_work;
@@ -606,9 +611,10 @@ void World::compute_forces(double dt_hist) {
       f.dt = dt_hist;
       wtouch_[k] = 1;
       const PairParams& p = mats_.pair(mat[i], pl.material);
-      const ContactResult r = contact_force(f, p, whist_[k]);
+      ContactResult r = contact_force(f, p, whist_[k]);
       fsum += r.force;
       tsum += -ci * f.n.cross(r.ft);
+      if (p.mu_roll > 0) tsum += rolling_moment(f, p, spin[i], r);
       fn += r.normal;
       wf_[k] = r.force;
       if (track) {

@@ -543,7 +543,7 @@ int w_contact(lua_State* L) {
   lua_pop(L, 2);
   s.model = opt_str(L, 2, "model", "linear");
   const auto& row = contact_models()[static_cast<std::size_t>(contact_model_index(s.model))];  // names the registered ones if unknown
-  for (const char* k : {"kn", "ks", "friction", "damping", "restitution"}) {
+  for (const char* k : {"kn", "ks", "friction", "damping", "restitution", "rolling"}) {
     if (!has(L, 2, k)) continue;
     bool takes = false;
     std::string list;
@@ -554,6 +554,7 @@ int w_contact(lua_State* L) {
     if (!takes) fail("contact: model '" + s.model + "' does not take " + k + " (it takes: " + list + ")");
   }
   if (has(L, 2, "restitution")) s.restitution = opt_num(L, 2, "restitution", 1);
+  s.rolling = opt_num(L, 2, "rolling", 0);
   if (has(L, 2, "kn")) s.kn = opt_num(L, 2, "kn", 0);
   if (has(L, 2, "ks")) s.ks = opt_num(L, 2, "ks", 0);
   if (has(L, 2, "friction")) s.friction = opt_num(L, 2, "friction", 0);

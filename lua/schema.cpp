@@ -83,6 +83,7 @@ const std::vector<CallSpec>& calls() {
            {"damping", T::table, false, 0, 0, false, false,
             "{ viscous = zeta } or { viscous = { normal = zeta_n, shear = zeta_s } }: critical-damping ratios in [0, 1]"},
            {"restitution", T::number, false, 0, 1, true, false, "coefficient of restitution (hertz_mindlin)"},
+           {"rolling", T::number, false, 0, kI, false, false, "rolling-resistance coefficient mu_r (any model; constant torque mu_r R* |Fn|)"},
        }},
       {"ball", "w:ball{ ... } -> ball",
        "Create one ball. Fields are properties: pos vel spin force torque radius mass id material; pos, vel, "

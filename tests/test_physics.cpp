@@ -397,3 +397,54 @@ TEST_CASE("energy balance closes in a damped, frictional bed", "[physics]") {
   const double flowed = e.friction + e.damping + std::abs(e.boundary);
   REQUIRE(std::abs(total - total0) < 0.01 * flowed);
 }
+
+namespace {
+// a ball resting on a rigid plane with rolling resistance mu_r (VALIDATION §2)
+struct RollWorld {
+  World w;
+  Handle h;
+};
+RollWorld rolling_ball(double mu, double mu_r, const Vec3& vel, const Vec3& spin) {
+  const double r = 0.01, rho = 2650, kn = 1e6, g = 9.81;
+  RollWorld rw{make_world(2e-6, Vec3(0, 0, -g)), {}};
+  const auto m = rw.w.add_material(make_material("a", rho, kn, kn, mu));
+  ContactSpec cs;
+  cs.a = m;
+  cs.b = 0;
+  cs.damping_normal = 0.7;
+  cs.damping_shear = 0.5;
+  cs.rolling = mu_r;
+  rw.w.set_contact(cs);
+  rw.w.add_plane(Vec3::Zero(), Vec3::UnitZ(), 0);
+  BallSpec s;
+  s.material = m;
+  s.radius = r;
+  s.pos = Vec3(0, 0, r - test::sphere_mass(r, rho) * g / kn);
+  s.vel = vel;
+  s.spin = spin;
+  rw.h = rw.w.add_ball(s);
+  return rw;
+}
+}  // namespace
+
+TEST_CASE("rolling resistance: a rolling ball decelerates at (5/7) mu_r g and stops after 7 v0^2/(10 mu_r g)", "[physics]") {
+  const double r = 0.01, mu_r = 0.05, g = 9.81, v0 = 0.5;
+  RollWorld rw = rolling_ball(0.5, mu_r, Vec3(v0, 0, 0), Vec3(0, v0 / r, 0));
+  World& w = rw.w;
+  while (w.time() < 0.5) w.step();
+  const double a = (5.0 / 7.0) * mu_r * g;
+  REQUIRE(w.balls().vel[w.row(rw.h)].x() == Approx(v0 - a * w.time()).epsilon(5e-3));
+  const double t_stop = v0 / a;
+  while (w.time() < t_stop * 1.1) w.step();
+  const std::size_t i = w.row(rw.h);
+  REQUIRE(w.balls().pos[i].x() == Approx(7 * v0 * v0 / (10 * mu_r * g)).epsilon(1e-2));
+  REQUIRE(std::abs(w.balls().vel[i].x()) < 0.01 * v0);  // stopped (within the constant torque's chatter)
+}
+
+TEST_CASE("rolling resistance: a ball spinning in place on a frictionless plane slows at (5/2) mu_r g / R", "[physics]") {
+  const double r = 0.01, mu_r = 0.02, g = 9.81, w0 = 10.0;
+  RollWorld rw = rolling_ball(0.0, mu_r, Vec3::Zero(), Vec3(w0, 0, 0));
+  World& w = rw.w;
+  while (w.time() < 0.2) w.step();
+  REQUIRE(w.balls().spin[w.row(rw.h)].x() == Approx(w0 - 2.5 * mu_r * g / r * w.time()).epsilon(2e-3));
+}

@@ -14,4 +14,17 @@ enum ContactModelId : std::int32_t { kModelLinear = 0, kModelHertzMindlin = 1 };
   return linear_force(f, p, h);
 }
 
+/// Constant-torque rolling resistance (Ai et al. 2011, type A), usable with any model: a
+/// moment mu_r R* |Fn| on i against the rolling part of the relative spin w_i - w_j (the
+/// twisting part along n is left alone). Returns the moment on i (j gets its opposite) and
+/// adds the work it does to the result's friction term.
+inline Vec3 rolling_moment(const ContactFrame& f, const PairParams& p, const Vec3& rel_spin, ContactResult& r) {
+  const Vec3 roll = rel_spin - rel_spin.dot(f.n) * f.n;
+  const double w = roll.norm();
+  if (!(w > 0)) return Vec3::Zero();
+  const double m = p.mu_roll * f.r_eff * r.normal;
+  r.friction_work += m * w * f.dt;
+  return (-m / w) * roll;
+}
+
 }  // namespace scree

@@ -16,6 +16,7 @@ const std::vector<ContactModelInfo>& contact_models() {
            {"friction", "", 0, 1e300, "the smaller of the two materials' friction", "Coulomb friction coefficient"},
            {"damping", "", 0, 1e300, "no dashpots",
             "{ viscous = zeta } or { viscous = { normal = zeta_n, shear = zeta_s } }: critical-damping ratios"},
+           {"rolling", "", 0, 1e300, "no rolling resistance", "rolling-resistance coefficient: a moment rolling R* |Fn| against rolling"},
        },
        {"kn", "ks", "friction"},
        3},
@@ -27,6 +28,7 @@ const std::vector<ContactModelInfo>& contact_models() {
        {
            {"restitution", "", 0, 1, "1 (elastic)", "coefficient of restitution e in (0, 1]"},
            {"friction", "", 0, 1e300, "the smaller of the two materials' friction", "Coulomb friction coefficient"},
+           {"rolling", "", 0, 1e300, "no rolling resistance", "rolling-resistance coefficient: a moment rolling R* |Fn| against rolling"},
        },
        {"young", "poisson", "density", "friction"},
        3},

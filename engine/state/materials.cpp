@@ -84,6 +84,7 @@ void MaterialTable::resolve() {
     if (s.friction) p.mu = *s.friction;
     p.zeta_n = s.damping_normal;
     p.zeta_s = s.damping_shear;
+    p.mu_roll = s.rolling;
     if (s.restitution && *s.restitution < 1) {
       const double le = std::log(*s.restitution);
       p.beta = le / std::sqrt(le * le + kPi * kPi);

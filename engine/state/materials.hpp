@@ -31,6 +31,7 @@ struct ContactSpec {
   double damping_normal = 0;          ///< critical-damping ratio of the normal dashpot
   double damping_shear = 0;           ///< critical-damping ratio of the shear dashpot
   std::optional<double> restitution;  ///< coefficient of restitution (hertz_mindlin)
+  double rolling = 0;                 ///< rolling-resistance coefficient mu_r (any model)
 };
 
 /// The resolved parameters the force kernel reads for one material pair.
@@ -42,6 +43,7 @@ struct PairParams {
   double e_star = 0;  ///< effective modulus 1/E* = (1-v1^2)/E1 + (1-v2^2)/E2, Pa (Hertzian models)
   double g_star = 0;  ///< effective shear modulus 1/G* = (2-v1)/G1 + (2-v2)/G2, Pa
   double beta = 0;    ///< ln e / sqrt(ln^2 e + pi^2) (< 0; 0 when elastic)
+  double mu_roll = 0; ///< rolling resistance: a torque mu_roll R* |Fn| against the relative rolling
 };
 
 /// Effective modulus of two materials (an infinite modulus acts as rigid); NaN if one is missing.
