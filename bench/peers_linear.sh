@@ -45,6 +45,8 @@ REPS=${REPS:-3}
 STEPS=${STEPS:-10000}
 SCREE=${SCREE:-build/scree}
 SCREE_SCRIPT=${SCREE_SCRIPT:-bench/linear.lua}
+SCENE=${SCENE:-linear}   # linear (PEERS §2.4) or settle (§2.3: Hertz-Mindlin; Scree runs --set model=hertz_mindlin)
+case $SCENE in linear) SCREE_EXTRA="";; settle) SCREE_EXTRA="--set model=hertz_mindlin";; *) echo "SCENE must be linear or settle" >&2; exit 2;; esac
 SCREE_ONLY=${SCREE_ONLY:-0}
 LIGGGHTS_ONLY=${LIGGGHTS_ONLY:-0}
 RUN_TIMEOUT=${RUN_TIMEOUT:-0}
@@ -93,19 +95,19 @@ done
 # run CODE N CORES REP
 run() {
   local code=$1 n=$2 np=$3 rep=$4
-  local tag="${code}__linear__${n}__${np}__${rep}"
+  local tag="${code}__${SCENE}__${n}__${np}__${rep}"
   local log="$OUT/$tag.log" tim="$OUT/$tag.time"
   local lx ly cmd dir
   read -r lx ly < <(box "$n")
   local data=$WORK/data.$n
   case $code in
     liggghts)
-      cmd="liggghts -in $PEERS_DIR/liggghts/in.linear -var data $data -var lx $lx -var ly $ly -var steps $STEPS -var incdir $PEERS_DIR/liggghts -log none -echo none"
+      cmd="liggghts -in $PEERS_DIR/liggghts/in.$SCENE -var data $data -var lx $lx -var ly $ly -var steps $STEPS -var incdir $PEERS_DIR/liggghts -log none -echo none"
       [ "$np" -gt 1 ] && cmd="mpirun -np $np --bind-to core $cmd"
       dir=$WORK          # LIGGGHTS may drop files (log.cite) into its working folder
       ;;
     scree)
-      cmd="$SCREE run $SCREE_SCRIPT --threads $np --set data=$data --set lx=$lx --set ly=$ly --set steps=$STEPS"
+      cmd="$SCREE run $SCREE_SCRIPT --threads $np --set data=$data --set lx=$lx --set ly=$ly --set steps=$STEPS $SCREE_EXTRA"
       dir=$REPO
       ;;
   esac

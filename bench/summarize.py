@@ -24,6 +24,10 @@ LOOP = re.compile(r"^\s*Loop time of\s+([0-9.eE+-]+)\s+on\s+(\d+)\s+procs?\s+for
 CODES = ("liggghts", "scree")
 NAMES = {"liggghts": "LIGGGHTS", "scree": "Scree"}
 # PEERS.md section 6 note 7: bands that every implementation of the linear scene lands in
+SCENE = os.environ.get("SCENE", "linear")
+TITLES = {"linear": "scene `linear` (../shared/peers/PEERS.md §2.4)",
+          "settle": "scene `settle`, Hertz-Mindlin (../shared/peers/PEERS.md §2.3)"}
+SETTLE_BANDS = {10000: "z_com 0.0655-0.0658 m, coord 4.49-4.52", 50000: "z_com 0.0646-0.0648 m, coord about 4.6"}
 BANDS = {10000: "z_com 0.0655-0.0659 m, coord 4.40-4.43",
          50000: "z_com 0.0646-0.0648 m, coord about 4.5"}
 
@@ -126,11 +130,11 @@ def ratio(a, b):
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     d = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "results")
-    rows = [parse(p) for p in sorted(glob.glob(os.path.join(d, "*__linear__*.log")))]
+    rows = [parse(p) for p in sorted(glob.glob(os.path.join(d, "*__%s__*.log" % SCENE)))]
     rows = [r for r in rows if r is not None and r["code"] in CODES]
     keys = ["code", "scene", "N", "cores", "rep", "steps", "seconds", "procs", "atoms",
             "elapsed", "rss_mb", "ke", "rke", "zcom", "zmax", "coord", "load", "exit", "file"]
-    with open(os.path.join(d, "linear.csv"), "w", newline="") as f:
+    with open(os.path.join(d, SCENE + ".csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
         for r in rows:
@@ -144,7 +148,7 @@ def main():
         groups.setdefault((r["N"], r["cores"]), {}).setdefault(r["code"], []).append(r)
     st = {k: {c: stats(g) for c, g in v.items()} for k, v in groups.items()}
 
-    out = ["# Scree vs LIGGGHTS: scene `linear` (../shared/peers/PEERS.md §2.4)", "",
+    out = ["# Scree vs LIGGGHTS: " + TITLES[SCENE], "",
            "Medians over repetitions. Loop s is each code's own loop timer (setup excluded); "
            "Mparticle-steps/s = N × steps / loop s / 1e6. Peak RSS is from `/usr/bin/time -v` "
            "(under mpirun: the largest rank). B/particle = peak RSS / N, so it includes the fixed "
@@ -171,8 +175,9 @@ def main():
     for key in sorted(st):
         n, cores = key
         out += ["## N = %d, %d core%s" % (n, cores, "" if cores == 1 else "s"), ""]
-        if n in BANDS:
-            out += ["Peer band at the last step (PEERS.md §6 note 7): %s." % BANDS[n], ""]
+        bands = SETTLE_BANDS if SCENE == "settle" else BANDS
+        if n in bands:
+            out += ["Peer band at the last step (PEERS.md §6 note 7): %s." % bands[n], ""]
         out += ["| code | reps | steps | loop s (median) | min-max s | Mparticle-steps/s | "
                 "peak RSS MB | B/particle | z_com m | z_max m | coord | KE J | load |",
                 "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -215,7 +220,7 @@ def main():
         out += ["## Runs without a loop time (failed or killed)", ""]
         out += ["* %s" % f for f in failed] + [""]
     text = "\n".join(out)
-    with open(os.path.join(d, "linear.md"), "w") as f:
+    with open(os.path.join(d, SCENE + ".md"), "w") as f:
         f.write(text)
     print(text)
 

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Copy the generated benchmark tables (bench/results/linear.md, made by bench/summarize.py)
+"""Copy the generated benchmark tables (bench/results/SCENE.md, made by bench/summarize.py;
+SCENE = linear by default, or settle)
 into docs/benchmarks.md between its BEGIN/END markers, so that no number is typed by hand.
 
     python3 bench/summarize.py && python3 bench/update_docs.py
@@ -9,11 +10,12 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DOC = os.path.join(HERE, "..", "docs", "benchmarks.md")
-BEGIN, END = "<!-- BEGIN bench/results/linear.md -->", "<!-- END bench/results/linear.md -->"
+SCENE = os.environ.get("SCENE", "linear")
+BEGIN, END = "<!-- BEGIN bench/results/%s.md -->" % SCENE, "<!-- END bench/results/%s.md -->" % SCENE
 
 
 def main():
-    src = os.path.join(sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "results"), "linear.md")
+    src = os.path.join(sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "results"), SCENE + ".md")
     with open(src) as f:
         table = f.read().strip()
     with open(DOC) as f:
