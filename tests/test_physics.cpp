@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -447,4 +448,65 @@ TEST_CASE("rolling resistance: a ball spinning in place on a frictionless plane 
   World& w = rw.w;
   while (w.time() < 0.2) w.step();
   REQUIRE(w.balls().spin[w.row(rw.h)].x() == Approx(w0 - 2.5 * mu_r * g / r * w.time()).epsilon(2e-3));
+}
+
+TEST_CASE("a dense packing at rest stays bounded for 1e5 undamped steps at the automatic step", "[physics]") {
+  // VALIDATION §5: higher coordination lowers the stable step; the safety factor must cover it
+  WorldOptions o;
+  o.gravity = Vec3(0, 0, -9.81);
+  o.safety = 0.8;
+  o.seed = 5;
+  World w(o);
+  const auto m = w.add_material(make_material("a", 2650, 1e5, 1e5, 0.5, 0.3));
+  ContactSpec cs;
+  cs.a = m;
+  cs.b = m;
+  cs.damping_normal = 0.3;
+  w.set_contact(cs);
+  cs.b = 0;
+  w.set_contact(cs);
+  w.add_plane(Vec3::Zero(), Vec3::UnitZ(), 0);
+  w.add_plane(Vec3::Zero(), Vec3::UnitX(), 0);
+  w.add_plane(Vec3(0.06, 0, 0), Vec3::UnitX(), 0);
+  w.add_plane(Vec3::Zero(), Vec3::UnitY(), 0);
+  w.add_plane(Vec3(0, 0.06, 0), Vec3::UnitY(), 0);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0, 1);
+  BallSpec s;
+  s.material = m;
+  for (int k = 0; k < 3000 && w.balls().size() < 400; ++k) {
+    s.radius = 0.0025 + 0.001 * u(rng);
+    s.pos = Vec3(s.radius + (0.06 - 2 * s.radius) * u(rng), s.radius + (0.06 - 2 * s.radius) * u(rng), 0.005 + 0.1 * u(rng));
+    bool ok = true;
+    for (std::size_t j = 0; j < w.balls().size(); ++j)
+      if ((w.balls().pos[j] - s.pos).norm() < s.radius + w.balls().radius[j]) ok = false;
+    if (ok) w.add_ball(s);
+  }
+  w.solve(1e-4, 200000);  // settle with damping
+  // then no damping at all, and a small kick to every ball
+  w.materials().mutable_material(m).local_damping = 0;
+  cs.damping_normal = 0;
+  cs.b = m;
+  w.set_contact(cs);
+  cs.b = 0;
+  w.set_contact(cs);
+  for (std::size_t i = 0; i < w.balls().size(); ++i) w.balls().vel[i] += Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 1e-3;
+  w.touch_balls(false);
+  w.enable_energy();
+  const Energy e0 = w.energy();
+  const double total0 = e0.kinetic + e0.gravity + e0.strain;
+  REQUIRE(w.contact_count() > w.balls().size());  // dense: more than one contact per ball
+  double worst = 0, kmax = 0;
+  for (int i = 0; i < 100000; ++i) {
+    w.step();
+    if (i % 1000 == 0) {
+      const Energy e = w.energy();
+      worst = std::max(worst, e.kinetic + e.gravity + e.strain + e.friction - total0);
+      kmax = std::max(kmax, e.kinetic);
+    }
+  }
+  CAPTURE(e0.kinetic, e0.strain, kmax, worst, w.dt());
+  // an unstable step makes energy grow without bound; a stable one keeps the budget (the grains
+  // may still creep and turn some gravity into motion, which the budget accounts for)
+  REQUIRE(worst < 0.01 * e0.strain);
 }
