@@ -92,6 +92,7 @@ std::int32_t World::add_material(const Material& m) {
 
 void World::set_contact(const ContactSpec& spec) {
   mats_.set_contact(spec);
+  list_valid_ = false;  // a model with extra history needs its arrays at the next build
   dt_dirty_ = true;
   forces_valid_ = false;
 }
@@ -224,7 +225,8 @@ CriticalStep World::critical_step() {
       if (!present[static_cast<std::size_t>(b)]) continue;
       const PairParams& p = mats_.pair(a, b);
       // a dashpot of ratio zeta shortens the stable step by sqrt(1 + zeta^2) - zeta
-      const double fn = std::sqrt(1 + p.zeta_n * p.zeta_n) - p.zeta_n;
+      const double fn = (std::sqrt(1 + p.zeta_n * p.zeta_n) - p.zeta_n) /
+                        (p.model == kModelWaltonBraun ? std::sqrt(p.wb_ratio) : 1.0);  // unloading is stiffer
       const double fs = std::sqrt(1 + p.zeta_s * p.zeta_s) - p.zeta_s;
       if (p.kn / (fn * fn) > kn_max[static_cast<std::size_t>(a)] / (damp_n[static_cast<std::size_t>(a)] * damp_n[static_cast<std::size_t>(a)])) {
         kn_max[static_cast<std::size_t>(a)] = p.kn;
@@ -385,13 +387,14 @@ void World::update_neighbors(bool force_rebuild) {
           std::swap(a, b);
           h.ft = -h.ft;
         }
-        old.push_back({key_of(a, b), h});
+        old.push_back({key_of(a, b), h, aux_.empty() ? 0.0 : aux_[static_cast<std::size_t>(k)]});
       }
     }
     for (std::size_t i = 0; i + 1 < wstart_.size() && i < old_ids_.size(); ++i)
       for (std::int32_t k = wstart_[i]; k < wstart_[i + 1]; ++k)
         if (wtouch_[static_cast<std::size_t>(k)])
-          old_wall.push_back({key_of(old_ids_[i], planes_[static_cast<std::size_t>(wplane_[static_cast<std::size_t>(k)])].id), whist_[static_cast<std::size_t>(k)]});
+          old_wall.push_back({key_of(old_ids_[i], planes_[static_cast<std::size_t>(wplane_[static_cast<std::size_t>(k)])].id),
+                              whist_[static_cast<std::size_t>(k)], waux_.empty() ? 0.0 : waux_[static_cast<std::size_t>(k)]});
     auto by_key = [](const KeyedHistory& x, const KeyedHistory& y) { return x.key < y.key; };
     std::sort(old.begin(), old.end(), by_key);
     std::sort(old_wall.begin(), old_wall.end(), by_key);
@@ -403,6 +406,8 @@ void World::update_neighbors(bool force_rebuild) {
     std::swap(old_wstart_, wstart_);
     std::swap(old_wplane_, wplane_);
     std::swap(old_whist_, whist_);
+    std::swap(old_aux_, aux_);
+    std::swap(old_waux_, waux_);
     std::swap(old_wtouch_, wtouch_);
   }
   double rmax = 0;
@@ -436,6 +441,10 @@ void World::update_neighbors(bool force_rebuild) {
   }
   hist_.assign(np, ContactHistory{});
   touch_.assign(np, 0);
+  need_aux_ = false;
+  for (const ContactSpec& cs : mats_.contacts()) need_aux_ = need_aux_ || cs.model == "walton_braun";
+  if (need_aux_) aux_.assign(np, 0.0);
+  else aux_.clear();
   // only cross pairs write these: untouched pages of a default-initialised buffer stay unmapped
   if (pf_.size() < np) {
     pf_ = std::vector<Vec3, NoInitAllocator<Vec3>>(np);
@@ -459,6 +468,8 @@ void World::update_neighbors(bool force_rebuild) {
   const std::size_t nw = wplane_.size();
   whist_.assign(nw, ContactHistory{});
   wtouch_.assign(nw, 0);
+  if (need_aux_) waux_.assign(nw, 0.0);
+  else waux_.clear();
   wf_.assign(nw, Vec3::Zero());
   if (acc_.tracking) {
     we_strain_.assign(nw, 0);
@@ -482,6 +493,7 @@ void World::update_neighbors(bool force_rebuild) {
           if (swapped) h.ft = -h.ft;
           hist_[static_cast<std::size_t>(k)] = h;
           touch_[static_cast<std::size_t>(k)] = 1;
+          if (need_aux_) aux_[static_cast<std::size_t>(k)] = e->aux;
         }
       }
     });
@@ -492,6 +504,7 @@ void World::update_neighbors(bool force_rebuild) {
         if (const KeyedHistory* e = find(old_wall, key_of(balls_.id[i], planes_[static_cast<std::size_t>(wplane_[static_cast<std::size_t>(k)])].id))) {
           whist_[static_cast<std::size_t>(k)] = e->h;
           wtouch_[static_cast<std::size_t>(k)] = 1;
+          if (need_aux_) waux_[static_cast<std::size_t>(k)] = e->aux;
         }
   }
   if (rows_same) {
@@ -505,6 +518,7 @@ void World::update_neighbors(bool force_rebuild) {
         if (a < a_end && old_pairs_.other[static_cast<std::size_t>(a)] == j && old_touch_[static_cast<std::size_t>(a)]) {
           hist_[static_cast<std::size_t>(k)] = old_hist_[static_cast<std::size_t>(a)];
           touch_[static_cast<std::size_t>(k)] = 1;
+          if (need_aux_ && !old_aux_.empty()) aux_[static_cast<std::size_t>(k)] = old_aux_[static_cast<std::size_t>(a)];
         }
       }
       std::int32_t b = old_wstart_[i];
@@ -515,6 +529,7 @@ void World::update_neighbors(bool force_rebuild) {
         if (b < b_end && old_wplane_[static_cast<std::size_t>(b)] == w && old_wtouch_[static_cast<std::size_t>(b)]) {
           whist_[static_cast<std::size_t>(k)] = old_whist_[static_cast<std::size_t>(b)];
           wtouch_[static_cast<std::size_t>(k)] = 1;
+          if (need_aux_ && !old_waux_.empty()) waux_[static_cast<std::size_t>(k)] = old_waux_[static_cast<std::size_t>(b)];
         }
       }
     });
@@ -547,6 +562,7 @@ void World::compute_forces(double dt_hist) {
       if (touch_[k]) {
         touch_[k] = 0;
         hist_[k] = ContactHistory{};
+        if (need_aux_) aux_[k] = 0;
         if (track) pe_strain_[k] = 0;
       }
       return false;
@@ -564,7 +580,7 @@ void World::compute_forces(double dt_hist) {
     f.dt = dt_hist;
     touch_[k] = 1;
     const PairParams& p = mats_.pair(mat[i], mat[j]);
-    ContactResult r = contact_force(f, p, hist_[k]);
+    ContactResult r = contact_force(f, p, hist_[k], need_aux_ ? &aux_[k] : nullptr);
     F = r.force;
     fn += r.normal;
     const Vec3 nxt = f.n.cross(r.ft);
@@ -594,6 +610,7 @@ void World::compute_forces(double dt_hist) {
         if (wtouch_[k]) {
           wtouch_[k] = 0;
           whist_[k] = ContactHistory{};
+          if (need_aux_) waux_[k] = 0;
           if (track) we_strain_[k] = 0;
         }
         wf_[k].setZero();
@@ -611,7 +628,7 @@ void World::compute_forces(double dt_hist) {
       f.dt = dt_hist;
       wtouch_[k] = 1;
       const PairParams& p = mats_.pair(mat[i], pl.material);
-      ContactResult r = contact_force(f, p, whist_[k]);
+      ContactResult r = contact_force(f, p, whist_[k], need_aux_ ? &waux_[k] : nullptr);
       fsum += r.force;
       tsum += -ci * f.n.cross(r.ft);
       if (p.mu_roll > 0) tsum += rolling_moment(f, p, spin[i], r);
@@ -942,7 +959,12 @@ void World::enable_energy() {
   we_fric_.assign(wplane_.size(), 0);
   we_bound_.assign(wplane_.size(), 0);
   // fill the strain terms now, without advancing any history (nothing moves)
-  if (list_valid_ && !balls_.empty()) compute_forces(0.0);
+  if (!balls_.empty()) {
+    if (mats_.changed()) mats_.resolve();
+    update_neighbors(!list_valid_);
+    compute_forces(0.0);
+    forces_valid_ = true;
+  }
 }
 
 Energy World::energy() {

@@ -82,8 +82,9 @@ const std::vector<CallSpec>& calls() {
            {"friction", T::number, false, 0, kI, false, false, "Coulomb friction coefficient"},
            {"damping", T::table, false, 0, 0, false, false,
             "{ viscous = zeta } or { viscous = { normal = zeta_n, shear = zeta_s } }: critical-damping ratios in [0, 1]"},
-           {"restitution", T::number, false, 0, 1, true, false, "coefficient of restitution (hertz_mindlin)"},
+           {"restitution", T::number, false, 0, 1, true, false, "coefficient of restitution (hertz_mindlin; walton_braun mode 1)"},
            {"rolling", T::number, false, 0, kI, false, false, "rolling-resistance coefficient mu_r (any model; constant torque mu_r R* |Fn|)"},
+           {"unload_growth", T::number, false, 0, kI, true, false, "walton_braun mode 2: S in k2 = k1 + S Fmax, 1/m"},
        }},
       {"ball", "w:ball{ ... } -> ball",
        "Create one ball. Fields are properties: pos vel spin force torque radius mass id material; pos, vel, "

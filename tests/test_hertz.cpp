@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <optional>
 
 #include "engine/core/error.hpp"
 #include "helpers.hpp"
@@ -157,4 +158,58 @@ TEST_CASE("hertz_mindlin: missing properties are named; the step is the Rayleigh
   w.materials().mutable_material(id).young = 4.8e10;
   // Rayleigh time pi R sqrt(rho/G)/(0.1631 nu + 0.8766); VALIDATION §0 gives 1.293e-5 s for T1 glass
   REQUIRE(w.critical_step().dt == Approx(1.293e-5).epsilon(2e-3));
+}
+
+namespace {
+// one head-on Walton-Braun impact of two equal balls at approach speed v; returns e
+double wb_impact(double v, std::optional<double> e, std::optional<double> growth) {
+  const double r = 0.01, rho = 2500, k1 = 1e5;
+  World w = test::make_world(1e-7);
+  Material m;
+  m.name = "rock";
+  m.density = rho;
+  m.kn = 2 * k1;  // two in series: contact k1
+  m.ks = 2 * k1;
+  m.friction = 0.5;
+  const auto id = w.add_material(m);
+  ContactSpec cs;
+  cs.a = cs.b = id;
+  cs.model = "walton_braun";
+  cs.restitution = e;
+  cs.unload_growth = growth;
+  w.set_contact(cs);
+  BallSpec s;
+  s.material = id;
+  s.radius = r;
+  s.pos = Vec3(0, 0, r + 1e-9);
+  s.vel = Vec3(0, 0, -v / 2);
+  const Handle a = w.add_ball(s);
+  s.pos = Vec3(0, 0, -r - 1e-9);
+  s.vel = Vec3(0, 0, v / 2);
+  const Handle b = w.add_ball(s);
+  bool touched = false;
+  for (int i = 0; i < 10000000; ++i) {
+    w.step();
+    const double gap = w.balls().pos[w.row(a)].z() - w.balls().pos[w.row(b)].z() - 2 * r;
+    if (gap < 0) touched = true;
+    else if (touched) break;
+  }
+  return (w.balls().vel[w.row(a)].z() - w.balls().vel[w.row(b)].z()) / v;
+}
+}  // namespace
+
+TEST_CASE("walton_braun mode 1: e = sqrt(k1/k2) at every impact speed", "[physics]") {
+  for (double v : {0.05, 0.5, 2.0}) {
+    CAPTURE(v);
+    REQUIRE(wb_impact(v, 0.6, std::nullopt) == Approx(0.6).margin(2e-3));
+  }
+}
+
+TEST_CASE("walton_braun mode 2: e = sqrt(w0/(S v0 + w0)), w0 = sqrt(2 k1/m) (thesis eqs. 2.3.10-2.3.12)", "[physics]") {
+  const double k1 = 1e5, m = test::sphere_mass(0.01, 2500), S = 500.0;
+  const double w0 = std::sqrt(2 * k1 / m);
+  for (double v : {0.1, 1.0}) {
+    CAPTURE(v);
+    REQUIRE(wb_impact(v, std::nullopt, S) == Approx(std::sqrt(w0 / (S * v + w0))).margin(2e-3));
+  }
 }

@@ -75,7 +75,7 @@ TEST_CASE("types, materials and ranges are checked", "[lua]") {
   r = run_script("local w = scree.world{}\nw:material{ name = 'x', density = 1000, kn = -5 }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: material: kn must be > 0 (got -5)"));
   r = run_script(std::string(kHead) + "w:contact{ between = { m, m }, model = 'hooke' }\n");
-  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: unknown contact model 'hooke' (registered: linear, hertz_mindlin)"));
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: unknown contact model 'hooke' (registered: linear, hertz_mindlin, walton_braun)"));
   r = run_script(std::string(kHead) + "w:contact{ between = { m, m }, damping = { viscous = 1.5 } }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: damping viscous must be a critical-damping ratio in [0, 1] (got 1.5)"));
 }

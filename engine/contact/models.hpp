@@ -2,15 +2,18 @@
 // Dispatch from a pair's model index (its registry row) to the model's force function.
 #include "engine/contact/hertz_mindlin.hpp"
 #include "engine/contact/linear.hpp"
+#include "engine/contact/walton_braun.hpp"
 
 namespace scree {
 
 /// Model indices, in registry order (engine/contact/registry.cpp).
-enum ContactModelId : std::int32_t { kModelLinear = 0, kModelHertzMindlin = 1 };
+enum ContactModelId : std::int32_t { kModelLinear = 0, kModelHertzMindlin = 1, kModelWaltonBraun = 2 };
 
-/// The force of one contact under its pair's model.
-[[gnu::always_inline]] inline ContactResult contact_force(const ContactFrame& f, const PairParams& p, ContactHistory& h) {
+/// The force of one contact under its pair's model. `aux` is the contact's extra history,
+/// allocated only while some pair uses a model that needs it (walton_braun).
+[[gnu::always_inline]] inline ContactResult contact_force(const ContactFrame& f, const PairParams& p, ContactHistory& h, double* aux) {
   if (p.model == kModelHertzMindlin) return hertz_mindlin_force(f, p, h);
+  if (p.model == kModelWaltonBraun) return walton_braun_force(f, p, h, *aux);
   return linear_force(f, p, h);
 }
 

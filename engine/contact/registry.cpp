@@ -32,6 +32,21 @@ const std::vector<ContactModelInfo>& contact_models() {
        },
        {"young", "poisson", "density", "friction"},
        3},
+      {"walton_braun",
+       "Walton-Braun hysteretic normal force (thesis eqs. 2.3.8-2.3.12, fig. 2.6): loading k1 = kn, unloading "
+       "k2 through the residual overlap, reloading along the unloading line until it meets the loading line. "
+       "Mode 1: restitution e gives k2 = k1/e^2; mode 2: unload_growth S gives k2 = k1 + S Fmax. The tangential "
+       "force is the linear model's Coulomb-limited spring (ks).",
+       {
+           {"restitution", "", 0, 1, "1 (k2 = k1)", "mode 1: coefficient of restitution, k2 = k1/e^2"},
+           {"unload_growth", "1/m", 0, 1e300, "mode 1", "mode 2: S in k2 = k1 + S Fmax (thesis eq. 2.3.10)"},
+           {"kn", "N/m", 0, 1e300, "series combination of the two materials' kn", "loading stiffness k1"},
+           {"ks", "N/m", 0, 1e300, "series combination of the two materials' ks", "shear contact stiffness"},
+           {"friction", "", 0, 1e300, "the smaller of the two materials' friction", "Coulomb friction coefficient"},
+           {"rolling", "", 0, 1e300, "no rolling resistance", "rolling-resistance coefficient: a moment rolling R* |Fn| against rolling"},
+       },
+       {"kn", "ks", "friction"},
+       4},
   };
   return rows;
 }

@@ -85,6 +85,8 @@ void MaterialTable::resolve() {
     p.zeta_n = s.damping_normal;
     p.zeta_s = s.damping_shear;
     p.mu_roll = s.rolling;
+    if (s.restitution) p.wb_ratio = 1.0 / (*s.restitution * *s.restitution);
+    if (s.unload_growth) p.wb_growth = *s.unload_growth;
     if (s.restitution && *s.restitution < 1) {
       const double le = std::log(*s.restitution);
       p.beta = le / std::sqrt(le * le + kPi * kPi);

@@ -32,6 +32,7 @@ struct ContactSpec {
   double damping_shear = 0;           ///< critical-damping ratio of the shear dashpot
   std::optional<double> restitution;  ///< coefficient of restitution (hertz_mindlin)
   double rolling = 0;                 ///< rolling-resistance coefficient mu_r (any model)
+  std::optional<double> unload_growth; ///< Walton-Braun mode 2: k2 = k1 + S Fmax, S in 1/m
 };
 
 /// The resolved parameters the force kernel reads for one material pair.
@@ -44,6 +45,8 @@ struct PairParams {
   double g_star = 0;  ///< effective shear modulus 1/G* = (2-v1)/G1 + (2-v2)/G2, Pa
   double beta = 0;    ///< ln e / sqrt(ln^2 e + pi^2) (< 0; 0 when elastic)
   double mu_roll = 0; ///< rolling resistance: a torque mu_roll R* |Fn| against the relative rolling
+  double wb_ratio = 1; ///< Walton-Braun mode 1: k2 / k1 = 1 / e^2
+  double wb_growth = 0; ///< Walton-Braun mode 2: S of k2 = k1 + S Fmax, 1/m (0: mode 1)
 };
 
 /// Effective modulus of two materials (an infinite modulus acts as rigid); NaN if one is missing.
