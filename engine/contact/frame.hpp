@@ -1,5 +1,7 @@
 #pragma once
 // The contact frame a model sees, the history it keeps, and what it returns.
+#include <cmath>
+
 #include "engine/core/types.hpp"
 #include "engine/state/materials.hpp"
 
@@ -30,5 +32,16 @@ struct ContactResult {
   double damping_work = 0;    ///< energy the dashpots dissipated this step, J
   double friction_work = 0;   ///< energy slip dissipated this step, J
 };
+
+/// A tangential history vector turned into the current contact plane (normal n), keeping its
+/// length: the contact frame rotates between steps, the stored spring must follow it.
+inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& n) {
+  const double old2 = v.squaredNorm();
+  if (!(old2 > 0)) return v;
+  Vec3 w = v - v.dot(n) * n;
+  const double new2 = w.squaredNorm();
+  if (new2 > 0) w *= std::sqrt(old2 / new2);
+  return w;
+}
 
 }  // namespace scree

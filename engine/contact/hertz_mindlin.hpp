@@ -22,13 +22,7 @@ namespace scree {
   const double gt = damp * std::sqrt(kt * f.m_eff);
   const double fn = fn_spring - gn * f.vn;
   // tangential displacement, kept in the contact plane with its length
-  Vec3 xi = h.ft;
-  const double old2 = xi.squaredNorm();
-  xi -= xi.dot(f.n) * f.n;
-  if (old2 > 0) {
-    const double new2 = xi.squaredNorm();
-    if (new2 > 0) xi *= std::sqrt(old2 / new2);
-  }
+  Vec3 xi = rotate_into_plane(h.ft, f.n);
   const Vec3 xi_old = xi;
   xi += f.vt * f.dt;
   const Vec3 trial = -kt * xi - gt * f.vt;

@@ -14,13 +14,7 @@ namespace scree {
   const double fn_spring = p.kn * f.overlap;
   const double fn = fn_spring - cn * f.vn;
   // shear: rotate the stored force into the current contact plane, keeping its magnitude
-  Vec3 fs = h.ft;
-  const double old_mag2 = fs.squaredNorm();
-  fs -= fs.dot(f.n) * f.n;
-  if (old_mag2 > 0) {
-    const double new_mag2 = fs.squaredNorm();
-    if (new_mag2 > 0) fs *= std::sqrt(old_mag2 / new_mag2);
-  }
+  Vec3 fs = rotate_into_plane(h.ft, f.n);
   const Vec3 fs_old = fs;
   const Vec3 ds = f.vt * f.dt;  // relative shear displacement increment of i against j
   fs -= p.ks * ds;

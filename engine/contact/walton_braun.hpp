@@ -33,13 +33,7 @@ inline double walton_braun_k2(const PairParams& p, double dmax) {
   const double d0 = dmax * (1 - k1 / k2);
   const double fn = std::max(0.0, k2 * (f.overlap - d0));  // equals k1 d on the loading line
   // tangential: incremental spring rotated with the contact plane, Coulomb slip
-  Vec3 fs = h.ft;
-  const double old2 = fs.squaredNorm();
-  fs -= fs.dot(f.n) * f.n;
-  if (old2 > 0) {
-    const double new2 = fs.squaredNorm();
-    if (new2 > 0) fs *= std::sqrt(old2 / new2);
-  }
+  Vec3 fs = rotate_into_plane(h.ft, f.n);
   const Vec3 fs_old = fs;
   const Vec3 ds = f.vt * f.dt;
   fs -= p.ks * ds;
