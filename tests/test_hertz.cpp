@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 
+#include "engine/contact/walton_braun.hpp"
 #include "engine/core/error.hpp"
 #include "helpers.hpp"
 
@@ -212,4 +213,42 @@ TEST_CASE("walton_braun mode 2: e = sqrt(w0/(S v0 + w0)), w0 = sqrt(2 k1/m) (the
     CAPTURE(v);
     REQUIRE(wb_impact(v, std::nullopt, S) == Approx(std::sqrt(w0 / (S * v + w0))).margin(2e-3));
   }
+}
+
+
+TEST_CASE("walton_braun follows the load-unload-reload path of thesis fig. 2.6", "[physics]") {
+  PairParams p;
+  p.model = 2;
+  p.kn = 1e5;  // k1
+  p.ks = 1e5;
+  p.mu = 0.5;
+  p.wb_ratio = 4.0;  // k2 = 4 k1 (e = 0.5)
+  const double k1 = p.kn, k2 = 4 * k1;
+  ContactHistory h;
+  double dmax = 0;
+  auto force_at = [&](double d) {
+    ContactFrame f;
+    f.n = Vec3::UnitZ();
+    f.overlap = d;
+    f.vn = 0;
+    f.vt = Vec3::Zero();
+    f.r_eff = 0.005;
+    f.m_eff = 1e-3;
+    f.dt = 1e-6;
+    return walton_braun_force(f, p, h, dmax).force.z();
+  };
+  // a -> b: loading along k1
+  for (double d = 0; d <= 1e-3 + 1e-12; d += 1e-4) REQUIRE(force_at(d) == Approx(k1 * d).margin(1e-9));
+  // b -> c: unloading along k2 towards the residual overlap d0 = dmax (1 - k1/k2) = 0.75e-3
+  const double d0 = 1e-3 * (1 - k1 / k2);
+  REQUIRE(force_at(0.9e-3) == Approx(k2 * (0.9e-3 - d0)));
+  REQUIRE(force_at(0.8e-3) == Approx(k2 * (0.8e-3 - d0)));
+  REQUIRE(force_at(0.7e-3) == 0.0);  // below d0: no tension
+  // c -> b: reloading retraces the unloading line up to the loading line
+  REQUIRE(force_at(0.8e-3) == Approx(k2 * (0.8e-3 - d0)));
+  REQUIRE(force_at(1e-3) == Approx(k1 * 1e-3));
+  // b -> d: loading again along k1, then d -> e: unloading from the new maximum
+  REQUIRE(force_at(1.2e-3) == Approx(k1 * 1.2e-3));
+  const double d0_new = 1.2e-3 * (1 - k1 / k2);
+  REQUIRE(force_at(1.0e-3) == Approx(k2 * (1.0e-3 - d0_new)));
 }
