@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "engine/contact/models.hpp"
+#include "engine/contact/registry.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
 
@@ -256,7 +257,8 @@ CriticalStep World::critical_step() {
             throw Error("contact " + pair + " uses model 'hertz_mindlin', which needs poisson in [0, 0.5) of material '" + mc.name + "'");
         }
       } else if (!(p.kn > 0) || !(p.ks > 0)) {
-        throw Error("contact " + pair + " uses model 'linear', which needs kn and ks (give material '" +
+        throw Error("contact " + pair + " uses model '" + std::string(contact_models()[static_cast<std::size_t>(p.model)].name) +
+                    "', which needs kn and ks (give material '" +
                     (mats_[a].kn > 0 ? mats_[b].name : mats_[a].name) + "' kn, or assign another model with w:contact)");
       }
     }
