@@ -727,16 +727,12 @@ int w_box(lua_State* L) {
   return 1;
 }
 
-void write_row_meta_once(LWorld* lw) {
-  if (lw->ctx) write_tables_meta(*lw->w, lw->ctx);
-}
-
 int w_run(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   check_opts(L, 2, spec_of("run"));
   const bool s = has(L, 2, "steps"), t = has(L, 2, "time");
   if (s == t) fail("run: give exactly one of steps and time");
-  write_row_meta_once(lw);
+  write_tables_meta(*lw->w, lw->ctx);  // the pair table may have changed since the last run
   lua_State* prev = lw->running;
   lw->running = L;
   struct Restore {
@@ -757,7 +753,7 @@ int w_solve(lua_State* L) {
   check_opts(L, 2, spec_of("solve"));
   const double ratio = opt_num(L, 2, "ratio", 1e-5);
   const auto max_steps = static_cast<std::int64_t>(opt_num(L, 2, "max_steps", 1e7));
-  write_row_meta_once(lw);
+  write_tables_meta(*lw->w, lw->ctx);  // the pair table may have changed since the last run
   lua_State* prev = lw->running;
   lw->running = L;
   struct Restore {

@@ -26,6 +26,15 @@ inline Material make_material(const char* name, double density, double kn, doubl
   return m;
 }
 
+/// The floor and four side walls of an open box [0, lx] x [0, ly], rigid.
+inline void add_open_box(World& w, double lx, double ly) {
+  w.add_plane(Vec3::Zero(), Vec3::UnitZ(), 0);
+  w.add_plane(Vec3::Zero(), Vec3::UnitX(), 0);
+  w.add_plane(Vec3(lx, 0, 0), Vec3::UnitX(), 0);
+  w.add_plane(Vec3::Zero(), Vec3::UnitY(), 0);
+  w.add_plane(Vec3(0, ly, 0), Vec3::UnitY(), 0);
+}
+
 inline double sphere_mass(double r, double rho) { return 4.0 / 3.0 * kPi * r * r * r * rho; }
 
 }  // namespace scree::test

@@ -21,11 +21,7 @@ std::uint64_t run_bed(int threads) {
   cs.damping_normal = 0.2;
   cs.damping_shear = 0.1;
   w.set_contact(cs);
-  w.add_plane(Vec3::Zero(), Vec3::UnitZ(), 0);
-  w.add_plane(Vec3::Zero(), Vec3::UnitX(), 0);
-  w.add_plane(Vec3(0.25, 0, 0), Vec3::UnitX(), 0);
-  w.add_plane(Vec3::Zero(), Vec3::UnitY(), 0);
-  w.add_plane(Vec3(0, 0.25, 0), Vec3::UnitY(), 0);
+  test::add_open_box(w, 0.25, 0.25);
   GenerateSpec g;
   g.lo = Vec3(0, 0, 0);
   g.hi = Vec3(0.25, 0.25, 0.1);

@@ -361,11 +361,7 @@ TEST_CASE("energy balance closes in a damped, frictional bed", "[physics]") {
   ContactSpec cw = cs;
   cw.b = 0;
   w.set_contact(cw);
-  w.add_plane(Vec3::Zero(), Vec3::UnitZ(), 0);
-  w.add_plane(Vec3::Zero(), Vec3::UnitX(), 0);
-  w.add_plane(Vec3(0.1, 0, 0), Vec3::UnitX(), 0);
-  w.add_plane(Vec3::Zero(), Vec3::UnitY(), 0);
-  w.add_plane(Vec3(0, 0.1, 0), Vec3::UnitY(), 0);
+  test::add_open_box(w, 0.1, 0.1);
   // a moving lid does work on the bed: the boundary term
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
@@ -465,11 +461,7 @@ TEST_CASE("a dense packing at rest stays bounded for 1e5 undamped steps at the a
   w.set_contact(cs);
   cs.b = 0;
   w.set_contact(cs);
-  w.add_plane(Vec3::Zero(), Vec3::UnitZ(), 0);
-  w.add_plane(Vec3::Zero(), Vec3::UnitX(), 0);
-  w.add_plane(Vec3(0.06, 0, 0), Vec3::UnitX(), 0);
-  w.add_plane(Vec3::Zero(), Vec3::UnitY(), 0);
-  w.add_plane(Vec3(0, 0.06, 0), Vec3::UnitY(), 0);
+  test::add_open_box(w, 0.06, 0.06);
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> u(0, 1);
   BallSpec s;

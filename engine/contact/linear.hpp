@@ -46,7 +46,4 @@ namespace scree {
   return r;
 }
 
-/// Stiffest normal and shear stiffness of the linear model for a pair (for the critical step).
-inline double linear_kn(const PairParams& p) { return p.kn; }
-
 }  // namespace scree

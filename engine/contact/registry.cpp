@@ -4,6 +4,14 @@
 
 namespace scree {
 
+namespace {
+// parameters several models take, in the same words
+const ParamSpec kFriction{"friction", "", 0, 1e300, "the smaller of the two materials' friction", "Coulomb friction coefficient"};
+const ParamSpec kRolling{"rolling", "", 0, 1e300, "no rolling resistance",
+                         "rolling-resistance coefficient: a moment rolling R* |Fn| against rolling"};
+const ParamSpec kShear{"ks", "N/m", 0, 1e300, "series combination of the two materials' ks", "shear contact stiffness"};
+}  // namespace
+
 const std::vector<ContactModelInfo>& contact_models() {
   static const std::vector<ContactModelInfo> rows = {
       {"linear",
@@ -12,11 +20,11 @@ const std::vector<ContactModelInfo>& contact_models() {
        "critical-damping ratios. The contact ends when the overlap returns to zero (the dashpot may pull).",
        {
            {"kn", "N/m", 0, 1e300, "series combination of the two materials' kn", "normal contact stiffness"},
-           {"ks", "N/m", 0, 1e300, "series combination of the two materials' ks", "shear contact stiffness"},
-           {"friction", "", 0, 1e300, "the smaller of the two materials' friction", "Coulomb friction coefficient"},
+           kShear,
+           kFriction,
            {"damping", "", 0, 1e300, "no dashpots",
             "{ viscous = zeta } or { viscous = { normal = zeta_n, shear = zeta_s } }: critical-damping ratios"},
-           {"rolling", "", 0, 1e300, "no rolling resistance", "rolling-resistance coefficient: a moment rolling R* |Fn| against rolling"},
+           kRolling,
        },
        {"kn", "ks", "friction"},
        3},
@@ -27,8 +35,8 @@ const std::vector<ContactModelInfo>& contact_models() {
        "impact speed because the contact ends at zero overlap. The critical step is the Rayleigh time.",
        {
            {"restitution", "", 0, 1, "1 (elastic)", "coefficient of restitution e in (0, 1]"},
-           {"friction", "", 0, 1e300, "the smaller of the two materials' friction", "Coulomb friction coefficient"},
-           {"rolling", "", 0, 1e300, "no rolling resistance", "rolling-resistance coefficient: a moment rolling R* |Fn| against rolling"},
+           kFriction,
+           kRolling,
        },
        {"young", "poisson", "density", "friction"},
        3},
@@ -41,9 +49,9 @@ const std::vector<ContactModelInfo>& contact_models() {
            {"restitution", "", 0, 1, "1 (k2 = k1)", "mode 1: coefficient of restitution, k2 = k1/e^2"},
            {"unload_growth", "1/m", 0, 1e300, "mode 1", "mode 2: S in k2 = k1 + S Fmax (thesis eq. 2.3.10)"},
            {"kn", "N/m", 0, 1e300, "series combination of the two materials' kn", "loading stiffness k1"},
-           {"ks", "N/m", 0, 1e300, "series combination of the two materials' ks", "shear contact stiffness"},
-           {"friction", "", 0, 1e300, "the smaller of the two materials' friction", "Coulomb friction coefficient"},
-           {"rolling", "", 0, 1e300, "no rolling resistance", "rolling-resistance coefficient: a moment rolling R* |Fn| against rolling"},
+           kShear,
+           kFriction,
+           kRolling,
        },
        {"kn", "ks", "friction"},
        4},
