@@ -1,0 +1,110 @@
+#pragma once
+// Triangle meshes: STL import, topology (shared edges and vertices), closest-point queries that
+// name the feature (face, edge, vertex) they land on, point-in-mesh, and the mass properties of
+// a closed mesh. Everything here works in the mesh's own (local) frame; walls and bodies place
+// a mesh in the world with a pose.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/core/types.hpp"
+
+namespace scree {
+
+/// An indexed triangle mesh with its topology.
+struct TriMesh {
+  std::vector<Vec3> verts;                       ///< vertex positions, m (after scaling)
+  std::vector<std::array<std::int32_t, 3>> tris; ///< vertex indices, counter-clockwise seen from outside
+  // filled by finalize_mesh():
+  std::vector<Vec3> normals;                          ///< unit face normals (right-hand rule)
+  std::vector<std::array<std::int32_t, 2>> edges;     ///< unique edges as vertex pairs, first < second
+  std::vector<std::array<std::int32_t, 3>> tri_edges; ///< per triangle: edge ids of (v0v1, v1v2, v2v0)
+  std::vector<std::int32_t> edge_tris;                ///< per edge: number of triangles using it
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();          ///< bounding box
+  std::size_t dropped_degenerate = 0;                 ///< triangles dropped for (near) zero area
+  std::size_t open_edges = 0;                         ///< edges used by one triangle only
+  std::size_t nonmanifold_edges = 0;                  ///< edges used by more than two triangles
+  std::size_t inconsistent_edges = 0;                 ///< edges two neighbours traverse in the same direction
+
+  bool closed() const { return open_edges == 0 && nonmanifold_edges == 0; }
+};
+
+/// Triangles as three corners each (as an STL file lists them).
+using TriangleSoup = std::vector<std::array<Vec3, 3>>;
+
+/// Read an ASCII or binary STL file, scaled by `scale`. Throws scree::Error naming the file for
+/// a missing, unreadable, empty or truncated file or a malformed line (with its line number).
+TriangleSoup read_stl(const std::string& path, double scale = 1.0);
+
+/// Weld coincident corners (within `weld` x the bounding-box diagonal), drop degenerate
+/// triangles (counted), build the topology. Throws scree::Error when no triangle is left.
+TriMesh make_mesh(const TriangleSoup& soup, double weld = 1e-9);
+
+/// Which part of a triangle a closest point lies on.
+enum class Feature : std::uint8_t { Face, Edge, Vertex };
+
+/// The closest point of a mesh triangle to a query point.
+struct ClosestPoint {
+  Vec3 point = Vec3::Zero();
+  double dist2 = kInf;              ///< squared distance to the query point
+  Feature feature = Feature::Face;
+  std::int32_t index = -1;          ///< face: triangle index; edge: edge id; vertex: vertex index
+};
+
+/// Closest point on triangle `t` of `m` to `p`, with the global id of the feature it lies on.
+ClosestPoint closest_on_triangle(const TriMesh& m, std::int32_t t, const Vec3& p);
+
+/// A uniform grid over the triangles of a mesh (local frame) for proximity queries.
+class TriangleGrid {
+ public:
+  TriangleGrid() = default;
+  /// `cell` <= 0 picks a size from the mean edge length.
+  explicit TriangleGrid(const TriMesh& m, double cell = -1);
+  /// Append to `out` (without duplicates) every triangle whose bounding box, grown by r,
+  /// contains c. Candidates only: the caller measures distances.
+  void query(const Vec3& c, double r, std::vector<std::int32_t>& out) const;
+
+ private:
+  Vec3 lo_ = Vec3::Zero();
+  double cell_ = 1;
+  std::array<std::int32_t, 3> dims_{0, 0, 0};
+  std::vector<std::int32_t> start_, items_;  // CSR: cell -> triangles
+  mutable std::vector<std::uint32_t> stamp_; // per triangle, to drop duplicates in one query
+  mutable std::uint32_t epoch_ = 0;
+};
+
+/// Point-in-mesh for a closed mesh (thesis §3.3, made robust): a point is inside when the
+/// generalised winding number (or a parity count that handles rays through edges and vertices)
+/// says so. Points exactly on the surface may go either way.
+class InsideTest {
+ public:
+  InsideTest() = default;
+  /// Throws scree::Error if the mesh is not closed ("open mesh: N open edges").
+  explicit InsideTest(const TriMesh& m);
+  bool inside(const Vec3& p) const;
+  const Vec3& lo() const { return lo_; }
+  const Vec3& hi() const { return hi_; }
+
+ private:
+  const TriMesh* m_ = nullptr;
+  Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
+  // acceleration structure of the implementation's choice (e.g. triangles binned by their
+  // (y, z) extent for rays along +x)
+  double cy_ = 1, cz_ = 1;
+  std::int32_t ny_ = 0, nz_ = 0;
+  std::vector<std::int32_t> start_, items_;
+};
+
+/// Volume, centroid and inertia of the solid a closed, outward-oriented mesh bounds.
+struct MassProperties {
+  double volume = 0;            ///< m^3
+  Vec3 centroid = Vec3::Zero(); ///< m
+  Mat3 inertia = Mat3::Zero();  ///< about the centroid, for unit density, kg m^2 per (kg/m^3)
+};
+
+/// Exact (divergence theorem) mass properties. Throws scree::Error for an open mesh or one
+/// whose volume comes out negative (facing inwards).
+MassProperties mass_properties(const TriMesh& m);
+
+}  // namespace scree
