@@ -1,0 +1,115 @@
+#include "engine/dynamics/rigid_body.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "engine/core/error.hpp"
+#include "engine/core/log.hpp"
+
+namespace scree {
+
+PrincipalAxes principal_axes(const Mat3& inertia, const char* what) {
+  if (!inertia.allFinite()) throw Error(strf("%s: the inertia tensor has a non-finite entry", what));
+  const double scale = inertia.cwiseAbs().maxCoeff();
+  if (!(scale > 0)) throw Error(strf("%s: the inertia tensor is zero", what));
+  const double asym = (inertia - inertia.transpose()).cwiseAbs().maxCoeff();
+  if (asym > 1e-9 * scale) {
+    int r = 0, c = 1;
+    (inertia - inertia.transpose()).cwiseAbs().maxCoeff(&r, &c);
+    throw Error(strf("%s: the inertia tensor is not symmetric: entry (%d,%d) = %g but (%d,%d) = %g", what, r + 1, c + 1, inertia(r, c), c + 1,
+                     r + 1, inertia(c, r)));
+  }
+  Eigen::SelfAdjointEigenSolver<Mat3> es(0.5 * (inertia + inertia.transpose()));
+  const Vec3 ev = es.eigenvalues();
+  if (!(ev[0] > 1e-12 * scale))
+    throw Error(strf("%s: the inertia tensor is not positive definite: its principal moments are %g, %g, %g kg m^2", what, ev[0], ev[1], ev[2]));
+  Mat3 v = es.eigenvectors();
+  if (v.determinant() < 0) v.col(2) = -v.col(2);  // a proper rotation
+  PrincipalAxes p;
+  p.moments = ev;
+  p.axes = Quat(v).normalized();
+  return p;
+}
+
+RigidBody::RigidBody(double mass, const Mat3& inertia, const Vec3& pos, const Quat& frame) : mass_(mass), pos_(pos) {
+  if (!(mass > 0) || !std::isfinite(mass)) throw Error(strf("body: mass must be > 0 (got %g)", mass));
+  const PrincipalAxes p = principal_axes(inertia, "body");
+  moments_ = p.moments;
+  axes_ = p.axes;
+  set_orientation(frame);
+}
+
+Mat3 RigidBody::inertia_world() const {
+  const Mat3 r = q_.toRotationMatrix();
+  return r * moments_.asDiagonal() * r.transpose();
+}
+
+void RigidBody::set_vel(const Vec3& v) {
+  vel_ = v;
+  lock_velocities();
+}
+
+void RigidBody::set_spin(const Vec3& w_world) {
+  omega_ = q_.conjugate() * w_world;
+  lock_velocities();
+}
+
+void RigidBody::set_orientation(const Quat& frame) { q_ = (frame.normalized() * axes_).normalized(); }
+
+void RigidBody::set_locks(const Locks& l) {
+  locks_ = l;
+  lock_velocities();
+}
+
+void RigidBody::lock_velocities() {
+  if (!locks_.any()) return;
+  for (int c = 0; c < 3; ++c)
+    if (locks_.move[static_cast<std::size_t>(c)]) vel_[c] = 0;
+  if (locks_.turn[0] || locks_.turn[1] || locks_.turn[2]) {
+    Vec3 w = q_ * omega_;
+    for (int c = 0; c < 3; ++c)
+      if (locks_.turn[static_cast<std::size_t>(c)]) w[c] = 0;
+    omega_ = q_.conjugate() * w;
+  }
+}
+
+// Euler's equations in principal axes (thesis eq. 3.1.4): I dw/dt = M - w x (I w)
+Vec3 RigidBody::euler_rhs(const Vec3& w, const Vec3& m_body) const {
+  return (m_body - w.cross(moments_.cwiseProduct(w))).cwiseQuotient(moments_);
+}
+
+void RigidBody::first_half(double dt, const Vec3& gravity) {
+  const double h = 0.5 * dt;
+  vel_ += h * (force_ / mass_ + gravity);
+  lock_velocities();
+  pos_ += dt * vel_;
+  // backward Euler half step of the angular velocity, by fixed-point iteration (contracts while
+  // h |w| is small against 1, which the time step guarantees by far)
+  const Vec3 m_body = q_.conjugate() * torque_;
+  const Vec3 w0 = omega_;
+  Vec3 w = w0 + h * euler_rhs(w0, m_body);
+  for (int it = 0; it < 50; ++it) {
+    const Vec3 next = w0 + h * euler_rhs(w, m_body);
+    const double change = (next - w).squaredNorm();
+    w = next;
+    if (change <= 1e-32 * (1 + w.squaredNorm())) break;
+  }
+  omega_ = w;
+  lock_velocities();
+  // quaternion update with the mid-step angular velocity (thesis eq. 3.1.9): q <- q (x) (cos a, sin a w/|w|), a = |w| dt/2
+  const double a = omega_.norm() * h;
+  if (a > 0) {
+    const double s = std::sin(a) / omega_.norm();
+    q_ = (q_ * Quat(std::cos(a), s * omega_.x(), s * omega_.y(), s * omega_.z())).normalized();
+  }
+}
+
+void RigidBody::second_half(double dt, const Vec3& gravity) {
+  const double h = 0.5 * dt;
+  vel_ += h * (force_ / mass_ + gravity);
+  const Vec3 m_body = q_.conjugate() * torque_;
+  omega_ += h * euler_rhs(omega_, m_body);
+  lock_velocities();
+}
+
+}  // namespace scree
