@@ -7,31 +7,14 @@
 
 #include "engine/contact/walton_braun.hpp"
 #include "engine/core/error.hpp"
-#include "helpers.hpp"
+#include "hertz_helpers.hpp"
 
 using namespace scree;
+using test::Elastic;
+using test::elastic;
+using test::hertz_theory;
 
 namespace {
-
-struct Elastic {
-  double delta_max, f_max, t_c;
-};
-
-// classical Hertz impact at approach speed v (VALIDATION §0)
-Elastic hertz_theory(double m_eff, double r_eff, double e_star, double v) {
-  const double dmax = std::pow(15.0 * m_eff * v * v / (16.0 * e_star * std::sqrt(r_eff)), 0.4);
-  return {dmax, 4.0 / 3.0 * e_star * std::sqrt(r_eff) * std::pow(dmax, 1.5), 2.9432 * dmax / v};
-}
-
-Material elastic(const char* name, double young, double poisson, double rho) {
-  Material m;
-  m.name = name;
-  m.density = rho;
-  m.young = young;
-  m.poisson = poisson;
-  m.friction = 0.0;
-  return m;
-}
 
 struct Measured {
   double delta_max = 0, f_max = 0, t_c = 0, e = 0;

@@ -4,6 +4,7 @@
 // 8 G* sqrt(R* d) acting on the accumulated tangential displacement, Coulomb slip, and the
 // nonlinear dashpot c = 2 sqrt(5/6) |beta| sqrt(S m*) (the EDEM/LIGGGHTS form), which gives the
 // set restitution at every impact speed when the contact ends at zero overlap.
+#include <algorithm>
 #include <cmath>
 
 #include "engine/contact/frame.hpp"
@@ -26,7 +27,9 @@ namespace scree {
   const Vec3 xi_old = xi;
   xi += f.vt * f.dt;
   const Vec3 trial = -kt * xi - gt * f.vt;
-  const double limit = p.mu * std::abs(fn);
+  // Coulomb needs compression: while the dashpot pulls (fn < 0, at the end of a damped impact)
+  // the contact carries no tangential force, so the friction impulse stays mu times the normal one
+  const double limit = p.mu * std::max(fn, 0.0);
   const double mag = trial.norm();
   Vec3 ft;
   if (mag > limit) {
