@@ -85,6 +85,8 @@ const std::vector<CallSpec>& calls() {
            {"restitution", T::number, false, 0, 1, true, false, "coefficient of restitution (hertz_mindlin; walton_braun mode 1)"},
            {"rolling", T::number, false, 0, kI, false, false, "rolling-resistance coefficient mu_r (any model; constant torque mu_r R* |Fn|)"},
            {"unload_growth", T::number, false, 0, kI, true, false, "walton_braun mode 2: S in k2 = k1 + S Fmax, 1/m"},
+           {"termination", T::string, false, 0, 0, false, false,
+            "\"overlap\" (default) or \"force\": a dashpot contact ends at zero overlap, or at zero normal force (clipped)"},
        }},
       {"ball", "w:ball{ ... } -> ball",
        "Create one ball. Fields are properties: pos vel spin force torque radius mass id material; pos, vel, "
@@ -177,6 +179,11 @@ const CallSpec* find_call(std::string_view name) {
 }
 
 namespace {
+std::string fmt(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
 std::string models_text(bool md) {
   std::ostringstream s;
   for (const auto& m : contact_models()) {
@@ -184,8 +191,10 @@ std::string models_text(bool md) {
     if (md) s << "| parameter | unit | range | when omitted | meaning |\n|---|---|---|---|---|\n";
     for (const auto& p : m.params) {
       if (md)
-        s << "| `" << p.name << "` | " << p.unit << " | [" << p.lo << ", " << (p.hi > 1e299 ? std::string("inf") : std::to_string(p.hi))
-          << "] | " << p.deflt << " | " << p.doc << " |\n";
+        s << "| `" << p.name << "` | " << p.unit << " | "
+          << (p.lo == 0 && p.hi == 0 ? std::string("a name")
+                                      : "[" + fmt(p.lo) + ", " + (p.hi > 1e299 ? std::string("inf") : std::to_string(p.hi)) + "]")
+          << " | " << p.deflt << " | " << p.doc << " |\n";
       else
         s << "  " << p.name << (p.unit.empty() ? "" : " [" + std::string(p.unit) + "]") << ": " << p.doc << " (default: " << p.deflt << ")\n";
     }

@@ -3,10 +3,13 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <iterator>
 #include <optional>
+#include <string>
 
 #include "engine/contact/walton_braun.hpp"
 #include "engine/core/error.hpp"
+#include "checks.hpp"
 #include "hertz_helpers.hpp"
 
 using namespace scree;
@@ -21,7 +24,7 @@ struct Measured {
 };
 
 // one impact; wall = sphere onto a rigid plane, else two identical spheres head-on at +-v/2
-Measured impact(const Material& mat, double r, double v, bool wall, double restitution, double steps_per_contact) {
+Measured impact(const Material& mat, double r, double v, bool wall, double restitution, double steps_per_contact, bool clip = false) {
   const double m = test::sphere_mass(r, mat.density);
   const double m_eff = wall ? m : m / 2, r_eff = wall ? r : r / 2;
   const double e_star = wall ? mat.young / (1 - mat.poisson * mat.poisson) : mat.young / (2 * (1 - mat.poisson * mat.poisson));
@@ -33,6 +36,7 @@ Measured impact(const Material& mat, double r, double v, bool wall, double resti
   cs.b = wall ? 0 : id;
   cs.model = "hertz_mindlin";
   cs.restitution = restitution;
+  cs.end_at_zero_force = clip;
   w.set_contact(cs);
   BallSpec s;
   s.material = id;
@@ -111,6 +115,29 @@ TEST_CASE("Chung & Ooi T3: the restitution is reproduced at any set value", "[ph
       CAPTURE(mat.name, e);
       const Measured m = impact(mat, 0.0025, 3.9, true, e, 400);
       REQUIRE(m.e == Approx(e).margin(5e-3));
+    }
+  }
+}
+
+namespace {
+// e_out of a contact whose normal force is clipped at zero (termination "force"), with the
+// dashpot set for e_in by beta = ln e / sqrt(ln^2 e + pi^2): Schwager & Poeschel (2007) for the
+// linear model (VALIDATION §0 quotes 0.2527, 0.3971, 0.5503, 0.7182, 0.9020 at 0.1 ... 0.9); the
+// same numbers hold for Hertz with the nonlinear dashpot (the clipped impact is self-similar).
+// From an RK4 solution of the clipped impact.
+const double kSweep[] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.98};
+const double kClipped[] = {0.25273, 0.32486, 0.39714, 0.47201, 0.55028, 0.63229, 0.71820, 0.80810, 0.90203, 0.98008};
+}  // namespace
+
+TEST_CASE("Chung & Ooi T3 restitution sweep under both termination rules", "[physics]") {
+  const Material mats[] = {elastic("al_oxide", 3.8e11, 0.23, 4000), elastic("cast_iron", 1.0e11, 0.25, 7000)};
+  for (const Material& mat : mats) {
+    for (std::size_t i = 0; i < std::size(kSweep); ++i) {
+      const double e = kSweep[i];
+      const std::string name = "T3 " + mat.name + " e=" + test::num(e);
+      // "overlap": the mapping is exact (Antypov & Elliott 2011); "force": e comes out higher
+      test::check_abs(name + " overlap", "e_out", impact(mat, 0.0025, 3.9, true, e, 400).e, e, 5e-3);
+      test::check_abs(name + " force", "e_out", impact(mat, 0.0025, 3.9, true, e, 400, true).e, kClipped[i], 5e-3);
     }
   }
 }

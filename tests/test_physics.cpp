@@ -9,6 +9,7 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
+#include "checks.hpp"
 #include "helpers.hpp"
 
 using namespace scree;
@@ -26,7 +27,7 @@ struct Impact {
 };
 
 // two equal balls approaching head-on at +-v, or one ball against a rigid plane
-Impact head_on(bool wall, double zeta, double alpha, double dt_fraction) {
+Impact head_on(bool wall, double zeta, double alpha, double dt_fraction, bool clip = false) {
   const double r = 0.01, rho = 2500, k = 1e5, v = 0.5;
   const double m = test::sphere_mass(r, rho);
   const double m_eff = wall ? m : m / 2;
@@ -39,6 +40,7 @@ Impact head_on(bool wall, double zeta, double alpha, double dt_fraction) {
   cs.a = mat;
   cs.b = wall ? 0 : mat;
   cs.damping_normal = zeta;
+  cs.end_at_zero_force = clip;
   w.set_contact(cs);
   BallSpec s;
   s.radius = r;
@@ -60,7 +62,8 @@ Impact head_on(bool wall, double zeta, double alpha, double dt_fraction) {
   double t_start = -1, t_end = -1;
   for (int i = 0; i < 1000000; ++i) {
     w.step();
-    const bool touching = w.contact_count() > 0;
+    // with the force clipped, the contact ends when the force reaches zero (the overlap is still open)
+    const bool touching = w.contact_count() > 0 && (!clip || w.balls().force[w.row(a)].norm() > 0);
     if (touching && t_start < 0) t_start = w.time() - w.dt();
     if (!touching && t_start >= 0) {
       t_end = w.time() - w.dt();
@@ -121,6 +124,25 @@ TEST_CASE("linear dashpot restitution: e = exp(-pi zeta / sqrt(1 - zeta^2)) when
       const double m_eff = wall ? test::sphere_mass(r, rho) : test::sphere_mass(r, rho) / 2;
       const double tc = kPi / (std::sqrt(k / m_eff) * std::sqrt(1 - zeta * zeta));
       REQUIRE(im.contact_time == Approx(tc).epsilon(2e-3));
+    }
+  }
+}
+
+TEST_CASE("linear dashpot with the force clipped at zero: Schwager & Poeschel's e and t_c", "[physics]") {
+  // VALIDATION §0: the dashpot set for e_in by zeta = -ln e / sqrt(pi^2 + ln^2 e), the contact
+  // ending when the force reaches zero: e = 0.2527 ... 0.9020, t_c = 2.327 ... 3.076 sqrt(m*/k)
+  const double e_in[] = {0.1, 0.3, 0.5, 0.7, 0.9};
+  const double e_out[] = {0.2527, 0.3971, 0.5503, 0.7182, 0.9020};
+  const double tc[] = {2.327, 2.581, 2.772, 2.934, 3.076};
+  for (bool wall : {false, true}) {
+    for (std::size_t i = 0; i < 5; ++i) {
+      const double le = std::log(e_in[i]), zeta = -le / std::sqrt(kPi * kPi + le * le);
+      const Impact im = head_on(wall, zeta, 0.0, 1.0 / 2000, true);
+      const std::string name = std::string("linear force-end ") + (wall ? "wall" : "pair") + " e=" + test::num(e_in[i]);
+      // 2e-3: the O(omega dt) = pi/2000 discretisation, as above, plus the table's 4 digits
+      test::check_abs(name, "e_out", im.e, e_out[i], 2e-3);
+      const double m_eff = test::sphere_mass(0.01, 2500) / (wall ? 1.0 : 2.0);
+      test::check_rel(name, "t_c (s)", im.contact_time, tc[i] * std::sqrt(m_eff / 1e5), 2e-3);
     }
   }
 }

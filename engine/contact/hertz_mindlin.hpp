@@ -21,7 +21,9 @@ namespace scree {
   const double damp = -2.0 * std::sqrt(5.0 / 6.0) * p.beta;  // >= 0
   const double gn = damp * std::sqrt(sn * f.m_eff);
   const double gt = damp * std::sqrt(kt * f.m_eff);
-  const double fn = fn_spring - gn * f.vn;
+  // termination "overlap" (default): the contact ends at zero overlap and the dashpot may pull,
+  // which makes e exact; "force": Fn is clipped at zero, the contact ends when the force does
+  const double fn = p.clip_normal ? std::max(0.0, fn_spring - gn * f.vn) : fn_spring - gn * f.vn;
   // tangential displacement, kept in the contact plane with its length
   Vec3 xi = rotate_into_plane(h.ft, f.n);
   const Vec3 xi_old = xi;
@@ -45,7 +47,7 @@ namespace scree {
     r.damping_work = gt * f.vt.squaredNorm() * f.dt;
   }
   h.ft = xi;
-  r.damping_work += gn * f.vn * f.vn * f.dt;
+  r.damping_work += (fn_spring - fn) * f.vn * f.dt;  // the dashpot's share of Fn times the closing rate
   r.force = fn * f.n + ft;
   r.ft = ft;
   r.normal = std::abs(fn);

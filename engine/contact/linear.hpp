@@ -1,5 +1,6 @@
 #pragma once
 // The linear contact model (thesis eqs. 2.3.1-2.3.4, PFC "linear" with dashpots).
+#include <algorithm>
 #include <cmath>
 
 #include "engine/contact/frame.hpp"
@@ -12,7 +13,8 @@ namespace scree {
   // normal: total spring force from the overlap plus the dashpot
   const double cn = p.zeta_n > 0 ? 2.0 * p.zeta_n * std::sqrt(f.m_eff * p.kn) : 0.0;
   const double fn_spring = p.kn * f.overlap;
-  const double fn = fn_spring - cn * f.vn;
+  // termination "force": the dashpot may not pull, the balls part with the overlap still open
+  const double fn = p.clip_normal ? std::max(0.0, fn_spring - cn * f.vn) : fn_spring - cn * f.vn;
   // shear: rotate the stored force into the current contact plane, keeping its magnitude
   Vec3 fs = rotate_into_plane(h.ft, f.n);
   const Vec3 fs_old = fs;
@@ -38,7 +40,7 @@ namespace scree {
     r.damping_work = -fd.dot(f.vt) * f.dt;
   }
   h.ft = fs;
-  r.damping_work += cn * f.vn * f.vn * f.dt;
+  r.damping_work += (fn_spring - fn) * f.vn * f.dt;  // the dashpot's share of Fn times the closing rate
   r.force = fn * f.n + ft_total;
   r.ft = ft_total;
   r.normal = std::abs(fn);

@@ -9,6 +9,10 @@ namespace {
 const ParamSpec kFriction{"friction", "", 0, 1e300, "the smaller of the two materials' friction", "Coulomb friction coefficient"};
 const ParamSpec kRolling{"rolling", "", 0, 1e300, "no rolling resistance",
                          "rolling-resistance coefficient: a moment rolling R* |Fn| against rolling"};
+const ParamSpec kTermination{"termination", "", 0, 0, "\"overlap\"",
+                             "\"overlap\": the contact ends at zero overlap and the dashpot may pull (the restitution mapping is exact); "
+                             "\"force\": the normal force is clipped at zero and the contact ends when it reaches zero (higher e, "
+                             "LIGGGHTS limitForce on)"};
 const ParamSpec kShear{"ks", "N/m", 0, 1e300, "series combination of the two materials' ks", "shear contact stiffness"};
 }  // namespace
 
@@ -17,13 +21,15 @@ const std::vector<ContactModelInfo>& contact_models() {
       {"linear",
        "Cundall-Strack linear springs (thesis eqs. 2.3.1-2.3.4): normal force kn*overlap, incremental shear "
        "force rotated with the contact plane, Coulomb slip; optional normal and shear dashpots given as "
-       "critical-damping ratios. The contact ends when the overlap returns to zero (the dashpot may pull).",
+       "critical-damping ratios. The contact ends when the overlap returns to zero (the dashpot may pull) unless "
+       "termination = \"force\".",
        {
            {"kn", "N/m", 0, 1e300, "series combination of the two materials' kn", "normal contact stiffness"},
            kShear,
            kFriction,
            {"damping", "", 0, 1e300, "no dashpots",
             "{ viscous = zeta } or { viscous = { normal = zeta_n, shear = zeta_s } }: critical-damping ratios"},
+           kTermination,
            kRolling,
        },
        {"kn", "ks", "friction"},
@@ -32,10 +38,12 @@ const std::vector<ContactModelInfo>& contact_models() {
        "Hertz normal force (4/3) E* sqrt(R*) overlap^(3/2) (thesis eqs. 2.3.5-2.3.7), Mindlin no-slip tangential "
        "stiffness 8 G* sqrt(R* overlap) on the accumulated tangential displacement, Coulomb slip, and a nonlinear "
        "dashpot 2 sqrt(5/6) |beta| sqrt(S m*) set by the restitution (the EDEM/LIGGGHTS form), exact at every "
-       "impact speed because the contact ends at zero overlap. The critical step is the Rayleigh time.",
+       "impact speed because the contact ends at zero overlap (termination = \"force\" clips the force at zero instead: "
+       "e then comes out higher, as for the linear model). The critical step is the Rayleigh time.",
        {
            {"restitution", "", 0, 1, "1 (elastic)", "coefficient of restitution e in (0, 1]"},
            kFriction,
+           kTermination,
            kRolling,
        },
        {"young", "poisson", "density", "friction"},

@@ -85,6 +85,7 @@ void MaterialTable::resolve() {
     p.zeta_n = s.damping_normal;
     p.zeta_s = s.damping_shear;
     p.mu_roll = s.rolling;
+    p.clip_normal = s.end_at_zero_force;
     if (s.restitution) p.wb_ratio = 1.0 / (*s.restitution * *s.restitution);
     if (s.unload_growth) p.wb_growth = *s.unload_growth;
     if (s.restitution && *s.restitution < 1) {

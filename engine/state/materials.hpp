@@ -33,6 +33,7 @@ struct ContactSpec {
   std::optional<double> restitution;  ///< coefficient of restitution (hertz_mindlin)
   double rolling = 0;                 ///< rolling-resistance coefficient mu_r (any model)
   std::optional<double> unload_growth; ///< Walton-Braun mode 2: k2 = k1 + S Fmax, S in 1/m
+  bool end_at_zero_force = false;     ///< termination = "force": Fn clipped at >= 0 (dashpot models)
 };
 
 /// The resolved parameters the force kernel reads for one material pair.
@@ -47,6 +48,7 @@ struct PairParams {
   double mu_roll = 0; ///< rolling resistance: a torque mu_roll R* |Fn| against the relative rolling
   double wb_ratio = 1; ///< Walton-Braun mode 1: k2 / k1 = 1 / e^2
   double wb_growth = 0; ///< Walton-Braun mode 2: S of k2 = k1 + S Fmax, 1/m (0: mode 1)
+  bool clip_normal = false; ///< the contact ends when the normal force reaches zero (never pulls)
 };
 
 /// Effective modulus of two materials (an infinite modulus acts as rigid); NaN if one is missing.
