@@ -389,14 +389,14 @@ void World::update_neighbors(bool force_rebuild) {
           std::swap(a, b);
           h.ft = -h.ft;
         }
-        old.push_back({key_of(a, b), h, aux_.empty() ? 0.0 : aux_[static_cast<std::size_t>(k)]});
+        old.push_back({key_of(a, b), h, aux_.empty() ? ContactAux{} : aux_[static_cast<std::size_t>(k)]});
       }
     }
     for (std::size_t i = 0; i + 1 < wstart_.size() && i < old_ids_.size(); ++i)
       for (std::int32_t k = wstart_[i]; k < wstart_[i + 1]; ++k)
         if (wtouch_[static_cast<std::size_t>(k)])
           old_wall.push_back({key_of(old_ids_[i], planes_[static_cast<std::size_t>(wplane_[static_cast<std::size_t>(k)])].id),
-                              whist_[static_cast<std::size_t>(k)], waux_.empty() ? 0.0 : waux_[static_cast<std::size_t>(k)]});
+                              whist_[static_cast<std::size_t>(k)], waux_.empty() ? ContactAux{} : waux_[static_cast<std::size_t>(k)]});
     auto by_key = [](const KeyedHistory& x, const KeyedHistory& y) { return x.key < y.key; };
     std::sort(old.begin(), old.end(), by_key);
     std::sort(old_wall.begin(), old_wall.end(), by_key);
@@ -445,7 +445,7 @@ void World::update_neighbors(bool force_rebuild) {
   touch_.assign(np, 0);
   need_aux_ = false;
   for (const ContactSpec& cs : mats_.contacts()) need_aux_ = need_aux_ || cs.model == "walton_braun";
-  if (need_aux_) aux_.assign(np, 0.0);
+  if (need_aux_) aux_.assign(np, ContactAux{});
   else aux_.clear();
   // only cross pairs write these: untouched pages of a default-initialised buffer stay unmapped
   if (pf_.size() < np) {
@@ -470,7 +470,7 @@ void World::update_neighbors(bool force_rebuild) {
   const std::size_t nw = wplane_.size();
   whist_.assign(nw, ContactHistory{});
   wtouch_.assign(nw, 0);
-  if (need_aux_) waux_.assign(nw, 0.0);
+  if (need_aux_) waux_.assign(nw, ContactAux{});
   else waux_.clear();
   wf_.assign(nw, Vec3::Zero());
   if (acc_.tracking) {
@@ -564,7 +564,7 @@ void World::compute_forces(double dt_hist) {
       if (touch_[k]) {
         touch_[k] = 0;
         hist_[k] = ContactHistory{};
-        if (need_aux_) aux_[k] = 0;
+        if (need_aux_) aux_[k] = ContactAux{};
         if (track) pe_strain_[k] = 0;
       }
       return false;
@@ -612,7 +612,7 @@ void World::compute_forces(double dt_hist) {
         if (wtouch_[k]) {
           wtouch_[k] = 0;
           whist_[k] = ContactHistory{};
-          if (need_aux_) waux_[k] = 0;
+          if (need_aux_) waux_[k] = ContactAux{};
           if (track) we_strain_[k] = 0;
         }
         wf_[k].setZero();

@@ -221,11 +221,11 @@ class World {
   struct KeyedHistory {
     std::uint64_t key;
     ContactHistory h;
-    double aux;
+    ContactAux aux;
   };
   // extra per-contact history (walton_braun's largest overlap), only while some pair needs it
   bool need_aux_ = false;
-  std::vector<double> aux_, old_aux_, waux_, old_waux_;
+  std::vector<ContactAux> aux_, old_aux_, waux_, old_waux_;
   std::vector<KeyedHistory> keyed_, keyed_wall_;
   double skin_ = -1;
   bool list_valid_ = false;

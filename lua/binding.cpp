@@ -543,7 +543,7 @@ int w_contact(lua_State* L) {
   lua_pop(L, 2);
   s.model = opt_str(L, 2, "model", "linear");
   const auto& row = contact_models()[static_cast<std::size_t>(contact_model_index(s.model))];  // names the registered ones if unknown
-  for (const char* k : {"kn", "ks", "friction", "damping", "restitution", "rolling", "unload_growth", "termination"}) {
+  for (const char* k : {"kn", "ks", "friction", "damping", "restitution", "rolling", "unload_growth", "termination", "gamma"}) {
     if (!has(L, 2, k)) continue;
     bool takes = false;
     std::string list;
@@ -556,6 +556,7 @@ int w_contact(lua_State* L) {
   if (has(L, 2, "restitution")) s.restitution = opt_num(L, 2, "restitution", 1);
   s.rolling = opt_num(L, 2, "rolling", 0);
   if (has(L, 2, "unload_growth")) s.unload_growth = opt_num(L, 2, "unload_growth", 0);
+  if (has(L, 2, "gamma")) s.gamma = opt_num(L, 2, "gamma", 1.0 / 3.0);
   if (has(L, 2, "termination")) {
     const std::string t = opt_str(L, 2, "termination", "overlap");
     if (t != "overlap" && t != "force") fail("contact: termination must be \"overlap\" or \"force\" (got \"" + t + "\")");

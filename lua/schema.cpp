@@ -85,6 +85,7 @@ const std::vector<CallSpec>& calls() {
            {"restitution", T::number, false, 0, 1, true, false, "coefficient of restitution (hertz_mindlin; walton_braun mode 1)"},
            {"rolling", T::number, false, 0, kI, false, false, "rolling-resistance coefficient mu_r (any model; constant torque mu_r R* |Fn|)"},
            {"unload_growth", T::number, false, 0, kI, true, false, "walton_braun mode 2: S in k2 = k1 + S Fmax, 1/m"},
+           {"gamma", T::number, false, 0, 1, false, false, "walton_braun: exponent of the tangential stiffness law, thesis eq. 2.3.13 (default 1/3)"},
            {"termination", T::string, false, 0, 0, false, false,
             "\"overlap\" (default) or \"force\": a dashpot contact ends at zero overlap, or at zero normal force (clipped)"},
        }},

@@ -234,8 +234,9 @@ TEST_CASE("walton_braun follows the load-unload-reload path of thesis fig. 2.6",
   p.mu = 0.5;
   p.wb_ratio = 4.0;  // k2 = 4 k1 (e = 0.5)
   const double k1 = p.kn, k2 = 4 * k1;
+  p.wb_gamma = 0;  // the normal path only
   ContactHistory h;
-  double dmax = 0;
+  ContactAux aux;
   auto force_at = [&](double d) {
     ContactFrame f;
     f.n = Vec3::UnitZ();
@@ -245,7 +246,7 @@ TEST_CASE("walton_braun follows the load-unload-reload path of thesis fig. 2.6",
     f.r_eff = 0.005;
     f.m_eff = 1e-3;
     f.dt = 1e-6;
-    return walton_braun_force(f, p, h, dmax).force.z();
+    return walton_braun_force(f, p, h, aux).force.z();
   };
   // a -> b: loading along k1
   for (double d = 0; d <= 1e-3 + 1e-12; d += 1e-4) REQUIRE(force_at(d) == Approx(k1 * d).margin(1e-9));
@@ -261,4 +262,104 @@ TEST_CASE("walton_braun follows the load-unload-reload path of thesis fig. 2.6",
   REQUIRE(force_at(1.2e-3) == Approx(k1 * 1.2e-3));
   const double d0_new = 1.2e-3 * (1 - k1 / k2);
   REQUIRE(force_at(1.0e-3) == Approx(k2 * (1.0e-3 - d0_new)));
+}
+
+namespace {
+// Walton-Braun tangential law at a constant normal load, from F = F' along a straight path
+// (thesis eq. 2.3.13): dF/ds = ks0 (1 - (F - F')/room)^gamma with room = mu Fn - F' integrates to
+//   F(s) = F' + room [1 - (1 - (1 - gamma) ks0 s / room)^(1/(1 - gamma))],
+// which reaches F' + room (= mu Fn) at s* = room / ((1 - gamma) ks0); gamma = 1/3 is Mindlin's
+// monotonic loading curve. After a reversal at F', room = mu Fn + F' and F falls to -mu Fn.
+double wb_branch(double s, double room, double ks0, double gamma) {
+  const double x = 1 - (1 - gamma) * ks0 * s / room;
+  return x <= 0 ? room : room * (1 - std::pow(x, 1 / (1 - gamma)));
+}
+}  // namespace
+
+TEST_CASE("walton_braun tangential law: loading and reversal follow thesis eq. 2.3.13 to mu Fn", "[physics]") {
+  for (double gamma : {1.0 / 3.0, 0.5}) {
+    PairParams p;
+    p.model = 2;
+    p.kn = 1e5;
+    p.ks = 8e4;  // ks0
+    p.mu = 0.4;
+    p.wb_gamma = gamma;
+    const double overlap = 1e-3, fn = p.kn * overlap, cap = p.mu * fn;  // 40 N
+    const double s_star = cap / ((1 - gamma) * p.ks);
+    const int n = 2000;  // steps to s*
+    const double ds = s_star / n;
+    // explicit steps on a concave curve whose slope falls monotonically from ks0 to 0: the
+    // error never exceeds ks0 ds / 2 (the sum of the local errors, h/2 times the slope's fall)
+    const double tol = 0.5 * p.ks * ds + 1e-12 * cap;
+    ContactHistory h;
+    ContactAux aux;
+    ContactFrame f;
+    f.n = Vec3::UnitZ();
+    f.overlap = overlap;
+    f.vn = 0;
+    f.r_eff = 0.005;
+    f.m_eff = 1e-3;
+    f.dt = 1e-6;
+    double work = 0;  // friction_work summed
+    auto step = [&](double dir) {
+      f.vt = Vec3(dir * ds / f.dt, 0, 0);
+      const ContactResult r = walton_braun_force(f, p, h, aux);
+      REQUIRE(r.normal == Approx(fn));
+      work += r.friction_work;
+      return -r.force.x();  // the force opposes the displacement of i
+    };
+    const std::string name = "WB tangential gamma=" + test::num(gamma);
+    double t = 0;
+    double worst = 0;
+    for (int i = 1; i <= n; ++i) {
+      t = step(1);
+      worst = std::max(worst, std::abs(t - wb_branch(i * ds, cap, p.ks, gamma)));
+    }
+    test::check_abs(name + " loading", "max |F - F(s)| (N)", worst, 0.0, tol);
+    test::check_abs(name + " loading", "F at s* / (mu Fn)", t / cap, 1.0, 1e-12);
+    // the stiffness has fallen to zero: more displacement slides at mu Fn
+    for (int i = 0; i < 10; ++i) t = step(1);
+    test::check_abs(name + " sliding", "F / (mu Fn)", t / cap, 1.0, 1e-12);
+    // reverse from F' = mu Fn: the unloading branch, through zero, down to -mu Fn
+    const double turn = t;
+    const double room = cap + turn;
+    const int m = static_cast<int>(std::ceil(room / ((1 - gamma) * p.ks) / ds));
+    worst = 0;
+    for (int i = 1; i <= m; ++i) {
+      t = step(-1);
+      worst = std::max(worst, std::abs(t - (turn - wb_branch(i * ds, room, p.ks, gamma))));
+    }
+    test::check_abs(name + " reversal", "max |F - F(s)| (N)", worst, 0.0, tol);
+    test::check_abs(name + " reversal", "F at the end / (mu Fn)", t / cap, -1.0, 1e-12);
+    // a partial reversal from F' = 0.5 mu Fn (on the way back up) starts at ks0 again
+    for (int i = 0; i < m && t < -0.5 * cap; ++i) t = step(1);  // up from -mu Fn
+    const double turn2 = t;
+    const double f1 = step(-1);
+    test::check_rel(name + " second reversal", "initial stiffness / ks0", (turn2 - f1) / ds / p.ks, 1.0, 1e-9);
+    // a closed path dissipates: slip plus micro-slip is positive
+    REQUIRE(work > 0);
+  }
+}
+
+TEST_CASE("walton_braun tangential law: gamma = 0 is the linear Coulomb spring", "[physics]") {
+  PairParams p;
+  p.model = 2;
+  p.kn = 1e5;
+  p.ks = 8e4;
+  p.mu = 0.4;
+  p.wb_gamma = 0;
+  ContactHistory h;
+  ContactAux aux;
+  ContactFrame f;
+  f.n = Vec3::UnitZ();
+  f.overlap = 1e-3;
+  f.vn = 0;
+  f.r_eff = 0.005;
+  f.m_eff = 1e-3;
+  f.dt = 1e-6;
+  f.vt = Vec3(1e-7 / f.dt, 0, 0);
+  for (int i = 1; i <= 100; ++i) {
+    const double t = -walton_braun_force(f, p, h, aux).force.x();
+    REQUIRE(t == Approx(std::min(p.ks * i * 1e-7, 40.0)).margin(1e-9));
+  }
 }

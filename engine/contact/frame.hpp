@@ -23,6 +23,12 @@ struct ContactHistory {
   Vec3 ft = Vec3::Zero();  ///< shear spring force on i, world frame, N
 };
 
+/// Extra per-contact history of walton_braun, kept only while some pair uses it.
+struct ContactAux {
+  double dmax = 0;  ///< largest overlap so far, m
+  double turn = 0;  ///< tangential force at the last reversal (F's of thesis eq. 2.3.13), N, signed along the force
+};
+
 /// What a model returns for one contact.
 struct ContactResult {
   Vec3 force = Vec3::Zero();  ///< total force on i, N

@@ -11,7 +11,7 @@ enum ContactModelId : std::int32_t { kModelLinear = 0, kModelHertzMindlin = 1, k
 
 /// The force of one contact under its pair's model. `aux` is the contact's extra history,
 /// allocated only while some pair uses a model that needs it (walton_braun).
-[[gnu::always_inline]] inline ContactResult contact_force(const ContactFrame& f, const PairParams& p, ContactHistory& h, double* aux) {
+[[gnu::always_inline]] inline ContactResult contact_force(const ContactFrame& f, const PairParams& p, ContactHistory& h, ContactAux* aux) {
   if (p.model == kModelHertzMindlin) return hertz_mindlin_force(f, p, h);
   if (p.model == kModelWaltonBraun) return walton_braun_force(f, p, h, *aux);
   return linear_force(f, p, h);

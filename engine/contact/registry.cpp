@@ -51,18 +51,20 @@ const std::vector<ContactModelInfo>& contact_models() {
       {"walton_braun",
        "Walton-Braun hysteretic normal force (thesis eqs. 2.3.8-2.3.12, fig. 2.6): loading k1 = kn, unloading "
        "k2 through the residual overlap, reloading along the unloading line until it meets the loading line. "
-       "Mode 1: restitution e gives k2 = k1/e^2; mode 2: unload_growth S gives k2 = k1 + S Fmax. The tangential "
-       "force is the linear model's Coulomb-limited spring (ks).",
+       "Mode 1: restitution e gives k2 = k1/e^2; mode 2: unload_growth S gives k2 = k1 + S Fmax. Tangential: "
+       "the Walton-Braun stiffness law (eq. 2.3.13), ks = ks0 (1 - (F - F')/(mu Fn - F'))^gamma while the force grows "
+       "and ks0 (1 - (F' - F)/(mu Fn + F'))^gamma after a reversal at F', reaching mu Fn with zero stiffness.",
        {
            {"restitution", "", 0, 1, "1 (k2 = k1)", "mode 1: coefficient of restitution, k2 = k1/e^2"},
            {"unload_growth", "1/m", 0, 1e300, "mode 1", "mode 2: S in k2 = k1 + S Fmax (thesis eq. 2.3.10)"},
            {"kn", "N/m", 0, 1e300, "series combination of the two materials' kn", "loading stiffness k1"},
-           kShear,
+           {"ks", "N/m", 0, 1e300, "series combination of the two materials' ks", "initial tangential stiffness ks0"},
            kFriction,
+           {"gamma", "", 0, 1, "1/3", "exponent of the tangential stiffness law (eq. 2.3.13); 0 gives the linear Coulomb spring"},
            kRolling,
        },
        {"kn", "ks", "friction"},
-       4},
+       5},
   };
   return rows;
 }

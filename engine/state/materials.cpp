@@ -88,6 +88,7 @@ void MaterialTable::resolve() {
     p.clip_normal = s.end_at_zero_force;
     if (s.restitution) p.wb_ratio = 1.0 / (*s.restitution * *s.restitution);
     if (s.unload_growth) p.wb_growth = *s.unload_growth;
+    if (s.gamma) p.wb_gamma = *s.gamma;
     if (s.restitution && *s.restitution < 1) {
       const double le = std::log(*s.restitution);
       p.beta = le / std::sqrt(le * le + kPi * kPi);

@@ -33,6 +33,7 @@ struct ContactSpec {
   std::optional<double> restitution;  ///< coefficient of restitution (hertz_mindlin)
   double rolling = 0;                 ///< rolling-resistance coefficient mu_r (any model)
   std::optional<double> unload_growth; ///< Walton-Braun mode 2: k2 = k1 + S Fmax, S in 1/m
+  std::optional<double> gamma;        ///< Walton-Braun tangential law exponent (thesis eq. 2.3.13)
   bool end_at_zero_force = false;     ///< termination = "force": Fn clipped at >= 0 (dashpot models)
 };
 
@@ -48,6 +49,7 @@ struct PairParams {
   double mu_roll = 0; ///< rolling resistance: a torque mu_roll R* |Fn| against the relative rolling
   double wb_ratio = 1; ///< Walton-Braun mode 1: k2 / k1 = 1 / e^2
   double wb_growth = 0; ///< Walton-Braun mode 2: S of k2 = k1 + S Fmax, 1/m (0: mode 1)
+  double wb_gamma = 1.0 / 3.0; ///< Walton-Braun tangential law: ks = ks0 (1 - ...)^gamma (eq. 2.3.13)
   bool clip_normal = false; ///< the contact ends when the normal force reaches zero (never pulls)
 };
 
