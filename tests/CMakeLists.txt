@@ -12,3 +12,10 @@ foreach(tag core physics io lua determinism scenario)
   set_tests_properties(${tag} PROPERTIES LABELS ${tag} ENVIRONMENT "OMP_NUM_THREADS=2"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+
+# the reference values in tests/data must match what tools/reference_values.py computes
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME reference_data COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/reference_values.py --check)
+  set_tests_properties(reference_data PROPERTIES LABELS physics)
+endif()

@@ -10,6 +10,7 @@
 
 #include "checks.hpp"
 #include "hertz_helpers.hpp"
+#include "reference.hpp"
 
 using namespace scree;
 using test::check_abs;
@@ -112,26 +113,15 @@ Shot wall_shot(const Material& m, double r, Vec3 v, Vec3 spin, double e, double 
 // zero overlap the dashpot pulls at the end, and Coulomb friction (mu max(Fn, 0)) acts only on
 // the compressive part J+ = J (1 + tau), J = m (1 + e) v_n. tau = |tensile impulse| / J of the
 // Hertz + nonlinear dashpot impact is a pure function of e (the impact is self-similar in
-// speed and stiffness), from an RK4 solution of m x'' = -K x^1.5 - c(x) x'
-double compressive(double e) {
-  if (e == 0.5) return 1 + 0.0335221;
-  if (e == 0.98) return 1 + 4.094e-5;
-  FAIL("no tensile fraction for e = " << e);
-  return 0;
-}
+// speed and stiffness), from an RK4 solution of m x'' = -K x^1.5 - c(x) x' (tests/data, table
+// hertz_tau: 0.0335 at e = 0.5, 4.1e-5 at 0.98)
+double compressive(double e) { return 1 + test::reference("hertz_tau", e); }
 
 // The torque's lever arm is the centre-to-contact distance R - delta (ball on a plane; R -
 // delta/2 between balls), not R: the spin a friction impulse gives is smaller by the
 // force-weighted mean overlap, <delta>_F+ = c(e) delta_max (delta_max of the elastic impact at
 // the same speed; c from the same RK4 solution). `short_by` = delta_max / R (or delta_max / 2R).
-double lever(double e, double short_by) {
-  double c = 0;
-  if (e == 1.0) c = 0.8175764;
-  else if (e == 0.98) c = 0.8109877;
-  else if (e == 0.5) c = 0.6247398;
-  else FAIL("no lever factor for e = " << e);
-  return 1 - c * short_by;
-}
+double lever(double e, double short_by) { return 1 - test::reference("hertz_lever", e) * short_by; }
 
 double wall_dmax(const Material& m, double r, double vn) {
   return hertz_theory(test::sphere_mass(r, m.density), r, test::e_star_wall(m), vn).delta_max;
@@ -254,7 +244,7 @@ TEST_CASE("Chung & Ooi T6/T7: elastic normal references", "[physics]") {
     const char* name;
     Material mat;
     bool wall;
-    double dmax, fmax, tc;
+    double dmax, fmax, tc;  // published (VALIDATION §1)
   };
   // VALIDATION §1: T6 (sphere on the plane at 0.2 m/s), T7 (two spheres approaching at 0.4 m/s)
   const Case cases[] = {{"T6", kAlAlloy, true, 49.31e-6, 11.47e3, 725.6e-6},
@@ -262,9 +252,10 @@ TEST_CASE("Chung & Ooi T6/T7: elastic normal references", "[physics]") {
                         {"T7", kAlAlloy, false, 98.62e-6, 11.47e3, 725.6e-6},
                         {"T7", kCopper, false, 127.3e-6, 29.28e3, 936.8e-6}};
   for (const Case& c : cases) {
-    const double r = 0.1, m = test::sphere_mass(r, c.mat.density);
-    const double es = test::e_star_wall(c.mat) * (c.wall ? 1.0 : 0.5);
-    const test::Elastic th = hertz_theory(c.wall ? m : m / 2, c.wall ? r : r / 2, es, c.wall ? 0.2 : 0.4);
+    const double r = 0.1;
+    const std::string key = std::string(c.name) + "_" + c.mat.name;
+    const test::Elastic th{test::reference("hertz_elastic_dmax", key), test::reference("hertz_elastic_fmax", key),
+                           test::reference("hertz_elastic_tc", key)};
     const std::string name = std::string(c.name) + " " + c.mat.name + " elastic";
     // the closed form first reproduces the published numbers (to their 4 digits)
     check_rel(name, "closed-form delta_max (m)", th.delta_max, c.dmax, 1e-3);

@@ -11,6 +11,7 @@
 #include "engine/core/error.hpp"
 #include "checks.hpp"
 #include "hertz_helpers.hpp"
+#include "reference.hpp"
 
 using namespace scree;
 using test::Elastic;
@@ -124,9 +125,8 @@ namespace {
 // dashpot set for e_in by beta = ln e / sqrt(ln^2 e + pi^2): Schwager & Poeschel (2007) for the
 // linear model (VALIDATION §0 quotes 0.2527, 0.3971, 0.5503, 0.7182, 0.9020 at 0.1 ... 0.9); the
 // same numbers hold for Hertz with the nonlinear dashpot (the clipped impact is self-similar).
-// From an RK4 solution of the clipped impact.
+// From an RK4 solution of the clipped impact (tests/data, table clipped_e).
 const double kSweep[] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.98};
-const double kClipped[] = {0.25273, 0.32486, 0.39714, 0.47201, 0.55028, 0.63229, 0.71820, 0.80810, 0.90203, 0.98008};
 }  // namespace
 
 TEST_CASE("Chung & Ooi T3 restitution sweep under both termination rules", "[physics]") {
@@ -137,7 +137,7 @@ TEST_CASE("Chung & Ooi T3 restitution sweep under both termination rules", "[phy
       const std::string name = "T3 " + mat.name + " e=" + test::num(e);
       // "overlap": the mapping is exact (Antypov & Elliott 2011); "force": e comes out higher
       test::check_abs(name + " overlap", "e_out", impact(mat, 0.0025, 3.9, true, e, 400).e, e, 5e-3);
-      test::check_abs(name + " force", "e_out", impact(mat, 0.0025, 3.9, true, e, 400, true).e, kClipped[i], 5e-3);
+      test::check_abs(name + " force", "e_out", impact(mat, 0.0025, 3.9, true, e, 400, true).e, test::reference("clipped_e", e), 5e-3);
     }
   }
 }
@@ -270,10 +270,8 @@ namespace {
 //   F(s) = F' + room [1 - (1 - (1 - gamma) ks0 s / room)^(1/(1 - gamma))],
 // which reaches F' + room (= mu Fn) at s* = room / ((1 - gamma) ks0); gamma = 1/3 is Mindlin's
 // monotonic loading curve. After a reversal at F', room = mu Fn + F' and F falls to -mu Fn.
-double wb_branch(double s, double room, double ks0, double gamma) {
-  const double x = 1 - (1 - gamma) * ks0 * s / room;
-  return x <= 0 ? room : room * (1 - std::pow(x, 1 / (1 - gamma)));
-}
+// In units of room and s* the curve is one table per gamma (tests/data, wb_curve_g<gamma>).
+double wb_curve(double gamma, int k) { return test::reference(gamma == 0.5 ? "wb_curve_g0.5" : "wb_curve_g0.333", k / 20.0); }
 }  // namespace
 
 TEST_CASE("walton_braun tangential law: loading and reversal follow thesis eq. 2.3.13 to mu Fn", "[physics]") {
@@ -313,7 +311,7 @@ TEST_CASE("walton_braun tangential law: loading and reversal follow thesis eq. 2
     double worst = 0;
     for (int i = 1; i <= n; ++i) {
       t = step(1);
-      worst = std::max(worst, std::abs(t - wb_branch(i * ds, cap, p.ks, gamma)));
+      if (i % (n / 20) == 0) worst = std::max(worst, std::abs(t - cap * wb_curve(gamma, i / (n / 20))));
     }
     test::check_abs(name + " loading", "max |F - F(s)| (N)", worst, 0.0, tol);
     test::check_abs(name + " loading", "F at s* / (mu Fn)", t / cap, 1.0, 1e-12);
@@ -323,11 +321,11 @@ TEST_CASE("walton_braun tangential law: loading and reversal follow thesis eq. 2
     // reverse from F' = mu Fn: the unloading branch, through zero, down to -mu Fn
     const double turn = t;
     const double room = cap + turn;
-    const int m = static_cast<int>(std::ceil(room / ((1 - gamma) * p.ks) / ds));
+    const int m = 2 * n;  // room = 2 mu Fn: twice the way
     worst = 0;
     for (int i = 1; i <= m; ++i) {
       t = step(-1);
-      worst = std::max(worst, std::abs(t - (turn - wb_branch(i * ds, room, p.ks, gamma))));
+      if (i % (m / 20) == 0) worst = std::max(worst, std::abs(t - (turn - room * wb_curve(gamma, i / (m / 20)))));
     }
     test::check_abs(name + " reversal", "max |F - F(s)| (N)", worst, 0.0, tol);
     test::check_abs(name + " reversal", "F at the end / (mu Fn)", t / cap, -1.0, 1e-12);

@@ -11,6 +11,7 @@
 #include "engine/core/log.hpp"
 #include "checks.hpp"
 #include "helpers.hpp"
+#include "reference.hpp"
 
 using namespace scree;
 using test::make_material;
@@ -131,18 +132,20 @@ TEST_CASE("linear dashpot restitution: e = exp(-pi zeta / sqrt(1 - zeta^2)) when
 TEST_CASE("linear dashpot with the force clipped at zero: Schwager & Poeschel's e and t_c", "[physics]") {
   // VALIDATION §0: the dashpot set for e_in by zeta = -ln e / sqrt(pi^2 + ln^2 e), the contact
   // ending when the force reaches zero: e = 0.2527 ... 0.9020, t_c = 2.327 ... 3.076 sqrt(m*/k)
+  // (the values from tests/data, an RK4 solution; they reproduce the published 4 digits)
   const double e_in[] = {0.1, 0.3, 0.5, 0.7, 0.9};
-  const double e_out[] = {0.2527, 0.3971, 0.5503, 0.7182, 0.9020};
-  const double tc[] = {2.327, 2.581, 2.772, 2.934, 3.076};
+  const double published[] = {0.2527, 0.3971, 0.5503, 0.7182, 0.9020};
   for (bool wall : {false, true}) {
     for (std::size_t i = 0; i < 5; ++i) {
       const double le = std::log(e_in[i]), zeta = -le / std::sqrt(kPi * kPi + le * le);
       const Impact im = head_on(wall, zeta, 0.0, 1.0 / 2000, true);
       const std::string name = std::string("linear force-end ") + (wall ? "wall" : "pair") + " e=" + test::num(e_in[i]);
       // 2e-3: the O(omega dt) = pi/2000 discretisation, as above, plus the table's 4 digits
-      test::check_abs(name, "e_out", im.e, e_out[i], 2e-3);
+      const double e_ref = test::reference("clipped_e_linear", e_in[i]);
+      REQUIRE(e_ref == Approx(published[i]).margin(5e-5));
+      test::check_abs(name, "e_out", im.e, e_ref, 2e-3);
       const double m_eff = test::sphere_mass(0.01, 2500) / (wall ? 1.0 : 2.0);
-      test::check_rel(name, "t_c (s)", im.contact_time, tc[i] * std::sqrt(m_eff / 1e5), 2e-3);
+      test::check_rel(name, "t_c (s)", im.contact_time, test::reference("clipped_tc_linear", e_in[i]) * std::sqrt(m_eff / 1e5), 2e-3);
     }
   }
 }
