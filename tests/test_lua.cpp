@@ -80,6 +80,44 @@ TEST_CASE("types, materials and ranges are checked", "[lua]") {
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: damping viscous must be a critical-damping ratio in [0, 1] (got 1.5)"));
 }
 
+TEST_CASE("contact-model bad input is named with the script line (issue 3)", "[lua]") {
+  const std::string head(kHead);
+  // Poisson's ratio outside [0, 0.5)
+  Result r = run_script(head + "w:material{ name = 'g', density = 2500, young = 1e9, poisson = 0.5 }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: material: poisson must be < 0.5 (got 0.5)"));
+  r = run_script(head + "w:material{ name = 'g', density = 2500, young = 1e9, poisson = -0.1 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: material: poisson must be >= 0 (got -0.1)"));
+  // restitution outside (0, 1]
+  r = run_script(head + "w:contact{ between = { m, m }, model = 'hertz_mindlin', restitution = 0 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: restitution must be > 0 (got 0)"));
+  r = run_script(head + "w:contact{ between = { m, m }, model = 'walton_braun', restitution = 1.2 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: restitution must be <= 1 (got 1.2)"));
+  // a parameter the model does not take is named, with the ones it takes
+  r = run_script(head + "w:contact{ between = { m, m }, model = 'hertz_mindlin', kn = 1e5 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: model 'hertz_mindlin' does not take kn (it takes: restitution, friction, termination, rolling)"));
+  r = run_script(head + "w:contact{ between = { m, m }, model = 'linear', gamma = 0.3 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: model 'linear' does not take gamma"));
+  // the new options' values
+  r = run_script(head + "w:contact{ between = { m, m }, model = 'walton_braun', gamma = 1.5 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: gamma must be <= 1 (got 1.5)"));
+  r = run_script(head + "w:contact{ between = { m, m }, model = 'hertz_mindlin', termination = 'zero' }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: termination must be \"overlap\" or \"force\" (got \"zero\")"));
+  // a material property the model needs is missing: the pair, the model, the property and the
+  // material are named at the run that needs them
+  r = run_script(head + "w:contact{ between = { m, 'rigid' }, model = 'hertz_mindlin' }\n"  // 3
+                        "w:plane{ point = {0, 0, 0}, normal = {0, 0, 1} }\n"                // 4
+                        "w:ball{ pos = {0, 0, 0.1}, radius = 0.01, material = m }\n"        // 5
+                        "w:run{ steps = 1 }\n");                                            // 6
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:6: contact rock-rigid uses model 'hertz_mindlin', which needs young of material 'rock'"));
+  // and both options work when valid
+  r = run_script(head + "w:contact{ between = { m, m }, model = 'walton_braun', gamma = 0.5, restitution = 0.8 }\n"
+                        "w:contact{ between = { m, 'rigid' }, termination = 'force', damping = { viscous = 0.3 } }\nprint('ok')\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+}
+
 TEST_CASE("a region too small for the count is a clear error", "[lua]") {
   const Result r = run_script(std::string(kHead) +
                               "w:generate{ region = { min = {0,0,0}, max = {0.05,0.05,0.05} }, material = m, radius = 0.01, count = 100 }\n");
