@@ -29,6 +29,9 @@ inline std::string num(double x) {
   return b;
 }
 
+/// The running Catch test case's name, to label checks.
+inline std::string current_test() { return Catch::getResultCapture().getCurrentTestName(); }
+
 /// |measured - expected| <= tol (absolute).
 inline void check_abs(const std::string& name, const std::string& quantity, double measured, double expected, double tol) {
   const bool pass = std::abs(measured - expected) <= tol;

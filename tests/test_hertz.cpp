@@ -87,10 +87,11 @@ TEST_CASE("Chung & Ooi T1: elastic impact of two glass spheres", "[physics]") {
   REQUIRE(th.f_max == Approx(10.697e3).epsilon(1e-3));
   REQUIRE(th.t_c == Approx(40.34e-6).epsilon(1e-3));
   const Measured m = impact(glass, 0.01, 20.0, false, 1.0, 400);
-  REQUIRE(m.delta_max == Approx(th.delta_max).epsilon(5e-3));
-  REQUIRE(m.f_max == Approx(th.f_max).epsilon(5e-3));
-  REQUIRE(m.t_c == Approx(th.t_c).epsilon(5e-3));
-  REQUIRE(m.e == Approx(1.0).margin(1e-3));
+  const std::string name = "T1 glass";
+  test::check_rel(name, "delta_max (m)", m.delta_max, th.delta_max, 5e-3);
+  test::check_rel(name, "F_max (N)", m.f_max, th.f_max, 5e-3);
+  test::check_rel(name, "t_c (s)", m.t_c, th.t_c, 5e-3);
+  test::check_abs(name, "e", m.e, 1.0, 1e-3);
 }
 
 TEST_CASE("Chung & Ooi T2: elastic impact of a sphere on a rigid plane", "[physics]") {
@@ -103,9 +104,10 @@ TEST_CASE("Chung & Ooi T2: elastic impact of a sphere on a rigid plane", "[physi
   for (const Case& c : cases) {
     CAPTURE(c.mat.name);
     const Measured m = impact(c.mat, 0.1, 0.2, true, 1.0, 400);
-    REQUIRE(m.delta_max == Approx(c.dmax).epsilon(5e-3));
-    REQUIRE(m.f_max == Approx(c.fmax).epsilon(5e-3));
-    REQUIRE(m.t_c == Approx(c.tc).epsilon(5e-3));
+    const std::string name = "T2 " + c.mat.name;
+    test::check_rel(name, "delta_max (m)", m.delta_max, c.dmax, 5e-3);
+    test::check_rel(name, "F_max (N)", m.f_max, c.fmax, 5e-3);
+    test::check_rel(name, "t_c (s)", m.t_c, c.tc, 5e-3);
   }
 }
 
@@ -146,7 +148,7 @@ TEST_CASE("hertz_mindlin restitution does not depend on the impact speed", "[phy
   const Material mat = elastic("al_oxide", 3.8e11, 0.23, 4000);
   for (double v : {0.1, 1.0, 10.0}) {
     CAPTURE(v);
-    REQUIRE(impact(mat, 0.0025, v, true, 0.5, 400).e == Approx(0.5).margin(5e-3));
+    test::check_abs("hertz_mindlin e=0.5 v=" + test::num(v), "e_out", impact(mat, 0.0025, v, true, 0.5, 400).e, 0.5, 5e-3);
   }
 }
 
@@ -168,7 +170,7 @@ TEST_CASE("hertz_mindlin: missing properties are named; the step is the Rayleigh
   REQUIRE_THROWS_WITH(w.critical_step(), Catch::Contains("needs young of material 'glass'"));
   w.materials().mutable_material(id).young = 4.8e10;
   // Rayleigh time pi R sqrt(rho/G)/(0.1631 nu + 0.8766); VALIDATION §0 gives 1.293e-5 s for T1 glass
-  REQUIRE(w.critical_step().dt == Approx(1.293e-5).epsilon(2e-3));
+  test::check_rel("Rayleigh time T1 glass", "dt (s)", w.critical_step().dt, 1.293e-5, 2e-3);
 }
 
 namespace {
@@ -212,7 +214,7 @@ double wb_impact(double v, std::optional<double> e, std::optional<double> growth
 TEST_CASE("walton_braun mode 1: e = sqrt(k1/k2) at every impact speed", "[physics]") {
   for (double v : {0.05, 0.5, 2.0}) {
     CAPTURE(v);
-    REQUIRE(wb_impact(v, 0.6, std::nullopt) == Approx(0.6).margin(2e-3));
+    test::check_abs("WB mode 1 v=" + test::num(v), "e = sqrt(k1/k2)", wb_impact(v, 0.6, std::nullopt), 0.6, 2e-3);
   }
 }
 
@@ -221,7 +223,7 @@ TEST_CASE("walton_braun mode 2: e = sqrt(w0/(S v0 + w0)), w0 = sqrt(2 k1/m) (the
   const double w0 = std::sqrt(2 * k1 / m);
   for (double v : {0.1, 1.0}) {
     CAPTURE(v);
-    REQUIRE(wb_impact(v, std::nullopt, S) == Approx(std::sqrt(w0 / (S * v + w0))).margin(2e-3));
+    test::check_abs("WB mode 2 v=" + test::num(v), "e = sqrt(w0/(S v0 + w0))", wb_impact(v, std::nullopt, S), std::sqrt(w0 / (S * v + w0)), 2e-3);
   }
 }
 

@@ -119,12 +119,13 @@ TEST_CASE("linear dashpot restitution: e = exp(-pi zeta / sqrt(1 - zeta^2)) when
     for (double zeta : {0.0, 0.05, 0.2154537, 0.5, 0.8}) {
       const Impact im = head_on(wall, zeta, 0.0, 1.0 / 2000);
       CAPTURE(wall, zeta);
-      REQUIRE(im.e == Approx(e_of_zeta(zeta)).margin(2e-3));
+      const std::string label = test::current_test() + (wall ? " wall" : " pair") + " zeta=" + test::num(zeta);
+      test::check_abs(label, "e", im.e, e_of_zeta(zeta), 2e-3);
       // contact time pi / sqrt(k/m* - (c/2m*)^2) = pi / (omega0 sqrt(1 - zeta^2))
       const double r = 0.01, rho = 2500, k = 1e5;
       const double m_eff = wall ? test::sphere_mass(r, rho) : test::sphere_mass(r, rho) / 2;
       const double tc = kPi / (std::sqrt(k / m_eff) * std::sqrt(1 - zeta * zeta));
-      REQUIRE(im.contact_time == Approx(tc).epsilon(2e-3));
+      test::check_rel(label, "t_c (s)", im.contact_time, tc, 2e-3);
     }
   }
 }
@@ -154,10 +155,11 @@ TEST_CASE("local damping restitution: e = sqrt((1 - alpha)/(1 + alpha))", "[phys
   for (double alpha : {0.1, 0.3, 0.7}) {
     const Impact im = head_on(true, 0.0, alpha, 1.0 / 2000);
     CAPTURE(alpha);
-    REQUIRE(im.e == Approx(std::sqrt((1 - alpha) / (1 + alpha))).margin(2e-3));
+    const std::string label = test::current_test() + " alpha=" + test::num(alpha);
+    test::check_abs(label, "e", im.e, std::sqrt((1 - alpha) / (1 + alpha)), 2e-3);
     const double m = test::sphere_mass(0.01, 2500), k = 1e5;
     const double tc = 0.5 * kPi * (std::sqrt(m / (k * (1 + alpha))) + std::sqrt(m / (k * (1 - alpha))));
-    REQUIRE(im.contact_time == Approx(tc).epsilon(2e-3));
+    test::check_rel(label, "t_c (s)", im.contact_time, tc, 2e-3);
   }
 }
 
@@ -189,7 +191,7 @@ TEST_CASE("local damping damps free flight: a ball from rest falls at g (1 - alp
   s.pos = Vec3(0, 0, 10.0);
   const Handle h = w.add_ball(s);
   for (int i = 0; i < 1000; ++i) w.step();
-  REQUIRE(w.balls().vel[w.row(h)].z() == Approx(-9.81 * (1 - alpha) * w.time()).epsilon(1e-3));
+  test::check_rel(test::current_test(), "v_z (m/s)", w.balls().vel[w.row(h)].z(), -9.81 * (1 - alpha) * w.time(), 1e-3);
 }
 
 TEST_CASE("slide to roll: v_f = 5/7 v0 after t_s = 2 v0/(7 mu g), slip 12 v0^2/(49 mu g)", "[physics]") {
@@ -222,11 +224,11 @@ TEST_CASE("slide to roll: v_f = 5/7 v0 after t_s = 2 v0/(7 mu g), slip 12 v0^2/(
     }
   }
   const double ts = 2 * v0 / (7 * mu * g);
-  REQUIRE(t_slip == Approx(ts).epsilon(5e-3));
-  REQUIRE(x_slip == Approx(12 * v0 * v0 / (49 * mu * g)).epsilon(5e-3));
+  test::check_rel(test::current_test(), "t_s (s)", t_slip, ts, 5e-3);
+  test::check_rel(test::current_test(), "slip distance (m)", x_slip, 12 * v0 * v0 / (49 * mu * g), 5e-3);
   const std::size_t i = w.row(h);
-  REQUIRE(w.balls().vel[i].x() == Approx(5.0 / 7.0 * v0).epsilon(5e-3));
-  REQUIRE(w.balls().spin[i].y() * r == Approx(5.0 / 7.0 * v0).epsilon(5e-3));
+  test::check_rel(test::current_test(), "v_f (m/s)", w.balls().vel[i].x(), 5.0 / 7.0 * v0, 5e-3);
+  test::check_rel(test::current_test(), "w_f R (m/s)", w.balls().spin[i].y() * r, 5.0 / 7.0 * v0, 5e-3);
 }
 
 namespace {
@@ -264,9 +266,9 @@ TEST_CASE("ball-drop energy error falls with steps per contact (VALIDATION §5 g
   const double e50 = drop_energy_error(50, 100);
   const double e100 = drop_energy_error(100, 100);
   CAPTURE(e20, e50, e100);
-  REQUIRE(std::abs(e20) < 1e-2);
-  REQUIRE(std::abs(e50) < 1e-3);
-  REQUIRE(std::abs(e100) < 1e-5);
+  test::check_below(test::current_test(), "|dE/E| at N = 20", std::abs(e20), 1e-2);
+  test::check_below(test::current_test(), "|dE/E| at N = 50", std::abs(e50), 1e-3);
+  test::check_below(test::current_test(), "|dE/E| at N = 100", std::abs(e100), 1e-5);
 }
 
 TEST_CASE("thesis table 4.1: dt = sqrt(m/kn) for a unit mass, overlap = 300 N / kn", "[physics]") {
@@ -288,8 +290,9 @@ TEST_CASE("thesis table 4.1: dt = sqrt(m/kn) for a unit mass, overlap = 300 N / 
     const CriticalStep cs = w.critical_step();
     CAPTURE(table_kn[c]);
     REQUIRE_FALSE(cs.rotational);
-    REQUIRE(cs.dt == Approx(table_dt[c]).epsilon(5e-3));  // the table has three digits
-    REQUIRE(300.0 / cs.stiffness == Approx(table_dn[c]).epsilon(5e-3));
+    const std::string label = test::current_test() + " kn=" + test::num(table_kn[c]);
+    test::check_rel(label, "critical dt (s)", cs.dt, table_dt[c], 5e-3);  // the table has three digits
+    test::check_rel(label, "overlap at 300 N (m)", 300.0 / cs.stiffness, table_dn[c], 5e-3);
   }
 }
 
@@ -417,7 +420,7 @@ TEST_CASE("energy balance closes in a damped, frictional bed", "[physics]") {
   REQUIRE(e.boundary != 0);
   // the budget closes to a small fraction of the energy that flowed through the system
   const double flowed = e.friction + e.damping + std::abs(e.boundary);
-  REQUIRE(std::abs(total - total0) < 0.01 * flowed);
+  test::check_abs(test::current_test(), "energy drift / energy that flowed", (total - total0) / flowed, 0.0, 0.01);
 }
 
 namespace {
@@ -455,11 +458,11 @@ TEST_CASE("rolling resistance: a rolling ball decelerates at (5/7) mu_r g and st
   World& w = rw.w;
   while (w.time() < 0.5) w.step();
   const double a = (5.0 / 7.0) * mu_r * g;
-  REQUIRE(w.balls().vel[w.row(rw.h)].x() == Approx(v0 - a * w.time()).epsilon(5e-3));
+  test::check_rel(test::current_test(), "v (m/s)", w.balls().vel[w.row(rw.h)].x(), v0 - a * w.time(), 5e-3);
   const double t_stop = v0 / a;
   while (w.time() < t_stop * 1.1) w.step();
   const std::size_t i = w.row(rw.h);
-  REQUIRE(w.balls().pos[i].x() == Approx(7 * v0 * v0 / (10 * mu_r * g)).epsilon(1e-2));
+  test::check_rel(test::current_test(), "stop distance (m)", w.balls().pos[i].x(), 7 * v0 * v0 / (10 * mu_r * g), 1e-2);
   REQUIRE(std::abs(w.balls().vel[i].x()) < 0.01 * v0);  // stopped (within the constant torque's chatter)
 }
 
@@ -468,7 +471,7 @@ TEST_CASE("rolling resistance: a ball spinning in place on a frictionless plane 
   RollWorld rw = rolling_ball(0.0, mu_r, Vec3::Zero(), Vec3(w0, 0, 0));
   World& w = rw.w;
   while (w.time() < 0.2) w.step();
-  REQUIRE(w.balls().spin[w.row(rw.h)].x() == Approx(w0 - 2.5 * mu_r * g / r * w.time()).epsilon(2e-3));
+  test::check_rel(test::current_test(), "spin (rad/s)", w.balls().spin[w.row(rw.h)].x(), w0 - 2.5 * mu_r * g / r * w.time(), 2e-3);
 }
 
 TEST_CASE("a dense packing at rest stays bounded for 1e5 undamped steps at the automatic step", "[physics]") {
@@ -525,5 +528,5 @@ TEST_CASE("a dense packing at rest stays bounded for 1e5 undamped steps at the a
   CAPTURE(e0.kinetic, e0.strain, kmax, worst, w.dt());
   // an unstable step makes energy grow without bound; a stable one keeps the budget (the grains
   // may still creep and turn some gravity into motion, which the budget accounts for)
-  REQUIRE(worst < 0.01 * e0.strain);
+  test::check_below(test::current_test(), "worst energy error / strain energy", worst / e0.strain, 0.01);
 }
