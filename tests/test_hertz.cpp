@@ -3,42 +3,29 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <iterator>
 #include <optional>
+#include <string>
 
 #include "engine/contact/walton_braun.hpp"
 #include "engine/core/error.hpp"
-#include "helpers.hpp"
+#include "checks.hpp"
+#include "hertz_helpers.hpp"
+#include "reference.hpp"
 
 using namespace scree;
+using test::Elastic;
+using test::elastic;
+using test::hertz_theory;
 
 namespace {
-
-struct Elastic {
-  double delta_max, f_max, t_c;
-};
-
-// classical Hertz impact at approach speed v (VALIDATION §0)
-Elastic hertz_theory(double m_eff, double r_eff, double e_star, double v) {
-  const double dmax = std::pow(15.0 * m_eff * v * v / (16.0 * e_star * std::sqrt(r_eff)), 0.4);
-  return {dmax, 4.0 / 3.0 * e_star * std::sqrt(r_eff) * std::pow(dmax, 1.5), 2.9432 * dmax / v};
-}
-
-Material elastic(const char* name, double young, double poisson, double rho) {
-  Material m;
-  m.name = name;
-  m.density = rho;
-  m.young = young;
-  m.poisson = poisson;
-  m.friction = 0.0;
-  return m;
-}
 
 struct Measured {
   double delta_max = 0, f_max = 0, t_c = 0, e = 0;
 };
 
 // one impact; wall = sphere onto a rigid plane, else two identical spheres head-on at +-v/2
-Measured impact(const Material& mat, double r, double v, bool wall, double restitution, double steps_per_contact) {
+Measured impact(const Material& mat, double r, double v, bool wall, double restitution, double steps_per_contact, bool clip = false) {
   const double m = test::sphere_mass(r, mat.density);
   const double m_eff = wall ? m : m / 2, r_eff = wall ? r : r / 2;
   const double e_star = wall ? mat.young / (1 - mat.poisson * mat.poisson) : mat.young / (2 * (1 - mat.poisson * mat.poisson));
@@ -50,6 +37,7 @@ Measured impact(const Material& mat, double r, double v, bool wall, double resti
   cs.b = wall ? 0 : id;
   cs.model = "hertz_mindlin";
   cs.restitution = restitution;
+  cs.end_at_zero_force = clip;
   w.set_contact(cs);
   BallSpec s;
   s.material = id;
@@ -99,10 +87,11 @@ TEST_CASE("Chung & Ooi T1: elastic impact of two glass spheres", "[physics]") {
   REQUIRE(th.f_max == Approx(10.697e3).epsilon(1e-3));
   REQUIRE(th.t_c == Approx(40.34e-6).epsilon(1e-3));
   const Measured m = impact(glass, 0.01, 20.0, false, 1.0, 400);
-  REQUIRE(m.delta_max == Approx(th.delta_max).epsilon(5e-3));
-  REQUIRE(m.f_max == Approx(th.f_max).epsilon(5e-3));
-  REQUIRE(m.t_c == Approx(th.t_c).epsilon(5e-3));
-  REQUIRE(m.e == Approx(1.0).margin(1e-3));
+  const std::string name = "T1 glass";
+  test::check_rel(name, "delta_max (m)", m.delta_max, th.delta_max, 5e-3);
+  test::check_rel(name, "F_max (N)", m.f_max, th.f_max, 5e-3);
+  test::check_rel(name, "t_c (s)", m.t_c, th.t_c, 5e-3);
+  test::check_abs(name, "e", m.e, 1.0, 1e-3);
 }
 
 TEST_CASE("Chung & Ooi T2: elastic impact of a sphere on a rigid plane", "[physics]") {
@@ -115,9 +104,10 @@ TEST_CASE("Chung & Ooi T2: elastic impact of a sphere on a rigid plane", "[physi
   for (const Case& c : cases) {
     CAPTURE(c.mat.name);
     const Measured m = impact(c.mat, 0.1, 0.2, true, 1.0, 400);
-    REQUIRE(m.delta_max == Approx(c.dmax).epsilon(5e-3));
-    REQUIRE(m.f_max == Approx(c.fmax).epsilon(5e-3));
-    REQUIRE(m.t_c == Approx(c.tc).epsilon(5e-3));
+    const std::string name = "T2 " + c.mat.name;
+    test::check_rel(name, "delta_max (m)", m.delta_max, c.dmax, 5e-3);
+    test::check_rel(name, "F_max (N)", m.f_max, c.fmax, 5e-3);
+    test::check_rel(name, "t_c (s)", m.t_c, c.tc, 5e-3);
   }
 }
 
@@ -132,11 +122,33 @@ TEST_CASE("Chung & Ooi T3: the restitution is reproduced at any set value", "[ph
   }
 }
 
+namespace {
+// e_out of a contact whose normal force is clipped at zero (termination "force"), with the
+// dashpot set for e_in by beta = ln e / sqrt(ln^2 e + pi^2): Schwager & Poeschel (2007) for the
+// linear model (VALIDATION §0 quotes 0.2527, 0.3971, 0.5503, 0.7182, 0.9020 at 0.1 ... 0.9); the
+// same numbers hold for Hertz with the nonlinear dashpot (the clipped impact is self-similar).
+// From an RK4 solution of the clipped impact (tests/data, table clipped_e).
+const double kSweep[] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.98};
+}  // namespace
+
+TEST_CASE("Chung & Ooi T3 restitution sweep under both termination rules", "[physics]") {
+  const Material mats[] = {elastic("al_oxide", 3.8e11, 0.23, 4000), elastic("cast_iron", 1.0e11, 0.25, 7000)};
+  for (const Material& mat : mats) {
+    for (std::size_t i = 0; i < std::size(kSweep); ++i) {
+      const double e = kSweep[i];
+      const std::string name = "T3 " + mat.name + " e=" + test::num(e);
+      // "overlap": the mapping is exact (Antypov & Elliott 2011); "force": e comes out higher
+      test::check_abs(name + " overlap", "e_out", impact(mat, 0.0025, 3.9, true, e, 400).e, e, 5e-3);
+      test::check_abs(name + " force", "e_out", impact(mat, 0.0025, 3.9, true, e, 400, true).e, test::reference("clipped_e", e), 5e-3);
+    }
+  }
+}
+
 TEST_CASE("hertz_mindlin restitution does not depend on the impact speed", "[physics]") {
   const Material mat = elastic("al_oxide", 3.8e11, 0.23, 4000);
   for (double v : {0.1, 1.0, 10.0}) {
     CAPTURE(v);
-    REQUIRE(impact(mat, 0.0025, v, true, 0.5, 400).e == Approx(0.5).margin(5e-3));
+    test::check_abs("hertz_mindlin e=0.5 v=" + test::num(v), "e_out", impact(mat, 0.0025, v, true, 0.5, 400).e, 0.5, 5e-3);
   }
 }
 
@@ -158,7 +170,7 @@ TEST_CASE("hertz_mindlin: missing properties are named; the step is the Rayleigh
   REQUIRE_THROWS_WITH(w.critical_step(), Catch::Contains("needs young of material 'glass'"));
   w.materials().mutable_material(id).young = 4.8e10;
   // Rayleigh time pi R sqrt(rho/G)/(0.1631 nu + 0.8766); VALIDATION §0 gives 1.293e-5 s for T1 glass
-  REQUIRE(w.critical_step().dt == Approx(1.293e-5).epsilon(2e-3));
+  test::check_rel("Rayleigh time T1 glass", "dt (s)", w.critical_step().dt, 1.293e-5, 2e-3);
 }
 
 namespace {
@@ -202,7 +214,7 @@ double wb_impact(double v, std::optional<double> e, std::optional<double> growth
 TEST_CASE("walton_braun mode 1: e = sqrt(k1/k2) at every impact speed", "[physics]") {
   for (double v : {0.05, 0.5, 2.0}) {
     CAPTURE(v);
-    REQUIRE(wb_impact(v, 0.6, std::nullopt) == Approx(0.6).margin(2e-3));
+    test::check_abs("WB mode 1 v=" + test::num(v), "e = sqrt(k1/k2)", wb_impact(v, 0.6, std::nullopt), 0.6, 2e-3);
   }
 }
 
@@ -211,7 +223,7 @@ TEST_CASE("walton_braun mode 2: e = sqrt(w0/(S v0 + w0)), w0 = sqrt(2 k1/m) (the
   const double w0 = std::sqrt(2 * k1 / m);
   for (double v : {0.1, 1.0}) {
     CAPTURE(v);
-    REQUIRE(wb_impact(v, std::nullopt, S) == Approx(std::sqrt(w0 / (S * v + w0))).margin(2e-3));
+    test::check_abs("WB mode 2 v=" + test::num(v), "e = sqrt(w0/(S v0 + w0))", wb_impact(v, std::nullopt, S), std::sqrt(w0 / (S * v + w0)), 2e-3);
   }
 }
 
@@ -224,8 +236,9 @@ TEST_CASE("walton_braun follows the load-unload-reload path of thesis fig. 2.6",
   p.mu = 0.5;
   p.wb_ratio = 4.0;  // k2 = 4 k1 (e = 0.5)
   const double k1 = p.kn, k2 = 4 * k1;
+  p.wb_gamma = 0;  // the normal path only
   ContactHistory h;
-  double dmax = 0;
+  ContactAux aux;
   auto force_at = [&](double d) {
     ContactFrame f;
     f.n = Vec3::UnitZ();
@@ -235,7 +248,7 @@ TEST_CASE("walton_braun follows the load-unload-reload path of thesis fig. 2.6",
     f.r_eff = 0.005;
     f.m_eff = 1e-3;
     f.dt = 1e-6;
-    return walton_braun_force(f, p, h, dmax).force.z();
+    return walton_braun_force(f, p, h, aux).force.z();
   };
   // a -> b: loading along k1
   for (double d = 0; d <= 1e-3 + 1e-12; d += 1e-4) REQUIRE(force_at(d) == Approx(k1 * d).margin(1e-9));
@@ -251,4 +264,102 @@ TEST_CASE("walton_braun follows the load-unload-reload path of thesis fig. 2.6",
   REQUIRE(force_at(1.2e-3) == Approx(k1 * 1.2e-3));
   const double d0_new = 1.2e-3 * (1 - k1 / k2);
   REQUIRE(force_at(1.0e-3) == Approx(k2 * (1.0e-3 - d0_new)));
+}
+
+namespace {
+// Walton-Braun tangential law at a constant normal load, from F = F' along a straight path
+// (thesis eq. 2.3.13): dF/ds = ks0 (1 - (F - F')/room)^gamma with room = mu Fn - F' integrates to
+//   F(s) = F' + room [1 - (1 - (1 - gamma) ks0 s / room)^(1/(1 - gamma))],
+// which reaches F' + room (= mu Fn) at s* = room / ((1 - gamma) ks0); gamma = 1/3 is Mindlin's
+// monotonic loading curve. After a reversal at F', room = mu Fn + F' and F falls to -mu Fn.
+// In units of room and s* the curve is one table per gamma (tests/data, wb_curve_g<gamma>).
+double wb_curve(double gamma, int k) { return test::reference(gamma == 0.5 ? "wb_curve_g0.5" : "wb_curve_g0.333", k / 20.0); }
+}  // namespace
+
+TEST_CASE("walton_braun tangential law: loading and reversal follow thesis eq. 2.3.13 to mu Fn", "[physics]") {
+  for (double gamma : {1.0 / 3.0, 0.5}) {
+    PairParams p;
+    p.model = 2;
+    p.kn = 1e5;
+    p.ks = 8e4;  // ks0
+    p.mu = 0.4;
+    p.wb_gamma = gamma;
+    const double overlap = 1e-3, fn = p.kn * overlap, cap = p.mu * fn;  // 40 N
+    const double s_star = cap / ((1 - gamma) * p.ks);
+    const int n = 2000;  // steps to s*
+    const double ds = s_star / n;
+    // explicit steps on a concave curve whose slope falls monotonically from ks0 to 0: the
+    // error never exceeds ks0 ds / 2 (the sum of the local errors, h/2 times the slope's fall)
+    const double tol = 0.5 * p.ks * ds + 1e-12 * cap;
+    ContactHistory h;
+    ContactAux aux;
+    ContactFrame f;
+    f.n = Vec3::UnitZ();
+    f.overlap = overlap;
+    f.vn = 0;
+    f.r_eff = 0.005;
+    f.m_eff = 1e-3;
+    f.dt = 1e-6;
+    double work = 0;  // friction_work summed
+    auto step = [&](double dir) {
+      f.vt = Vec3(dir * ds / f.dt, 0, 0);
+      const ContactResult r = walton_braun_force(f, p, h, aux);
+      REQUIRE(r.normal == Approx(fn));
+      work += r.friction_work;
+      return -r.force.x();  // the force opposes the displacement of i
+    };
+    const std::string name = "WB tangential gamma=" + test::num(gamma);
+    double t = 0;
+    double worst = 0;
+    for (int i = 1; i <= n; ++i) {
+      t = step(1);
+      if (i % (n / 20) == 0) worst = std::max(worst, std::abs(t - cap * wb_curve(gamma, i / (n / 20))));
+    }
+    test::check_abs(name + " loading", "max |F - F(s)| (N)", worst, 0.0, tol);
+    test::check_abs(name + " loading", "F at s* / (mu Fn)", t / cap, 1.0, 1e-12);
+    // the stiffness has fallen to zero: more displacement slides at mu Fn
+    for (int i = 0; i < 10; ++i) t = step(1);
+    test::check_abs(name + " sliding", "F / (mu Fn)", t / cap, 1.0, 1e-12);
+    // reverse from F' = mu Fn: the unloading branch, through zero, down to -mu Fn
+    const double turn = t;
+    const double room = cap + turn;
+    const int m = 2 * n;  // room = 2 mu Fn: twice the way
+    worst = 0;
+    for (int i = 1; i <= m; ++i) {
+      t = step(-1);
+      if (i % (m / 20) == 0) worst = std::max(worst, std::abs(t - (turn - room * wb_curve(gamma, i / (m / 20)))));
+    }
+    test::check_abs(name + " reversal", "max |F - F(s)| (N)", worst, 0.0, tol);
+    test::check_abs(name + " reversal", "F at the end / (mu Fn)", t / cap, -1.0, 1e-12);
+    // a partial reversal from F' = 0.5 mu Fn (on the way back up) starts at ks0 again
+    for (int i = 0; i < m && t < -0.5 * cap; ++i) t = step(1);  // up from -mu Fn
+    const double turn2 = t;
+    const double f1 = step(-1);
+    test::check_rel(name + " second reversal", "initial stiffness / ks0", (turn2 - f1) / ds / p.ks, 1.0, 1e-9);
+    // a closed path dissipates: slip plus micro-slip is positive
+    REQUIRE(work > 0);
+  }
+}
+
+TEST_CASE("walton_braun tangential law: gamma = 0 is the linear Coulomb spring", "[physics]") {
+  PairParams p;
+  p.model = 2;
+  p.kn = 1e5;
+  p.ks = 8e4;
+  p.mu = 0.4;
+  p.wb_gamma = 0;
+  ContactHistory h;
+  ContactAux aux;
+  ContactFrame f;
+  f.n = Vec3::UnitZ();
+  f.overlap = 1e-3;
+  f.vn = 0;
+  f.r_eff = 0.005;
+  f.m_eff = 1e-3;
+  f.dt = 1e-6;
+  f.vt = Vec3(1e-7 / f.dt, 0, 0);
+  for (int i = 1; i <= 100; ++i) {
+    const double t = -walton_braun_force(f, p, h, aux).force.x();
+    REQUIRE(t == Approx(std::min(p.ks * i * 1e-7, 40.0)).margin(1e-9));
+  }
 }

@@ -4,6 +4,7 @@
 // 8 G* sqrt(R* d) acting on the accumulated tangential displacement, Coulomb slip, and the
 // nonlinear dashpot c = 2 sqrt(5/6) |beta| sqrt(S m*) (the EDEM/LIGGGHTS form), which gives the
 // set restitution at every impact speed when the contact ends at zero overlap.
+#include <algorithm>
 #include <cmath>
 
 #include "engine/contact/frame.hpp"
@@ -20,13 +21,17 @@ namespace scree {
   const double damp = -2.0 * std::sqrt(5.0 / 6.0) * p.beta;  // >= 0
   const double gn = damp * std::sqrt(sn * f.m_eff);
   const double gt = damp * std::sqrt(kt * f.m_eff);
-  const double fn = fn_spring - gn * f.vn;
+  // termination "overlap" (default): the contact ends at zero overlap and the dashpot may pull,
+  // which makes e exact; "force": Fn is clipped at zero, the contact ends when the force does
+  const double fn = p.clip_normal ? std::max(0.0, fn_spring - gn * f.vn) : fn_spring - gn * f.vn;
   // tangential displacement, kept in the contact plane with its length
   Vec3 xi = rotate_into_plane(h.ft, f.n);
   const Vec3 xi_old = xi;
   xi += f.vt * f.dt;
   const Vec3 trial = -kt * xi - gt * f.vt;
-  const double limit = p.mu * std::abs(fn);
+  // Coulomb needs compression: while the dashpot pulls (fn < 0, at the end of a damped impact)
+  // the contact carries no tangential force, so the friction impulse stays mu times the normal one
+  const double limit = p.mu * std::max(fn, 0.0);
   const double mag = trial.norm();
   Vec3 ft;
   if (mag > limit) {
@@ -42,7 +47,7 @@ namespace scree {
     r.damping_work = gt * f.vt.squaredNorm() * f.dt;
   }
   h.ft = xi;
-  r.damping_work += gn * f.vn * f.vn * f.dt;
+  r.damping_work += (fn_spring - fn) * f.vn * f.dt;  // the dashpot's share of Fn times the closing rate
   r.force = fn * f.n + ft;
   r.ft = ft;
   r.normal = std::abs(fn);
