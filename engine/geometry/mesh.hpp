@@ -16,7 +16,7 @@ namespace scree {
 struct TriMesh {
   std::vector<Vec3> verts;                       ///< vertex positions, m (after scaling)
   std::vector<std::array<std::int32_t, 3>> tris; ///< vertex indices, counter-clockwise seen from outside
-  // filled by finalize_mesh():
+  // filled by make_mesh():
   std::vector<Vec3> normals;                          ///< unit face normals (right-hand rule)
   std::vector<std::array<std::int32_t, 2>> edges;     ///< unique edges as vertex pairs, first < second
   std::vector<std::array<std::int32_t, 3>> tri_edges; ///< per triangle: edge ids of (v0v1, v1v2, v2v0)
@@ -36,6 +36,14 @@ using TriangleSoup = std::vector<std::array<Vec3, 3>>;
 /// Read an ASCII or binary STL file, scaled by `scale`. Throws scree::Error naming the file for
 /// a missing, unreadable, empty or truncated file or a malformed line (with its line number).
 TriangleSoup read_stl(const std::string& path, double scale = 1.0);
+
+/// The 12 triangles of the box [lo, hi], counter-clockwise seen from outside.
+TriangleSoup box_soup(const Vec3& lo, const Vec3& hi);
+
+/// An icosahedron centred on the origin with its faces split in four `subdivisions` times
+/// (0..8, 20 x 4^n triangles) and the new corners pushed out to radius r; counter-clockwise seen
+/// from outside. Every corner lies on the sphere, so the solid is slightly smaller than the ball.
+TriangleSoup icosphere_soup(double r, int subdivisions);
 
 /// Weld coincident corners (within `weld` x the bounding-box diagonal), drop degenerate
 /// triangles (counted), build the topology. Throws scree::Error when no triangle is left.
@@ -62,38 +70,49 @@ class TriangleGrid {
   /// `cell` <= 0 picks a size from the mean edge length.
   explicit TriangleGrid(const TriMesh& m, double cell = -1);
   /// Append to `out` (without duplicates) every triangle whose bounding box, grown by r,
-  /// contains c. Candidates only: the caller measures distances.
+  /// contains c. Candidates only: the caller measures distances. Safe to call from several
+  /// threads at once (no scratch state).
   void query(const Vec3& c, double r, std::vector<std::int32_t>& out) const;
 
  private:
-  Vec3 lo_ = Vec3::Zero();
+  std::int32_t cell_index(double x, int axis) const;
+
+  Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
   double cell_ = 1;
   std::array<std::int32_t, 3> dims_{0, 0, 0};
-  std::vector<std::int32_t> start_, items_;  // CSR: cell -> triangles
-  mutable std::vector<std::uint32_t> stamp_; // per triangle, to drop duplicates in one query
-  mutable std::uint32_t epoch_ = 0;
+  std::vector<std::int32_t> start_, items_;     // CSR: cell -> triangles
+  std::vector<Vec3> box_lo_, box_hi_;           // per triangle bounding box
+  std::vector<std::array<std::int32_t, 3>> first_; // per triangle: its lowest cell, to drop duplicates
 };
 
-/// Point-in-mesh for a closed mesh (thesis §3.3, made robust): a point is inside when the
-/// generalised winding number (or a parity count that handles rays through edges and vertices)
-/// says so. Points exactly on the surface may go either way.
+/// Point-in-mesh for a closed mesh (thesis §3.3, made robust): counts the triangles a ray along
+/// +x crosses, with exact 2-D orientation tests and a symbolic perturbation so a ray through an
+/// edge or vertex crosses exactly one of the triangles around it. Nonzero winding number decides
+/// for a consistently oriented mesh (either way out), crossing parity otherwise. Points exactly
+/// on the surface may go either way.
 class InsideTest {
  public:
   InsideTest() = default;
   /// Throws scree::Error if the mesh is not closed ("open mesh: N open edges").
+  /// The test keeps its own copy of what it needs: `m` may go away afterwards.
   explicit InsideTest(const TriMesh& m);
   bool inside(const Vec3& p) const;
   const Vec3& lo() const { return lo_; }
   const Vec3& hi() const { return hi_; }
 
  private:
-  const TriMesh* m_ = nullptr;
+  /// What one crossing test needs of a triangle: its corners and face normal.
+  struct Tri {
+    std::array<Vec3, 3> v;
+    Vec3 n;
+  };
   Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
-  // acceleration structure of the implementation's choice (e.g. triangles binned by their
-  // (y, z) extent for rays along +x)
+  bool winding_ = true;  // nonzero winding rule when consistently oriented, else parity
+  // triangles binned by their (y, z) extent, for rays along +x
   double cy_ = 1, cz_ = 1;
   std::int32_t ny_ = 0, nz_ = 0;
   std::vector<std::int32_t> start_, items_;
+  std::vector<Tri> tris_;
 };
 
 /// Volume, centroid and inertia of the solid a closed, outward-oriented mesh bounds.

@@ -1,0 +1,404 @@
+// Triangle meshes: STL import (ASCII and binary, bad files), welding and topology, closest
+// features, the proximity grid against brute force, point-in-mesh against analytic shapes
+// (rays through edges and vertices included), and mass properties against hand formulae.
+#include <catch2/catch.hpp>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "engine/core/error.hpp"
+#include "engine/geometry/mesh.hpp"
+
+using namespace scree;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh directory per test, removed afterwards.
+struct TempDir {
+  fs::path dir;
+  explicit TempDir(const std::string& tag)
+      : dir(fs::temp_directory_path() / ("scree_mesh_" + tag + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  std::string file(const std::string& name) const { return (dir / name).string(); }
+};
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+/// ASCII STL with deliberately wrong normals (the reader must ignore them).
+std::string ascii_stl(const TriangleSoup& soup) {
+  std::string s = "solid test\n";
+  char buf[200];
+  for (const auto& t : soup) {
+    s += "  facet normal 0 0 -1\n    outer loop\n";
+    for (const Vec3& p : t) {
+      std::snprintf(buf, sizeof buf, "      vertex %.17g %.17g %.17g\n", p.x(), p.y(), p.z());
+      s += buf;
+    }
+    s += "    endloop\n  endfacet\n";
+  }
+  return s + "endsolid test\n";
+}
+
+/// Binary STL whose 80-byte header starts with "solid", as some exporters write it.
+std::string binary_stl(const TriangleSoup& soup) {
+  std::string s(80, ' ');
+  std::memcpy(s.data(), "solid exported as binary", 24);
+  const auto n = static_cast<std::uint32_t>(soup.size());
+  s.append(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& t : soup) {
+    float f[12] = {0, 0, 1};
+    for (int k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a) f[3 + 3 * k + a] = static_cast<float>(t[static_cast<std::size_t>(k)][a]);
+    s.append(reinterpret_cast<const char*>(f), sizeof f);
+    s.append(2, '\0');
+  }
+  return s;
+}
+
+std::string error_of(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+/// The mesh's triangles as sets of corner positions, to compare meshes regardless of numbering.
+std::multiset<std::vector<double>> tri_set(const TriMesh& m) {
+  std::multiset<std::vector<double>> s;
+  for (const auto& t : m.tris) {
+    // rotate so the smallest corner comes first: keeps the orientation, drops the start
+    std::array<Vec3, 3> c;
+    for (std::size_t k = 0; k < 3; ++k) c[k] = m.verts[static_cast<std::size_t>(t[k])];
+    std::size_t first = 0;
+    for (std::size_t k = 1; k < 3; ++k)
+      if (std::lexicographical_compare(c[k].data(), c[k].data() + 3, c[first].data(), c[first].data() + 3)) first = k;
+    std::vector<double> key;
+    for (std::size_t k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a) key.push_back(c[(first + k) % 3][a]);
+    s.insert(key);
+  }
+  return s;
+}
+
+/// A prism of height h over a 2-D triangulation (CCW triangles), closed, facing outwards.
+TriangleSoup prism_soup(const std::vector<Eigen::Vector2d>& pts, const std::vector<std::array<int, 3>>& tris, double h) {
+  TriangleSoup soup;
+  auto at = [&](int i, double z) { return Vec3(pts[static_cast<std::size_t>(i)].x(), pts[static_cast<std::size_t>(i)].y(), z); };
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& t : tris) {
+    soup.push_back({at(t[0], h), at(t[1], h), at(t[2], h)});  // top, seen from +z
+    soup.push_back({at(t[0], 0), at(t[2], 0), at(t[1], 0)});  // bottom, reversed
+    for (int k = 0; k < 3; ++k) ++uses[{t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)]}];
+  }
+  // a rim edge is walked by one triangle only, interior on its left: the wall faces right
+  for (const auto& [e, n] : uses) {
+    if (uses.count({e.second, e.first})) continue;
+    const auto [a, b] = e;
+    soup.push_back({at(a, 0), at(b, 0), at(b, h)});
+    soup.push_back({at(a, 0), at(b, h), at(a, h)});
+  }
+  return soup;
+}
+
+/// L-shaped prism: [0,2]x[0,1] plus [0,1]x[1,2], z in [0,1], triangulated without T-junctions.
+TriangleSoup l_prism() {
+  const std::vector<Eigen::Vector2d> p = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  return prism_soup(p, {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}}, 1);
+}
+/// The box's inertia about its own centre, for unit density.
+Mat3 box_inertia(const Vec3& size) {
+  const double m = size.prod();
+  const Vec3 s2 = size.cwiseProduct(size);
+  return (m / 12 * Vec3(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y())).asDiagonal();
+}
+
+/// Parallel-axis shift of an inertia tensor by d for mass m.
+Mat3 shifted(const Mat3& i, double m, const Vec3& d) {
+  return i + m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+}
+
+TriMesh unit_cube() { return make_mesh(box_soup(Vec3::Zero(), Vec3::Ones())); }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// STL and topology
+
+TEST_CASE("ASCII and binary STL of a cube give the same welded mesh", "[geometry]") {
+  TempDir tmp("cube");
+  const TriangleSoup cube = box_soup(Vec3::Zero(), Vec3::Ones());
+  write_text(tmp.file("a.stl"), ascii_stl(cube));
+  write_text(tmp.file("b.stl"), binary_stl(cube));
+  const TriMesh a = make_mesh(read_stl(tmp.file("a.stl")));
+  const TriMesh b = make_mesh(read_stl(tmp.file("b.stl")));
+  for (const TriMesh* m : {&a, &b}) {
+    REQUIRE(m->verts.size() == 8);
+    REQUIRE(m->tris.size() == 12);
+    REQUIRE(m->edges.size() == 18);
+    REQUIRE(m->closed());
+    REQUIRE(m->inconsistent_edges == 0);
+    REQUIRE(m->dropped_degenerate == 0);
+    REQUIRE(m->lo.isApprox(Vec3::Zero()));
+    REQUIRE(m->hi.isApprox(Vec3::Ones()));
+    // every edge has two triangles; tri_edges name the right vertex pairs
+    for (std::int32_t n : m->edge_tris) REQUIRE(n == 2);
+    for (std::size_t t = 0; t < m->tris.size(); ++t)
+      for (std::size_t k = 0; k < 3; ++k) {
+        const auto e = m->edges[static_cast<std::size_t>(m->tri_edges[t][k])];
+        const std::int32_t u = m->tris[t][k], w = m->tris[t][(k + 1) % 3];
+        REQUIRE(e[0] == std::min(u, w));
+        REQUIRE(e[1] == std::max(u, w));
+      }
+    // normals come from the winding (the file's normals say -z for all): outward
+    for (std::size_t t = 0; t < m->tris.size(); ++t) {
+      Vec3 c = Vec3::Zero();
+      for (auto v : m->tris[t]) c += m->verts[static_cast<std::size_t>(v)] / 3;
+      REQUIRE(m->normals[t].dot(c - Vec3::Constant(0.5)) > 0.49);
+      REQUIRE(m->normals[t].norm() == Approx(1));
+    }
+    REQUIRE(mass_properties(*m).volume == Approx(1).epsilon(1e-12));
+  }
+  REQUIRE(tri_set(a) == tri_set(b));
+  const TriMesh mm = make_mesh(read_stl(tmp.file("b.stl"), 1e-3));
+  REQUIRE(mm.verts.size() == 8);
+  REQUIRE(mass_properties(mm).volume == Approx(1e-9).epsilon(1e-6));
+  REQUIRE(mm.hi.isApprox(Vec3::Constant(1e-3)));
+}
+
+TEST_CASE("ASCII STL tolerates CRLF, blank lines, several solids and exponents", "[geometry]") {
+  TempDir tmp("tolerant");
+  const std::string one = "solid a\r\nfacet normal 0 0 1\r\nouter loop\r\nvertex 0 0 0\r\nvertex 1E0 0 0\r\n"
+                          "vertex 0 +1.0 0\r\nendloop\r\nendfacet\r\nendsolid a\r\n\r\n";
+  write_text(tmp.file("t.stl"), one + one);
+  const TriangleSoup s = read_stl(tmp.file("t.stl"), 2);
+  REQUIRE(s.size() == 2);
+  REQUIRE(s[0][1] == Vec3(2, 0, 0));
+  REQUIRE(s[1][2] == Vec3(0, 2, 0));
+}
+
+TEST_CASE("bad STL files name the file and what is wrong", "[geometry]") {
+  TempDir tmp("bad");
+  const TriangleSoup cube = box_soup(Vec3::Zero(), Vec3::Ones());
+
+  const std::string missing = tmp.file("missing.stl");
+  std::string e = error_of([&] { read_stl(missing); });
+  REQUIRE_THAT(e, StartsWith(missing) && Contains("cannot open") && Contains("No such file or directory"));
+
+  write_text(tmp.file("empty.stl"), "");
+  REQUIRE_THAT(error_of([&] { read_stl(tmp.file("empty.stl")); }), StartsWith(tmp.file("empty.stl")) && Contains("empty"));
+
+  std::string bin = binary_stl(cube);
+  bin.resize(bin.size() - 30);  // 11.4 records left
+  write_text(tmp.file("trunc.stl"), bin);
+  REQUIRE_THAT(error_of([&] { read_stl(tmp.file("trunc.stl")); }),
+               StartsWith(tmp.file("trunc.stl")) && Contains("truncated: header says 12 triangles, file holds 11"));
+
+  std::string text = ascii_stl(cube);
+  const std::size_t at = text.find("vertex", text.find("vertex", text.find("vertex") + 1) + 1);  // third vertex line
+  text.replace(at, text.find('\n', at) - at, "vertex 1 2");
+  write_text(tmp.file("malformed.stl"), text);
+  e = error_of([&] { read_stl(tmp.file("malformed.stl")); });
+  REQUIRE_THAT(e, StartsWith(tmp.file("malformed.stl") + ":6:") && Contains("'vertex 1 2'"));
+
+  write_text(tmp.file("nan.stl"), "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n");
+  REQUIRE_THAT(error_of([&] { read_stl(tmp.file("nan.stl")); }), StartsWith(tmp.file("nan.stl") + ":5:") && Contains("non-finite"));
+
+  write_text(tmp.file("short.stl"), "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid\n");
+  REQUIRE_THAT(error_of([&] { read_stl(tmp.file("short.stl")); }), StartsWith(tmp.file("short.stl") + ":7:") && Contains("2 vertices"));
+
+  write_text(tmp.file("none.stl"), "solid nothing\nendsolid nothing\n");
+  REQUIRE_THAT(error_of([&] { read_stl(tmp.file("none.stl")); }), StartsWith(tmp.file("none.stl")) && Contains("no triangles"));
+  write_text(tmp.file("none_bin.stl"), binary_stl({}));
+  REQUIRE_THAT(error_of([&] { read_stl(tmp.file("none_bin.stl")); }), Contains("no triangles"));
+
+  write_text(tmp.file("junk.stl"), "hello");
+  REQUIRE_THAT(error_of([&] { read_stl(tmp.file("junk.stl")); }), StartsWith(tmp.file("junk.stl")) && Contains("not an STL"));
+
+  write_text(tmp.file("ok.stl"), binary_stl(cube));
+  REQUIRE_THAT(error_of([&] { read_stl(tmp.file("ok.stl"), 0); }), Contains("scale must be a positive"));
+  REQUIRE_THAT(error_of([&] { read_stl(tmp.file("ok.stl"), -1); }), Contains("scale must be a positive"));
+
+  // a file of degenerate triangles reads, but leaves no mesh
+  TriangleSoup flat = {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)}, {Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(0, 1, 0)}};
+  write_text(tmp.file("degenerate.stl"), ascii_stl(flat));
+  const TriangleSoup s = read_stl(tmp.file("degenerate.stl"));
+  REQUIRE(s.size() == 2);
+  REQUIRE_THAT(error_of([&] { make_mesh(s); }), Contains("mesh has no triangles (2 degenerate ones dropped)"));
+}
+
+TEST_CASE("welding joins corners within the tolerance, across cell boundaries", "[geometry]") {
+  // every corner copy jittered independently by up to 4e-7 per axis; the weld tolerance is
+  // 1e-6 x the diagonal (~3.4), so copies of one vertex stay within 0.4 tol of each other but
+  // often land in different hash cells
+  TriangleSoup sphere = icosphere_soup(1, 3);
+  const TriMesh exact = make_mesh(sphere);
+  REQUIRE(exact.verts.size() == 642);  // 10 x 4^3 + 2
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-4e-7, 4e-7);
+  for (auto& t : sphere)
+    for (Vec3& p : t) p += Vec3(u(rng), u(rng), u(rng));
+  const TriMesh m = make_mesh(sphere, 1e-6);
+  REQUIRE(m.verts.size() == 642);
+  REQUIRE(m.tris.size() == 1280);
+  REQUIRE(m.closed());
+  REQUIRE(m.inconsistent_edges == 0);
+  // too small a tolerance keeps the copies apart
+  const TriMesh loose = make_mesh(sphere, 1e-12);
+  REQUIRE(loose.verts.size() > 3000);
+  REQUIRE(loose.open_edges > 0);
+}
+
+TEST_CASE("degenerate triangles are dropped and counted", "[geometry]") {
+  TriangleSoup s = box_soup(Vec3::Zero(), Vec3::Ones());
+  s.push_back({Vec3(0, 0, 0), Vec3(0.5, 0, 0), Vec3(1, 0, 0)});  // collinear, new middle vertex
+  s.push_back({Vec3(1, 1, 1), Vec3(1, 1, 1), Vec3(0, 1, 1)});    // repeated corner
+  s.push_back({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 0, 1e-12)});  // area 5e-13 < 1e-12 x diag^2
+  const TriMesh m = make_mesh(s);
+  REQUIRE(m.dropped_degenerate == 3);
+  REQUIRE(m.tris.size() == 12);
+  REQUIRE(m.verts.size() == 8);  // the unused midpoint is gone
+  REQUIRE(m.closed());
+}
+
+TEST_CASE("topology flags open, non-manifold and inconsistently oriented meshes", "[geometry]") {
+  const TriangleSoup cube = box_soup(Vec3::Zero(), Vec3::Ones());
+  SECTION("cube minus one face: four open edges") {
+    TriangleSoup s;
+    for (const auto& t : cube)
+      if (!(t[0].z() == 1 && t[1].z() == 1 && t[2].z() == 1)) s.push_back(t);
+    REQUIRE(s.size() == 10);
+    const TriMesh m = make_mesh(s);
+    REQUIRE(m.open_edges == 4);
+    REQUIRE(m.nonmanifold_edges == 0);
+    REQUIRE(!m.closed());
+    REQUIRE_THAT(error_of([&] { mass_properties(m); }), Contains("4 open edges"));
+  }
+  SECTION("a fin on a cube edge: three triangles on one edge") {
+    TriangleSoup s = cube;
+    s.push_back({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, -1, -1)});
+    const TriMesh m = make_mesh(s);
+    REQUIRE(m.nonmanifold_edges >= 1);
+    REQUIRE(m.open_edges == 2);
+    REQUIRE(!m.closed());
+  }
+  SECTION("one flipped triangle: its three edges are inconsistent") {
+    TriangleSoup s = cube;
+    std::swap(s[5][1], s[5][2]);
+    const TriMesh m = make_mesh(s);
+    REQUIRE(m.closed());
+    REQUIRE(m.inconsistent_edges == 3);
+    REQUIRE_THAT(error_of([&] { mass_properties(m); }), Contains("3 edges join triangles of opposite orientation"));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Mass properties
+
+TEST_CASE("mass properties of boxes, straight and rotated", "[geometry]") {
+  SECTION("unit cube") {
+    const MassProperties mp = mass_properties(unit_cube());
+    REQUIRE(mp.volume == Approx(1).epsilon(1e-14));
+    REQUIRE((mp.centroid - Vec3::Constant(0.5)).norm() < 1e-14);
+    REQUIRE((mp.inertia - Mat3::Identity() / 6).norm() < 1e-14);
+  }
+  SECTION("1 x 2 x 3 box far from the origin") {
+    const Vec3 lo(10, -5, 3), size(1, 2, 3);
+    const MassProperties mp = mass_properties(make_mesh(box_soup(lo, lo + size)));
+    REQUIRE(mp.volume == Approx(6).epsilon(1e-12));
+    REQUIRE((mp.centroid - (lo + size / 2)).norm() < 1e-12);
+    // I_xx = m (b^2 + c^2) / 12 = 6 x 13 / 12
+    REQUIRE(mp.inertia(0, 0) == Approx(6.5).epsilon(1e-12));
+    REQUIRE(mp.inertia(1, 1) == Approx(5.0).epsilon(1e-12));
+    REQUIRE(mp.inertia(2, 2) == Approx(2.5).epsilon(1e-12));
+    REQUIRE((mp.inertia - box_inertia(size)).norm() < 1e-11);
+  }
+  SECTION("rotated box: I = R I0 R^T") {
+    const Mat3 r = (Eigen::AngleAxisd(0.4, Vec3::UnitZ()) * Eigen::AngleAxisd(-1.1, Vec3(1, 1, 0).normalized())).toRotationMatrix();
+    const Vec3 size(1, 2, 3), shift(0.3, -2, 5);
+    TriangleSoup s = box_soup(-size / 2, size / 2);
+    for (auto& t : s)
+      for (Vec3& p : t) p = r * p + shift;
+    const MassProperties mp = mass_properties(make_mesh(s));
+    REQUIRE(mp.volume == Approx(6).epsilon(1e-12));
+    REQUIRE((mp.centroid - shift).norm() < 1e-12);
+    const Mat3 want = r * box_inertia(size) * r.transpose();
+    REQUIRE(std::abs(want(0, 1)) > 0.1);  // off-diagonal terms are really tested
+    REQUIRE(std::abs(want(1, 2)) > 0.1);
+    REQUIRE((mp.inertia - want).norm() < 1e-11);
+    REQUIRE((mp.inertia - mp.inertia.transpose()).norm() < 1e-13);
+  }
+}
+
+TEST_CASE("mass properties of an L prism from its two boxes", "[geometry]") {
+  const MassProperties mp = mass_properties(make_mesh(l_prism()));
+  // box A [0,2]x[0,1]x[0,1] (mass 2, centre (1, .5, .5)), box B [0,1]x[1,2]x[0,1] (1, (.5, 1.5, .5))
+  REQUIRE(mp.volume == Approx(3).epsilon(1e-14));
+  const Vec3 c(5.0 / 6, 5.0 / 6, 0.5);
+  REQUIRE((mp.centroid - c).norm() < 1e-14);
+  const Mat3 want = shifted(box_inertia(Vec3(2, 1, 1)), 2, Vec3(1, 0.5, 0.5) - c) +
+                    shifted(box_inertia(Vec3(1, 1, 1)), 1, Vec3(0.5, 1.5, 0.5) - c);
+  REQUIRE((mp.inertia - want).norm() < 1e-13);
+  // the product of inertia by hand: -(2 (1/6)(-1/3) + 1 (-1/3)(2/3)) = 1/3
+  REQUIRE(mp.inertia(0, 1) == Approx(1.0 / 3).epsilon(1e-12));
+}
+
+TEST_CASE("mass properties of an icosphere approach the ball's", "[geometry]") {
+  const double r = 0.7;
+  double prev_dv = kInf, prev_di = kInf;
+  for (int n = 2; n <= 5; ++n) {
+    const TriMesh m = make_mesh(icosphere_soup(r, n));
+    const MassProperties mp = mass_properties(m);
+    const double v = 4.0 / 3 * kPi * r * r * r;
+    const double i_ball = 0.4 * v * r * r;
+    // the polyhedron is inscribed: smaller than the ball, less so with each subdivision
+    REQUIRE(mp.volume < v);
+    const double dv = (v - mp.volume) / v, di = (i_ball - mp.inertia(0, 0)) / i_ball;
+    REQUIRE(di > 0);
+    REQUIRE(dv < 0.5 * prev_dv);  // error ~ edge length^2: quarters each time
+    REQUIRE(di < 0.5 * prev_di);
+    prev_dv = dv;
+    prev_di = di;
+    // icosahedral symmetry makes the tensor isotropic; centred on the origin
+    REQUIRE(mp.centroid.norm() < 1e-14);
+    REQUIRE((mp.inertia - mp.inertia(0, 0) * Mat3::Identity()).norm() < 1e-12 * mp.inertia(0, 0));
+    if (n >= 4) {
+      REQUIRE(dv < 0.01);
+      REQUIRE(di < 0.01);
+    }
+  }
+}
+
+TEST_CASE("mesh builders reject bad sizes", "[geometry]") {
+  REQUIRE_THAT(error_of([] { box_soup(Vec3::Zero(), Vec3(1, 0, 1)); }), Contains("max must exceed min"));
+  REQUIRE_THAT(error_of([] { icosphere_soup(0, 2); }), Contains("radius must be positive"));
+  REQUIRE_THAT(error_of([] { icosphere_soup(1, 9); }), Contains("subdivisions must be 0..8"));
+  REQUIRE(icosphere_soup(2, 0).size() == 20);
+  REQUIRE(icosphere_soup(2, 2).size() == 320);
+  REQUIRE_THAT(error_of([] { make_mesh({}); }), Contains("mesh has no triangles"));
+  REQUIRE(make_mesh(box_soup(Vec3::Zero(), Vec3::Ones()), 0).verts.size() == 8);  // exact welding
+  REQUIRE_THAT(error_of([] { make_mesh(box_soup(Vec3::Zero(), Vec3::Ones()), -1); }), Contains("weld tolerance"));
+}
