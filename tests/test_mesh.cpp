@@ -316,6 +316,185 @@ TEST_CASE("topology flags open, non-manifold and inconsistently oriented meshes"
 }
 
 // ---------------------------------------------------------------------------------------------
+// Closest features
+
+TEST_CASE("closest point on a triangle: face, each edge, each vertex", "[geometry]") {
+  const TriMesh m = make_mesh({{Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0)}});
+  auto vert = [&](const Vec3& p) {
+    for (std::size_t i = 0; i < m.verts.size(); ++i)
+      if (m.verts[i] == p) return static_cast<std::int32_t>(i);
+    return -1;
+  };
+  auto edge = [&](const Vec3& p, const Vec3& q) {
+    const std::int32_t a = std::min(vert(p), vert(q)), b = std::max(vert(p), vert(q));
+    for (std::size_t e = 0; e < m.edges.size(); ++e)
+      if (m.edges[e][0] == a && m.edges[e][1] == b) return static_cast<std::int32_t>(e);
+    return -1;
+  };
+  struct Case {
+    Vec3 p, point;
+    Feature f;
+    std::int32_t index;
+  };
+  const Vec3 a(0, 0, 0), b(2, 0, 0), c(0, 2, 0);
+  const std::vector<Case> cases = {
+      {Vec3(0.5, 0.25, 0.75), Vec3(0.5, 0.25, 0), Feature::Face, 0},
+      {Vec3(0.5, 0.25, -0.75), Vec3(0.5, 0.25, 0), Feature::Face, 0},
+      {Vec3(0.5, -1, 1), Vec3(0.5, 0, 0), Feature::Edge, edge(a, b)},
+      {Vec3(1.5, 1.5, 0.5), Vec3(1, 1, 0), Feature::Edge, edge(b, c)},
+      {Vec3(-0.5, 1.25, -0.25), Vec3(0, 1.25, 0), Feature::Edge, edge(c, a)},
+      {Vec3(-1, -0.5, 0.5), a, Feature::Vertex, vert(a)},
+      {Vec3(3, -0.5, 0), b, Feature::Vertex, vert(b)},
+      {Vec3(3, 0.5, 0), b, Feature::Vertex, vert(b)},  // beyond edge bc only, past its end
+      {Vec3(-0.1, 3, 1), c, Feature::Vertex, vert(c)},
+  };
+  for (const Case& k : cases) {
+    INFO("p = " << k.p.transpose());
+    const ClosestPoint r = closest_on_triangle(m, 0, k.p);
+    REQUIRE(r.feature == k.f);
+    REQUIRE(r.index == k.index);
+    REQUIRE(r.index >= 0);
+    REQUIRE((r.point - k.point).norm() < 1e-14);
+    REQUIRE(r.dist2 == Approx((k.p - k.point).squaredNorm()));
+  }
+}
+
+TEST_CASE("closest point is no farther than any point of the triangle", "[geometry]") {
+  // a scalene, tilted triangle; compare with a dense barycentric sampling
+  const TriMesh m = make_mesh({{Vec3(0.1, -0.3, 0.2), Vec3(1.7, 0.4, -0.5), Vec3(-0.4, 1.1, 0.9)}});
+  const Vec3 a = m.verts[0], b = m.verts[1], c = m.verts[2];
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-2, 3);
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    const ClosestPoint r = closest_on_triangle(m, 0, p);
+    double best = kInf;
+    const int n = 60;
+    for (int x = 0; x <= n; ++x)
+      for (int y = 0; x + y <= n; ++y) {
+        const Vec3 s = a + (b - a) * x / n + (c - a) * y / n;
+        best = std::min(best, (p - s).squaredNorm());
+      }
+    REQUIRE(best >= r.dist2 - 1e-12);
+    // and the sampling gets close to it (grid spacing ~0.03)
+    REQUIRE(std::sqrt(best) - std::sqrt(r.dist2) < 0.05);
+    // the point lies on the feature it names
+    const Vec3 n3 = (b - a).cross(c - a).normalized();
+    REQUIRE(std::abs(n3.dot(r.point - a)) < 1e-12);
+    if (r.feature == Feature::Vertex) REQUIRE(r.point == m.verts[static_cast<std::size_t>(r.index)]);
+    if (r.feature == Feature::Edge) {
+      const auto e = m.edges[static_cast<std::size_t>(r.index)];
+      const Vec3 e0 = m.verts[static_cast<std::size_t>(e[0])], e1 = m.verts[static_cast<std::size_t>(e[1])];
+      REQUIRE((r.point - e0).cross(e1 - e0).norm() < 1e-12);
+    }
+    if (r.feature == Feature::Face) REQUIRE((p - r.point).cross(n3).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("closest features are named the same from every triangle that shares them", "[geometry]") {
+  SECTION("flat square: a point above the diagonal") {
+    const Vec3 a(0, 0, 0), b(1, 0, 0), c(1, 1, 0), d(0, 1, 0);
+    const TriMesh m = make_mesh({{a, b, c}, {a, c, d}});
+    for (double s : {0.3, 0.5, 0.7, 1.0 / 3, 0.123456789}) {
+      const Vec3 p(s, s, 0.8);
+      const ClosestPoint r0 = closest_on_triangle(m, 0, p), r1 = closest_on_triangle(m, 1, p);
+      REQUIRE(r0.feature == Feature::Edge);
+      REQUIRE(r1.feature == Feature::Edge);
+      REQUIRE(r0.index == r1.index);
+      REQUIRE(r0.point == r1.point);  // bit for bit
+      REQUIRE(r0.dist2 == r1.dist2);
+      REQUIRE((r0.point - Vec3(s, s, 0)).norm() < 1e-15);
+    }
+  }
+  SECTION("a ridge: a point above the crest") {
+    const TriMesh m = make_mesh({{Vec3(0, 0, 0), Vec3(1, 0, -0.5), Vec3(1, 1, 0)}, {Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, -0.5)}});
+    const Vec3 p(0.4, 0.4, 1);
+    const ClosestPoint r0 = closest_on_triangle(m, 0, p), r1 = closest_on_triangle(m, 1, p);
+    REQUIRE(r0.feature == Feature::Edge);
+    REQUIRE(r1.feature == Feature::Edge);
+    REQUIRE(r0.index == r1.index);
+    REQUIRE(r0.point == r1.point);
+  }
+  SECTION("a fan of six triangles: a point above the apex") {
+    for (double apex_z : {0.0, 0.2}) {
+      TriangleSoup s;
+      const Vec3 apex(0, 0, apex_z);
+      for (int k = 0; k < 6; ++k) {
+        const double t0 = k * kPi / 3, t1 = (k + 1) * kPi / 3;
+        s.push_back({apex, Vec3(std::cos(t0), std::sin(t0), 0), Vec3(std::cos(t1), std::sin(t1), 0)});
+      }
+      const TriMesh m = make_mesh(s);
+      REQUIRE(m.verts.size() == 7);
+      std::set<std::int32_t> ids;
+      for (std::int32_t t = 0; t < 6; ++t) {
+        const ClosestPoint r = closest_on_triangle(m, t, Vec3(0, 0, 1));
+        REQUIRE(r.feature == Feature::Vertex);
+        REQUIRE(r.point == apex);
+        ids.insert(r.index);
+      }
+      REQUIRE(ids.size() == 1);
+      REQUIRE(m.verts[static_cast<std::size_t>(*ids.begin())] == apex);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Triangle grid
+
+TEST_CASE("triangle grid returns every triangle near a point, once", "[geometry]") {
+  const TriMesh m = make_mesh(icosphere_soup(1, 3));
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.6, 1.6), ur(0, 0.4);
+  for (double cell : {-1.0, 0.05, 0.7, 1e-9}) {  // default, small, large, absurdly small (capped)
+    const TriangleGrid g(m, cell);
+    std::vector<std::int32_t> got;
+    for (int i = 0; i < 400; ++i) {
+      const Vec3 c(u(rng), u(rng), u(rng));
+      const double r = i % 50 == 0 ? 3.0 : ur(rng);
+      got.clear();
+      g.query(c, r, got);
+      const std::set<std::int32_t> set(got.begin(), got.end());
+      REQUIRE(set.size() == got.size());  // no duplicates
+      int missing = 0, wrong = 0;
+      for (std::int32_t t = 0; t < static_cast<std::int32_t>(m.tris.size()); ++t) {
+        // every triangle truly within r must be there
+        if (closest_on_triangle(m, t, c).dist2 < r * r && set.count(t) == 0) ++missing;
+        // and exactly those whose box, grown by r, holds c
+        Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
+        for (auto v : m.tris[static_cast<std::size_t>(t)]) {
+          lo = lo.cwiseMin(m.verts[static_cast<std::size_t>(v)]);
+          hi = hi.cwiseMax(m.verts[static_cast<std::size_t>(v)]);
+        }
+        const bool in_box = ((c.array() + r) >= lo.array()).all() && ((c.array() - r) <= hi.array()).all();
+        if (set.count(t) != (in_box ? 1u : 0u)) ++wrong;
+      }
+      REQUIRE(missing == 0);
+      REQUIRE(wrong == 0);
+    }
+    // far away, or a negative radius: nothing
+    got.clear();
+    g.query(Vec3(10, 0, 0), 1, got);
+    g.query(Vec3(0, 0, 0), -1, got);
+    REQUIRE(got.empty());
+    // a sphere that reaches the mesh from far outside the grid still finds it
+    g.query(Vec3(0, 0, -10), 9.5, got);
+    REQUIRE(!got.empty());
+  }
+  // an empty grid answers nothing
+  std::vector<std::int32_t> none;
+  TriangleGrid().query(Vec3::Zero(), 1, none);
+  REQUIRE(none.empty());
+  // a flat mesh (no extent along z) still works
+  const TriMesh flat = make_mesh({{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}});
+  const TriangleGrid gf(flat);
+  gf.query(Vec3(0.2, 0.2, 0.01), 0.05, none);
+  REQUIRE(none == std::vector<std::int32_t>{0});
+  none.clear();
+  gf.query(Vec3(0.2, 0.2, 0.1), 0.05, none);
+  REQUIRE(none.empty());
+}
+
+// ---------------------------------------------------------------------------------------------
 // Mass properties
 
 TEST_CASE("mass properties of boxes, straight and rotated", "[geometry]") {

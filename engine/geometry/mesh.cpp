@@ -360,6 +360,169 @@ TriMesh make_mesh(const TriangleSoup& soup, double weld) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Closest point
+
+namespace {
+
+// Barycentric coordinates (and edge parameters) this close to 0 count as on the boundary, so a
+// point above a shared edge or vertex gets the same feature from every triangle around it.
+constexpr double kSnap = 1e-10;
+
+/// Closest point on edge `e`, computed from the edge's own vertex order so every triangle
+/// sharing the edge gets the same bits.
+ClosestPoint closest_on_edge(const TriMesh& m, std::int32_t e, const Vec3& p) {
+  const auto& ev = m.edges[static_cast<std::size_t>(e)];
+  const Vec3& a = m.verts[static_cast<std::size_t>(ev[0])];
+  const Vec3& b = m.verts[static_cast<std::size_t>(ev[1])];
+  const Vec3 d = b - a;
+  const double s = (p - a).dot(d) / d.squaredNorm();
+  ClosestPoint c;
+  if (s <= kSnap) {
+    c.point = a;
+    c.feature = Feature::Vertex;
+    c.index = ev[0];
+  } else if (s >= 1 - kSnap) {
+    c.point = b;
+    c.feature = Feature::Vertex;
+    c.index = ev[1];
+  } else {
+    c.point = a + s * d;
+    c.feature = Feature::Edge;
+    c.index = e;
+  }
+  c.dist2 = (p - c.point).squaredNorm();
+  return c;
+}
+
+}  // namespace
+
+ClosestPoint closest_on_triangle(const TriMesh& m, std::int32_t t, const Vec3& p) {
+  const auto& tv = m.tris[static_cast<std::size_t>(t)];
+  const Vec3& a = m.verts[static_cast<std::size_t>(tv[0])];
+  const Vec3 v0 = m.verts[static_cast<std::size_t>(tv[1])] - a, v1 = m.verts[static_cast<std::size_t>(tv[2])] - a;
+  const Vec3 v2 = p - a;
+  const double d00 = v0.dot(v0), d01 = v0.dot(v1), d11 = v1.dot(v1), d20 = v2.dot(v0), d21 = v2.dot(v1);
+  const double den = d00 * d11 - d01 * d01;
+  // barycentric coordinates of p's projection on the plane: u (corner 0), v (1), w (2)
+  const double v = (d11 * d20 - d01 * d21) / den, w = (d00 * d21 - d01 * d20) / den, u = 1 - v - w;
+  if (u > kSnap && v > kSnap && w > kSnap) {
+    ClosestPoint c;
+    c.point = a + v * v0 + w * v1;
+    c.dist2 = (p - c.point).squaredNorm();
+    c.feature = Feature::Face;
+    c.index = t;
+    return c;
+  }
+  // outside (or on the rim): the closest point is on an edge p lies beyond; edge k joins
+  // corners k and k+1, so its opposite coordinate is w, u, v for k = 0, 1, 2
+  const bool beyond[3] = {!(w > kSnap), !(u > kSnap), !(v > kSnap)};
+  const auto& te = m.tri_edges[static_cast<std::size_t>(t)];
+  ClosestPoint best;
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (!beyond[k]) continue;
+    const ClosestPoint c = closest_on_edge(m, te[k], p);
+    if (c.dist2 < best.dist2) best = c;
+  }
+  return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Triangle grid
+
+TriangleGrid::TriangleGrid(const TriMesh& m, double cell) {
+  const std::size_t n = m.tris.size();
+  if (n == 0) return;
+  box_lo_.resize(n);
+  box_hi_.resize(n);
+  lo_ = Vec3::Constant(kInf);
+  hi_ = Vec3::Constant(-kInf);
+  for (std::size_t t = 0; t < n; ++t) {
+    Vec3 l = m.verts[static_cast<std::size_t>(m.tris[t][0])], h = l;
+    for (std::size_t k = 1; k < 3; ++k) {
+      l = l.cwiseMin(m.verts[static_cast<std::size_t>(m.tris[t][k])]);
+      h = h.cwiseMax(m.verts[static_cast<std::size_t>(m.tris[t][k])]);
+    }
+    box_lo_[t] = l;
+    box_hi_[t] = h;
+    lo_ = lo_.cwiseMin(l);
+    hi_ = hi_.cwiseMax(h);
+  }
+  const Vec3 ext = hi_ - lo_;
+  if (!(cell > 0) || !std::isfinite(cell)) {
+    double sum = 0;
+    for (const auto& e : m.edges) sum += (m.verts[static_cast<std::size_t>(e[1])] - m.verts[static_cast<std::size_t>(e[0])]).norm();
+    cell = m.edges.empty() ? 0 : sum / static_cast<double>(m.edges.size());
+    if (!(cell > 0)) cell = ext.maxCoeff() > 0 ? ext.maxCoeff() : 1.0;
+  }
+  // at most ~8 cells per triangle and 64^3 in all, however small the cell asked for
+  const double cap = std::clamp(8.0 * static_cast<double>(n), 64.0, 262144.0);
+  for (int guard = 0;; ++guard) {
+    double cells = 1;
+    for (int a = 0; a < 3; ++a) {
+      dims_[static_cast<std::size_t>(a)] = static_cast<std::int32_t>(std::clamp(std::ceil(ext[a] / cell), 1.0, 262144.0));
+      cells *= dims_[static_cast<std::size_t>(a)];
+    }
+    if (cells <= cap || guard > 60) break;
+    cell *= std::max(1.01, std::cbrt(cells / cap));
+  }
+  cell_ = cell;
+  const auto ncell = static_cast<std::size_t>(dims_[0]) * static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(dims_[2]);
+  first_.resize(n);
+  std::vector<std::array<std::int32_t, 3>> last(n);
+  for (std::size_t t = 0; t < n; ++t)
+    for (int a = 0; a < 3; ++a) {
+      first_[t][static_cast<std::size_t>(a)] = cell_index(box_lo_[t][a], a);
+      last[t][static_cast<std::size_t>(a)] = cell_index(box_hi_[t][a], a);
+    }
+  // CSR in two passes: count, then fill
+  start_.assign(ncell + 1, 0);
+  auto each_cell = [&](std::size_t t, auto&& fn) {
+    for (std::int32_t z = first_[t][2]; z <= last[t][2]; ++z)
+      for (std::int32_t y = first_[t][1]; y <= last[t][1]; ++y)
+        for (std::int32_t x = first_[t][0]; x <= last[t][0]; ++x)
+          fn(static_cast<std::size_t>(x) + static_cast<std::size_t>(dims_[0]) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(z)));
+  };
+  for (std::size_t t = 0; t < n; ++t) each_cell(t, [&](std::size_t c) { ++start_[c + 1]; });
+  for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
+  items_.resize(static_cast<std::size_t>(start_[ncell]));
+  std::vector<std::int32_t> fill(start_.begin(), start_.end() - 1);
+  for (std::size_t t = 0; t < n; ++t)
+    each_cell(t, [&](std::size_t c) { items_[static_cast<std::size_t>(fill[c]++)] = static_cast<std::int32_t>(t); });
+}
+
+std::int32_t TriangleGrid::cell_index(double x, int axis) const {
+  const double s = std::floor((x - lo_[axis]) / cell_);
+  if (!(s > 0)) return 0;  // NaN too
+  const std::int32_t top = dims_[static_cast<std::size_t>(axis)] - 1;
+  return s >= top ? top : static_cast<std::int32_t>(s);
+}
+
+void TriangleGrid::query(const Vec3& c, double r, std::vector<std::int32_t>& out) const {
+  if (dims_[0] == 0 || !(r >= 0)) return;
+  const Vec3 qlo = c.array() - r, qhi = c.array() + r;
+  if (!(qlo.array() <= hi_.array()).all() || !(qhi.array() >= lo_.array()).all()) return;
+  std::array<std::int32_t, 3> i0{}, i1{};
+  for (int a = 0; a < 3; ++a) {
+    i0[static_cast<std::size_t>(a)] = cell_index(qlo[a], a);
+    i1[static_cast<std::size_t>(a)] = cell_index(qhi[a], a);
+  }
+  for (std::int32_t z = i0[2]; z <= i1[2]; ++z)
+    for (std::int32_t y = i0[1]; y <= i1[1]; ++y)
+      for (std::int32_t x = i0[0]; x <= i1[0]; ++x) {
+        const std::size_t cell = static_cast<std::size_t>(x) + static_cast<std::size_t>(dims_[0]) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(z));
+        for (std::int32_t k = start_[cell]; k < start_[cell + 1]; ++k) {
+          const auto t = static_cast<std::size_t>(items_[static_cast<std::size_t>(k)]);
+          // a triangle spans several cells: report it only from the first cell the query and
+          // the triangle share
+          const auto& f = first_[t];
+          if (std::max(f[0], i0[0]) != x || std::max(f[1], i0[1]) != y || std::max(f[2], i0[2]) != z) continue;
+          if ((qhi.array() >= box_lo_[t].array()).all() && (qlo.array() <= box_hi_[t].array()).all())
+            out.push_back(static_cast<std::int32_t>(t));
+        }
+      }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Mass properties
 
 MassProperties mass_properties(const TriMesh& m) {
