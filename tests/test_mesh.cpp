@@ -129,6 +129,42 @@ TriangleSoup l_prism() {
   const std::vector<Eigen::Vector2d> p = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
   return prism_soup(p, {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}}, 1);
 }
+bool in_l(const Vec3& p) {
+  const bool xy = (p.x() > 0 && p.x() < 2 && p.y() > 0 && p.y() < 1) || (p.x() > 0 && p.x() < 1 && p.y() > 0 && p.y() < 2);
+  return xy && p.z() > 0 && p.z() < 1;
+}
+
+/// A square ring (torus-like, genus 1): [0,3]^2 minus [1,2]^2, z in [0,1].
+TriangleSoup ring_prism() {
+  const std::vector<Eigen::Vector2d> p = {{0, 0}, {3, 0}, {3, 3}, {0, 3}, {1, 1}, {2, 1}, {2, 2}, {1, 2}};
+  return prism_soup(p, {{0, 1, 5}, {0, 5, 4}, {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}}, 1);
+}
+bool in_ring(const Vec3& p) {
+  const bool outer = p.x() > 0 && p.x() < 3 && p.y() > 0 && p.y() < 3 && p.z() > 0 && p.z() < 1;
+  const bool hole = p.x() >= 1 && p.x() <= 2 && p.y() >= 1 && p.y() <= 2;
+  return outer && !hole;
+}
+
+/// Inside a convex mesh: behind every face plane. -1 for points within `margin` of a plane.
+int in_convex(const TriMesh& m, const Vec3& p, double margin) {
+  double worst = -kInf;
+  for (std::size_t t = 0; t < m.tris.size(); ++t)
+    worst = std::max(worst, m.normals[t].dot(p - m.verts[static_cast<std::size_t>(m.tris[t][0])]));
+  if (std::abs(worst) < margin) return -1;
+  return worst < 0 ? 1 : 0;
+}
+
+/// An analytic inside function made safe near the surface: -1 unless all 27 probes around p
+/// (offsets of `margin`) agree.
+int settled(const std::function<bool(const Vec3&)>& in, const Vec3& p, double margin) {
+  const bool c = in(p);
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; ++k)
+        if (in(p + margin * Vec3(i, j, k)) != c) return -1;
+  return c ? 1 : 0;
+}
+
 /// The box's inertia about its own centre, for unit density.
 Mat3 box_inertia(const Vec3& size) {
   const double m = size.prod();
@@ -295,6 +331,7 @@ TEST_CASE("topology flags open, non-manifold and inconsistently oriented meshes"
     REQUIRE(m.open_edges == 4);
     REQUIRE(m.nonmanifold_edges == 0);
     REQUIRE(!m.closed());
+    REQUIRE_THAT(error_of([&] { InsideTest t(m); }), Contains("open mesh: 4 open edges"));
     REQUIRE_THAT(error_of([&] { mass_properties(m); }), Contains("4 open edges"));
   }
   SECTION("a fin on a cube edge: three triangles on one edge") {
@@ -304,6 +341,7 @@ TEST_CASE("topology flags open, non-manifold and inconsistently oriented meshes"
     REQUIRE(m.nonmanifold_edges >= 1);
     REQUIRE(m.open_edges == 2);
     REQUIRE(!m.closed());
+    REQUIRE_THAT(error_of([&] { InsideTest t(m); }), Contains("open mesh: 2 open edges, 1 non-manifold"));
   }
   SECTION("one flipped triangle: its three edges are inconsistent") {
     TriangleSoup s = cube;
@@ -312,6 +350,12 @@ TEST_CASE("topology flags open, non-manifold and inconsistently oriented meshes"
     REQUIRE(m.closed());
     REQUIRE(m.inconsistent_edges == 3);
     REQUIRE_THAT(error_of([&] { mass_properties(m); }), Contains("3 edges join triangles of opposite orientation"));
+    // still closed, so the parity count classifies points correctly
+    InsideTest in(m);
+    REQUIRE(in.inside(Vec3(0.5, 0.5, 0.5)));
+    REQUIRE(in.inside(Vec3(0.1, 0.8, 0.3)));
+    REQUIRE(!in.inside(Vec3(-0.5, 0.5, 0.5)));
+    REQUIRE(!in.inside(Vec3(1.5, 0.2, 0.7)));
   }
 }
 
@@ -484,6 +528,7 @@ TEST_CASE("triangle grid returns every triangle near a point, once", "[geometry]
   std::vector<std::int32_t> none;
   TriangleGrid().query(Vec3::Zero(), 1, none);
   REQUIRE(none.empty());
+  REQUIRE(!InsideTest().inside(Vec3::Zero()));
   // a flat mesh (no extent along z) still works
   const TriMesh flat = make_mesh({{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}});
   const TriangleGrid gf(flat);
@@ -492,6 +537,181 @@ TEST_CASE("triangle grid returns every triangle near a point, once", "[geometry]
   none.clear();
   gf.query(Vec3(0.2, 0.2, 0.1), 0.05, none);
   REQUIRE(none.empty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Point in mesh
+
+namespace {
+
+/// Classify `n` random points in the mesh's box grown by 10% against `truth` (-1 = too close to
+/// call). Returns the misclassification count and checks the inside fraction against `volume`.
+void check_random(const TriMesh& m, const std::function<int(const Vec3&)>& truth, int n, std::uint64_t seed) {
+  const InsideTest in(m);
+  const Vec3 lo = m.lo - 0.1 * (m.hi - m.lo), hi = m.hi + 0.1 * (m.hi - m.lo);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  int wrong = 0, inside = 0, counted = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 p = lo + (hi - lo).cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
+    const bool got = in.inside(p);
+    inside += got;
+    const int want = truth(p);
+    if (want < 0) continue;
+    ++counted;
+    if (got != (want == 1)) ++wrong;
+  }
+  REQUIRE(counted > n - 10);
+  REQUIRE(wrong == 0);
+  // the inside fraction estimates the volume: within 4 standard deviations
+  const double box = (hi - lo).prod(), frac = static_cast<double>(inside) / n;
+  const double v = mass_properties(m).volume, pv = v / box;
+  REQUIRE(std::abs(frac - pv) < 4 * std::sqrt(pv * (1 - pv) / n));
+}
+
+/// Points on a lattice of coordinates that put rays through vertices, along edges and across
+/// face diagonals of an axis-aligned mesh; all those `truth` can call must be right.
+void check_lattice(const InsideTest& in, const std::function<bool(const Vec3&)>& truth, const std::vector<double>& xs,
+                   const std::vector<double>& yz) {
+  int checked = 0;
+  for (double x : xs)
+    for (double y : yz)
+      for (double z : yz) {
+        const Vec3 p(x, y, z);
+        const int want = settled(truth, p, 1e-9);
+        if (want < 0) continue;  // on the surface
+        INFO("p = " << p.transpose());
+        REQUIRE(in.inside(p) == (want == 1));
+        ++checked;
+      }
+  REQUIRE(checked > 20);
+}
+
+}  // namespace
+
+TEST_CASE("inside test: cube, random points and rays through its edges and vertices", "[geometry]") {
+  const TriMesh m = unit_cube();
+  auto in_cube = [](const Vec3& p) { return (p.array() > 0).all() && (p.array() < 1).all(); };
+  check_random(m, [&](const Vec3& p) { return settled(in_cube, p, 1e-9); }, 20000, 1);
+  const InsideTest in(m);
+  // y, z at 0 and 1: rays along the cube's edges (points outside) or through the far face's
+  // corners; y = z and y = 1 - z run over both possible face diagonals
+  check_lattice(in, in_cube, {-0.5, -1e-3, 0.25, 0.5, 0.75, 0.999, 1.5}, {-0.25, 0, 0.25, 0.5, 0.75, 1, 1.25});
+  REQUIRE(in.inside(Vec3(0.5, 0.5, 0.5)));
+  REQUIRE(in.inside(Vec3(0.999, 0.5, 0.5)));
+  REQUIRE(!in.inside(Vec3(-0.5, 0, 0)));   // along the bottom front edge
+  REQUIRE(!in.inside(Vec3(-0.5, 1, 1)));   // along the top back edge
+  REQUIRE(!in.inside(Vec3(-0.5, 0.5, 0)));  // in the plane of the bottom face
+  REQUIRE(in.lo() == Vec3::Zero());
+  REQUIRE(in.hi() == Vec3::Ones());
+}
+
+TEST_CASE("inside test: icosphere, random points and rays through every vertex and edge", "[geometry]") {
+  const TriMesh m = make_mesh(icosphere_soup(1, 3));
+  check_random(m, [&](const Vec3& p) { return in_convex(m, p, 1e-9); }, 30000, 2);
+  const InsideTest in(m);
+  int checked = 0;
+  for (std::size_t v = 0; v < m.verts.size(); ++v) {
+    const Vec3& q = m.verts[v];
+    // the ray from each start passes exactly through vertex q
+    for (double x : {-1.5, q.x() - 0.3, q.x() - 0.01, q.x() + 0.01, 0.0}) {
+      const Vec3 p(x, q.y(), q.z());
+      const int want = in_convex(m, p, 1e-9);
+      if (want < 0) continue;
+      INFO("vertex " << v << " p = " << p.transpose());
+      REQUIRE(in.inside(p) == (want == 1));
+      ++checked;
+    }
+  }
+  for (const auto& e : m.edges) {
+    // through a point on the edge (as close as rounding allows)
+    const Vec3 q = 0.5 * (m.verts[static_cast<std::size_t>(e[0])] + m.verts[static_cast<std::size_t>(e[1])]);
+    for (double x : {-1.5, 0.0, q.x() - 0.01}) {
+      const Vec3 p(x, q.y(), q.z());
+      const int want = in_convex(m, p, 1e-9);
+      if (want < 0) continue;
+      REQUIRE(in.inside(p) == (want == 1));
+      ++checked;
+    }
+  }
+  REQUIRE(checked > 2000);
+}
+
+TEST_CASE("inside test: rays within rounding of the edges of a rotated icosphere", "[geometry]") {
+  // a point a + t (b - a) lies within an ulp of edge ab: an inexact orientation test can then
+  // put the ray inside both triangles of the edge, or neither, and miscount
+  const Mat3 rot = Eigen::AngleAxisd(0.9, Vec3(0.3, -1, 0.2).normalized()).toRotationMatrix();
+  TriangleSoup s = icosphere_soup(1, 2);
+  for (auto& t : s)
+    for (Vec3& p : t) p = rot * p;
+  const TriMesh m = make_mesh(s);
+  const InsideTest in(m);
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  int wrong = 0, checked = 0;
+  for (const auto& e : m.edges)
+    for (int k = 0; k < 40; ++k) {
+      const Vec3 a = m.verts[static_cast<std::size_t>(e[0])], b = m.verts[static_cast<std::size_t>(e[1])];
+      const Vec3 q = a + u(rng) * (b - a);
+      for (double x : {-2.0, 0.0, q.x() - 0.05}) {
+        const Vec3 p(x, q.y(), q.z());
+        const int want = in_convex(m, p, 1e-9);
+        if (want < 0) continue;
+        ++checked;
+        if (in.inside(p) != (want == 1)) ++wrong;
+      }
+    }
+  REQUIRE(checked > 30000);
+  REQUIRE(wrong == 0);
+}
+
+TEST_CASE("inside test: non-convex L prism and a square ring", "[geometry]") {
+  SECTION("L prism") {
+    const TriMesh m = make_mesh(l_prism());
+    REQUIRE(m.closed());
+    REQUIRE(m.inconsistent_edges == 0);
+    REQUIRE(m.tris.size() == 20);
+    check_random(m, [](const Vec3& p) { return settled(in_l, p, 1e-9); }, 20000, 3);
+    const InsideTest in(m);
+    check_lattice(in, in_l, {-0.5, 0.5, 0.999, 1.0, 1.5, 2.5}, {-0.5, 0, 0.5, 1, 1.5, 2, 2.5});
+    // along the reflex edge's plane y = 1, through x = 1 (a vertex column of the caps)
+    REQUIRE(in.inside(Vec3(0.5, 1, 0.5)));
+    REQUIRE(!in.inside(Vec3(-0.5, 1, 0.5)));
+    REQUIRE(!in.inside(Vec3(2.5, 1, 0.5)));
+  }
+  SECTION("square ring (genus one)") {
+    const TriMesh m = make_mesh(ring_prism());
+    REQUIRE(m.closed());
+    REQUIRE(m.inconsistent_edges == 0);
+    REQUIRE(static_cast<long>(m.verts.size()) - static_cast<long>(m.edges.size()) + static_cast<long>(m.tris.size()) == 0);
+    check_random(m, [](const Vec3& p) { return settled(in_ring, p, 1e-9); }, 20000, 4);
+    const InsideTest in(m);
+    check_lattice(in, in_ring, {-0.5, 0.5, 1.5, 2.5, 3.5}, {-0.5, 0, 0.5, 1, 1.5, 2, 2.5, 3, 3.5});
+    REQUIRE(!in.inside(Vec3(1.5, 1.5, 0.5)));  // in the hole
+    REQUIRE(in.inside(Vec3(0.5, 1.5, 0.5)));   // the ray then crosses the hole
+  }
+}
+
+TEST_CASE("inside test: rotated cube and an inward-facing mesh", "[geometry]") {
+  // a rotated cube: no face is axis-aligned, the bins are uneven
+  const Mat3 r = (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized())).toRotationMatrix();
+  TriangleSoup s = box_soup(Vec3::Constant(-0.5), Vec3::Constant(0.5));
+  for (auto& t : s)
+    for (Vec3& p : t) p = r * p;
+  const TriMesh m = make_mesh(s);
+  check_random(m, [&](const Vec3& p) {
+    const Vec3 q = r.transpose() * p;
+    const double d = 0.5 - q.cwiseAbs().maxCoeff();
+    return std::abs(d) < 1e-9 ? -1 : (d > 0 ? 1 : 0);
+  }, 20000, 6);
+  // all triangles reversed: consistently oriented, winding -1 inside, still inside
+  TriangleSoup inv = box_soup(Vec3::Zero(), Vec3::Ones());
+  for (auto& t : inv) std::swap(t[1], t[2]);
+  const TriMesh mi = make_mesh(inv);
+  const InsideTest in(mi);
+  REQUIRE(in.inside(Vec3(0.5, 0.5, 0.5)));
+  REQUIRE(!in.inside(Vec3(1.5, 0.5, 0.5)));
+  REQUIRE_THAT(error_of([&] { mass_properties(mi); }), Contains("mesh faces inwards (volume -1 m^3); reverse the triangle order"));
 }
 
 // ---------------------------------------------------------------------------------------------

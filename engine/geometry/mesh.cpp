@@ -523,6 +523,151 @@ void TriangleGrid::query(const Vec3& c, double r, std::vector<std::int32_t>& out
 }
 
 // ---------------------------------------------------------------------------------------------
+// Point in mesh
+
+namespace {
+
+// Exact 2-D orientation in the (y, z) plane. A floating-point filter settles almost every
+// call; the rest are summed exactly as floating-point expansions (Shewchuk 1997).
+
+inline void two_sum(double a, double b, double& s, double& e) {
+  s = a + b;
+  const double bv = s - a, av = s - bv;
+  e = (a - av) + (b - bv);
+}
+
+/// Sign of the exact sum of `n` doubles.
+int exact_sign(const double* x, int n) {
+  double e[16];
+  int len = 0;
+  for (int i = 0; i < n; ++i) {
+    double q = x[i];
+    int k = 0;
+    for (int j = 0; j < len; ++j) {
+      double s, err;
+      two_sum(q, e[j], s, err);
+      if (err != 0) e[k++] = err;
+      q = s;
+    }
+    if (q != 0 || k == 0) e[k++] = q;
+    len = k;
+  }
+  // components grow in magnitude without overlapping: the last one carries the sign
+  return (e[len - 1] > 0) - (e[len - 1] < 0);
+}
+
+/// Sign of (b - a) x (q - a) in the (y, z) plane, exactly.
+int orient_yz(const Vec3& a, const Vec3& b, const Vec3& q) {
+  const double l = (b.y() - a.y()) * (q.z() - a.z()), r = (b.z() - a.z()) * (q.y() - a.y());
+  const double det = l - r;
+  const double bound = 3.3306690738754716e-16 * (std::abs(l) + std::abs(r));
+  if (det > bound) return 1;
+  if (-det > bound) return -1;
+  // det = by qz - by az - ay qz - bz qy + bz ay + az qy, each product split exactly in two
+  const double f[6][2] = {{b.y(), q.z()}, {-b.y(), a.z()}, {-a.y(), q.z()}, {-b.z(), q.y()}, {b.z(), a.y()}, {a.z(), q.y()}};
+  double terms[12];
+  for (int i = 0; i < 6; ++i) {
+    const double p = f[i][0] * f[i][1];
+    terms[2 * i] = p;
+    terms[2 * i + 1] = std::fma(f[i][0], f[i][1], -p);
+  }
+  return exact_sign(terms, 12);
+}
+
+/// orient_yz with q moved to (q.y + eps, q.z + eps^2) for an infinitesimal eps (simulation of
+/// simplicity): never 0 unless a and b project to one point. A ray through an edge or vertex
+/// then crosses exactly one of the triangles around it, the same one whichever asks.
+int orient_yz_sos(const Vec3& a, const Vec3& b, const Vec3& q) {
+  const int s = orient_yz(a, b, q);
+  if (s != 0) return s;
+  if (a.z() != b.z()) return a.z() > b.z() ? 1 : -1;
+  if (a.y() != b.y()) return b.y() > a.y() ? 1 : -1;
+  return 0;
+}
+
+}  // namespace
+
+InsideTest::InsideTest(const TriMesh& m) {
+  if (m.open_edges > 0)
+    throw Error(m.nonmanifold_edges > 0
+                    ? strf("open mesh: %zu open edges, %zu non-manifold edges", m.open_edges, m.nonmanifold_edges)
+                    : strf("open mesh: %zu open edges", m.open_edges));
+  if (m.nonmanifold_edges > 0)
+    throw Error(strf("non-manifold mesh: %zu edges are shared by more than two triangles", m.nonmanifold_edges));
+  if (m.tris.empty()) throw Error("inside test: mesh has no triangles");
+  winding_ = m.inconsistent_edges == 0;
+  lo_ = Vec3::Constant(kInf);
+  hi_ = Vec3::Constant(-kInf);
+  for (const Vec3& p : m.verts) {
+    lo_ = lo_.cwiseMin(p);
+    hi_ = hi_.cwiseMax(p);
+  }
+  // keep the triangles a ray along +x can cross: not those seen edge-on from the x axis
+  tris_.reserve(m.tris.size());
+  for (const auto& t : m.tris) {
+    Tri tr;
+    for (std::size_t k = 0; k < 3; ++k) tr.v[k] = m.verts[static_cast<std::size_t>(t[k])];
+    if (orient_yz(tr.v[0], tr.v[1], tr.v[2]) == 0) continue;
+    tr.n = (tr.v[1] - tr.v[0]).cross(tr.v[2] - tr.v[0]);
+    tris_.push_back(tr);
+  }
+  // about one (y, z) cell per triangle
+  const double ey = hi_.y() - lo_.y(), ez = hi_.z() - lo_.z();
+  const double target = std::clamp(static_cast<double>(tris_.size()), 1.0, 262144.0);
+  const double c = std::sqrt(std::max(ey * ez, 1e-300) / target);
+  ny_ = static_cast<std::int32_t>(std::clamp(std::ceil(ey / c), 1.0, 1024.0));
+  nz_ = static_cast<std::int32_t>(std::clamp(std::ceil(ez / c), 1.0, 1024.0));
+  cy_ = ey > 0 ? ey / ny_ : 1.0;
+  cz_ = ez > 0 ? ez / nz_ : 1.0;
+  auto iy = [&](double y) { return std::clamp(static_cast<std::int32_t>(std::floor((y - lo_.y()) / cy_)), 0, ny_ - 1); };
+  auto iz = [&](double z) { return std::clamp(static_cast<std::int32_t>(std::floor((z - lo_.z()) / cz_)), 0, nz_ - 1); };
+  start_.assign(static_cast<std::size_t>(ny_) * static_cast<std::size_t>(nz_) + 1, 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<std::int32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t t = 0; t < tris_.size(); ++t) {
+      const auto& v = tris_[t].v;
+      const std::int32_t y0 = iy(std::min({v[0].y(), v[1].y(), v[2].y()})), y1 = iy(std::max({v[0].y(), v[1].y(), v[2].y()}));
+      const std::int32_t z0 = iz(std::min({v[0].z(), v[1].z(), v[2].z()})), z1 = iz(std::max({v[0].z(), v[1].z(), v[2].z()}));
+      for (std::int32_t z = z0; z <= z1; ++z)
+        for (std::int32_t y = y0; y <= y1; ++y) {
+          const auto cell = static_cast<std::size_t>(y + ny_ * z);
+          if (pass == 0)
+            ++start_[cell + 1];
+          else
+            items_[static_cast<std::size_t>(fill[cell]++)] = static_cast<std::int32_t>(t);
+        }
+    }
+    if (pass == 0) {
+      for (std::size_t k = 1; k < start_.size(); ++k) start_[k] += start_[k - 1];
+      items_.resize(static_cast<std::size_t>(start_.back()));
+    }
+  }
+}
+
+bool InsideTest::inside(const Vec3& p) const {
+  if (tris_.empty()) return false;
+  // the ray runs from p along +x; it misses everything outside the (y, z) box or past hi.x
+  if (!(p.x() <= hi_.x() && p.y() >= lo_.y() && p.y() <= hi_.y() && p.z() >= lo_.z() && p.z() <= hi_.z())) return false;
+  const std::int32_t y = std::clamp(static_cast<std::int32_t>(std::floor((p.y() - lo_.y()) / cy_)), 0, ny_ - 1);
+  const std::int32_t z = std::clamp(static_cast<std::int32_t>(std::floor((p.z() - lo_.z()) / cz_)), 0, nz_ - 1);
+  const auto cell = static_cast<std::size_t>(y + ny_ * z);
+  int winding = 0, crossings = 0;
+  for (std::int32_t k = start_[cell]; k < start_[cell + 1]; ++k) {
+    const Tri& t = tris_[static_cast<std::size_t>(items_[static_cast<std::size_t>(k)])];
+    // the (perturbed) ray pierces the triangle when p is on the same side of all three edges
+    const int s = orient_yz_sos(t.v[0], t.v[1], p);
+    if (s == 0 || orient_yz_sos(t.v[1], t.v[2], p) != s || orient_yz_sos(t.v[2], t.v[0], p) != s) continue;
+    // ... and ahead of p when p lies behind the plane as seen along +x
+    const double behind = t.n.dot(t.v[0] - p);
+    if (s > 0 ? behind > 0 : behind < 0) {
+      winding += s;
+      ++crossings;
+    }
+  }
+  return winding_ ? winding != 0 : (crossings & 1) != 0;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Mass properties
 
 MassProperties mass_properties(const TriMesh& m) {
