@@ -210,10 +210,13 @@ CriticalStep World::critical_step() {
     ++count[static_cast<std::size_t>(m)];
   }
   for (const Plane& p : planes_) present[static_cast<std::size_t>(p.material)] = 1;
+  for (const MeshWall& m : meshes_)
+    if (m.contact) present[static_cast<std::size_t>(m.material)] = 1;
   // a pair can occur between two present materials, and within one only if two objects have it
   auto can_meet = [&](std::int32_t a, std::int32_t b) {
     return present[static_cast<std::size_t>(a)] && present[static_cast<std::size_t>(b)] &&
-           (a != b || count[static_cast<std::size_t>(a)] >= 2 || std::any_of(planes_.begin(), planes_.end(), [&](const Plane& p) { return p.material == a; }));
+           (a != b || count[static_cast<std::size_t>(a)] >= 2 || std::any_of(planes_.begin(), planes_.end(), [&](const Plane& p) { return p.material == a; }) ||
+            std::any_of(meshes_.begin(), meshes_.end(), [&](const MeshWall& m) { return m.contact && m.material == a; }));
   };
   // stiffest contact each material can make, with the dashpot's reduction of the stable step
   std::vector<double> kn_max(static_cast<std::size_t>(nm), 0), ks_max(static_cast<std::size_t>(nm), 0);
@@ -290,6 +293,23 @@ CriticalStep World::critical_step() {
       if (t < best.dt) best = CriticalStep{t, balls_.id[i], static_cast<std::int32_t>(a), ks_arg[a], true, ks_max[a]};
     }
   }
+  // a cable on a body: the spring-mass step of the body's translation and rotation
+  for (std::size_t bi = 0; bi < bodies_.size(); ++bi) {
+    double k = 0, kr2 = 0;
+    for (const Cable& c : cables_) {
+      if (c.body != static_cast<std::int32_t>(bi)) continue;
+      k += c.stiffness;
+      kr2 += c.stiffness * (c.hitch_local - bodies_[bi].cg_local).squaredNorm();
+    }
+    if (!(k > 0)) continue;
+    const RigidBody& rb = bodies_[bi].rb;
+    double t = std::sqrt(rb.mass() / k);
+    if (kr2 > 0) t = std::min(t, std::sqrt(rb.moments().minCoeff() / kr2));
+    if (t < best.dt) {
+      best = CriticalStep{t, -1, -1, -1, false, k};
+      best.body = static_cast<std::int32_t>(bi);
+    }
+  }
   return best;
 }
 
@@ -302,7 +322,10 @@ void World::recompute_dt() {
       return;
     }
     const double nd = opt_.safety * c.dt;
-    if (nd != dt_ && c.stiffness == 0)
+    if (nd != dt_ && c.body >= 0)
+      log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by the cables of body %d (%.4g N/m in all)", nd,
+                                    opt_.safety, c.dt, c.body + 1, c.stiffness));
+    else if (nd != dt_ && c.stiffness == 0)
       log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): the Rayleigh time of ball %lld (%s)", nd, opt_.safety, c.dt,
                                     static_cast<long long>(c.ball_id), mats_[c.material].name.c_str()));
     else if (nd != dt_)
@@ -313,7 +336,10 @@ void World::recompute_dt() {
     dt_ = nd;
   } else {
     dt_ = opt_.dt;
-    if (std::isfinite(c.dt) && dt_ > c.dt)
+    if (std::isfinite(c.dt) && dt_ > c.dt && c.body >= 0)
+      log_line(LogLevel::warn, strf("fixed dt = %.4g s is %.3g x the critical step %.4g s of the cables of body %d: the run may diverge", dt_,
+                                    dt_ / c.dt, c.dt, c.body + 1));
+    else if (std::isfinite(c.dt) && dt_ > c.dt)
       log_line(LogLevel::warn, strf("fixed dt = %.4g s is %.3g x the critical step %.4g s (ball %lld, %s against %s): the run may diverge",
                                     dt_, dt_ / c.dt, c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
                                     mats_[c.other].name.c_str()));
@@ -359,6 +385,7 @@ void World::update_neighbors(bool force_rebuild) {
     const double max_d2 = max_disp2_;  // measured during the drift
     double max_wall = 0;
     for (const Plane& p : planes_) max_wall = std::max(max_wall, (p.point - p.point0).norm());
+    max_wall = std::max(max_wall, mesh_displacement());
     if (std::sqrt(max_d2) + max_wall <= 0.5 * skin_) return;
   }
   ++builds_;
@@ -539,6 +566,7 @@ void World::update_neighbors(bool force_rebuild) {
   old_ids_ = balls_.id;
   par_for(n, [&](std::size_t i) { balls_.pos0[i] = balls_.pos[i]; });
   for (Plane& p : planes_) p.point0 = p.point;
+  build_mesh_candidates();
   list_valid_ = true;
 }
 
@@ -720,6 +748,11 @@ void World::compute_forces(double dt_hist) {
   for (std::size_t k = 0; k < wf_.size(); ++k)
     if (wtouch_[k]) planes_[static_cast<std::size_t>(wplane_[k])].force -= wf_[k];
   max_rel_overlap_ = max_rel;
+  if (!meshes_.empty()) {
+    phase.emplace(times_, Phase::mesh_contacts);
+    mesh_forces(dt_hist);
+  }
+  if (!bodies_.empty()) body_loads(dt_hist);
   // local damping (thesis eq. 2.4.1 per component): opposes each velocity component with a
   // fraction of that component of the unbalanced force
   any_local_damping_ = false;
@@ -763,6 +796,7 @@ void World::integrate_first_half(double dt) {
   });
   max_disp2_ = max_d2;
   for (Plane& p : planes_) p.point += dt * p.vel;
+  move_meshes_and_bodies(dt);
 }
 
 void World::integrate_second_half(double dt) {
@@ -784,6 +818,7 @@ void World::integrate_second_half(double dt) {
     return 0.0;
   });
   first_bad_ = neg_bad > 0 ? n - static_cast<std::size_t>(neg_bad) : n;
+  if (!bodies_.empty()) finish_bodies(dt);
 }
 
 void World::check_state() {
@@ -817,6 +852,20 @@ void World::check_state() {
                            static_cast<long long>(step_), static_cast<long long>(balls_.id[i]), static_cast<long long>(pl.id), ov,
                            100 * ov / balls_.radius[i], 100 * opt_.max_overlap));
       }
+    }
+    for (const MeshContact& c : mesh_contacts_) {
+      const auto i = static_cast<std::size_t>(c.row);
+      const MeshWall& m = meshes_[static_cast<std::size_t>(c.mesh)];
+      const Vec3 p = m.to_local(balls_.pos[i]);
+      double d2 = kInf;
+      for (std::int32_t k = mcstart_[i]; k < mcstart_[i + 1]; ++k)
+        if (mcand_[static_cast<std::size_t>(k)].mesh == c.mesh) d2 = std::min(d2, closest_on_triangle(*m.mesh, mcand_[static_cast<std::size_t>(k)].tri, p).dist2);
+      const double ov = balls_.radius[i] - std::sqrt(d2);
+      if (ov / balls_.radius[i] > opt_.max_overlap)
+        throw Error(strf("step %lld: runaway overlap between ball %lld and mesh wall %lld (%s): %.3g m, %.0f%% of its radius (limit %.0f%%). "
+                         "Likely fix: stiffer contacts, a smaller time step (safety), or slower impacts",
+                         static_cast<long long>(step_), static_cast<long long>(balls_.id[i]), static_cast<long long>(m.id), m.name.c_str(), ov,
+                         100 * ov / balls_.radius[i], 100 * opt_.max_overlap));
     }
   }
 }
@@ -978,16 +1027,22 @@ Energy World::energy() {
   });
   const Vec3 g = opt_.gravity;
   e.gravity = det_sum(n, [&](std::size_t i) { return -b.mass[i] * g.dot(b.pos[i]); });
+  for (const Body& body : bodies_) {
+    e.kinetic += body.rb.kinetic_energy();
+    e.gravity -= body.rb.mass() * g.dot(body.rb.pos());
+  }
+  e.strain += cable_strain_;
   if (acc_.tracking) {
     // fold the per-contact accumulators into the totals (histories of separated contacts were
     // already folded when the list was rebuilt)
-    e.strain = det_sum(pe_strain_.size(), [&](std::size_t k) { return pe_strain_[k]; }) +
+    e.strain += det_sum(pe_strain_.size(), [&](std::size_t k) { return pe_strain_[k]; }) +
                det_sum(we_strain_.size(), [&](std::size_t k) { return we_strain_[k]; });
     e.damping += det_sum(pe_damp_.size(), [&](std::size_t k) { return pe_damp_[k]; }) +
                  det_sum(we_damp_.size(), [&](std::size_t k) { return we_damp_[k]; });
     e.friction += det_sum(pe_fric_.size(), [&](std::size_t k) { return pe_fric_[k]; }) +
                   det_sum(we_fric_.size(), [&](std::size_t k) { return we_fric_[k]; });
     e.boundary += det_sum(we_bound_.size(), [&](std::size_t k) { return we_bound_[k]; });
+    e.strain += mesh_strain_;
   }
   return e;
 }
@@ -1007,7 +1062,7 @@ std::size_t World::contact_count() const {
   std::size_t c = 0;
   for (auto t : touch_) c += t;
   for (auto t : wtouch_) c += t;
-  return c;
+  return c + mesh_contacts_.size();
 }
 
 std::size_t World::ball_contact_count() const {

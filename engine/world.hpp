@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <random>
 #include <string>
@@ -13,9 +14,11 @@
 #include "engine/contact/frame.hpp"
 #include "engine/core/timer.hpp"
 #include "engine/core/types.hpp"
+#include "engine/dynamics/rigid_body.hpp"
 #include "engine/state/balls.hpp"
 #include "engine/state/materials.hpp"
 #include "engine/state/walls.hpp"
+#include "engine/walls/mesh_wall.hpp"
 
 namespace scree {
 
@@ -61,6 +64,50 @@ struct BallSpec {
   Vec3 spin = Vec3::Zero();
 };
 
+/// Arguments of w:mesh{...}: a mesh placed with its local origin at `pos`, turned by `orientation`.
+struct MeshSpec {
+  std::shared_ptr<const TriMesh> mesh;
+  std::string name = "triangles";
+  std::int32_t material = 0;
+  Vec3 pos = Vec3::Zero();               ///< world position of the mesh frame's origin, m
+  Quat orientation = Quat::Identity();   ///< mesh frame -> world
+  Vec3 vel = Vec3::Zero();               ///< prescribed velocity, m/s
+  Vec3 spin = Vec3::Zero();              ///< prescribed angular velocity, rad/s (world)
+  std::optional<Vec3> center;            ///< world point the spin turns about (default: bounding-box centre)
+  bool contact = true;                   ///< false: a virtual mesh (no contacts), e.g. a measure's volume
+};
+
+/// Arguments of w:body{...}.
+struct BodySpec {
+  std::vector<std::int32_t> walls;  ///< mesh indices; the body's reference frame is their mesh frame
+  double mass = 0;                  ///< kg; with `density` and a closed mesh, computed when 0
+  double density = 0;               ///< kg/m^3: mass, cg and inertia from the closed meshes
+  std::optional<Vec3> cg;           ///< centre of gravity, reference frame (world if no walls)
+  std::optional<Mat3> inertia;      ///< about the cg, reference frame, kg m^2
+  Vec3 vel = Vec3::Zero();
+  Vec3 spin = Vec3::Zero();
+  Locks locks;
+};
+
+/// A body in the world: a rigid body plus the meshes it carries.
+struct Body {
+  RigidBody rb;
+  Vec3 cg_local = Vec3::Zero();  ///< centre of gravity in the reference (mesh) frame
+  std::vector<std::int32_t> walls;
+  std::int64_t id = 0;
+  Vec3 contact_force = Vec3::Zero(), contact_torque = Vec3::Zero();  ///< from the balls, last step
+  Vec3 to_world(const Vec3& x_local) const { return rb.pos() + rb.orientation() * (x_local - cg_local); }
+};
+
+/// Arguments of w:cable{...}.
+struct CableSpec {
+  std::int32_t body = -1;
+  Vec3 hitch = Vec3::Zero();   ///< on the body, reference frame
+  Vec3 anchor = Vec3::Zero();  ///< world
+  double stiffness = 0;        ///< N/m
+  double speed = 0;            ///< reel-in speed, m/s
+};
+
 /// The energy budget (w:energy()). friction, damping and boundary accumulate from the moment
 /// tracking started; kinetic + gravity + strain + friction + damping - boundary stays constant.
 struct Energy {
@@ -69,7 +116,7 @@ struct Energy {
   double strain = 0;    ///< elastic energy stored in contact springs, J
   double friction = 0;  ///< dissipated by Coulomb slip, J
   double damping = 0;   ///< dissipated by dashpots and local damping, J
-  double boundary = 0;  ///< work done on the balls by moving walls, J
+  double boundary = 0;  ///< work done on the system by moving walls and reeling cables, J
   bool tracking = false;
 };
 
@@ -81,6 +128,7 @@ struct CriticalStep {
   std::int32_t other = -1;     ///< the material of the stiffest contact it can make
   bool rotational = false;     ///< limited by the rotational (shear) mode
   double stiffness = 0;        ///< that contact's stiffness, N/m
+  std::int32_t body = -1;      ///< limited by the cables of this body instead
 };
 
 /// A callback schedule: every `steps` steps, or every `time` seconds of simulated time.
@@ -123,6 +171,28 @@ class World {
   std::size_t add_plane(const Vec3& point, const Vec3& normal, std::int32_t material, const Vec3& vel = Vec3::Zero());
   std::vector<Plane>& planes() { return planes_; }
   const std::vector<Plane>& planes() const { return planes_; }
+
+  // meshes, bodies, cables, measures
+  std::size_t add_mesh(const MeshSpec& spec);
+  std::size_t add_body(const BodySpec& spec);
+  std::size_t add_cable(const CableSpec& spec);
+  std::size_t add_measure(std::int32_t mesh);
+  std::vector<MeshWall>& meshes() { return meshes_; }
+  const std::vector<MeshWall>& meshes() const { return meshes_; }
+  std::vector<Body>& bodies() { return bodies_; }
+  const std::vector<Body>& bodies() const { return bodies_; }
+  std::vector<Cable>& cables() { return cables_; }
+  const std::vector<Cable>& cables() const { return cables_; }
+  /// A measure, evaluated now if the state moved on since its last evaluation.
+  const Measure& measure(std::size_t k);
+  /// Call after writing a body's state directly.
+  void touch_bodies() {
+    forces_valid_ = false;
+    list_valid_ = false;
+    sync_meshes();
+  }
+  /// Number of touching ball-mesh contacts.
+  std::size_t mesh_contact_count() const { return mesh_contacts_.size(); }
 
   // time stepping
   /// Advance one step.
@@ -179,6 +249,14 @@ class World {
   void check_state();
   void run_callbacks();
   void recompute_dt();
+  // meshes, bodies and cables (world_bodies.cpp)
+  void sync_meshes();
+  void move_meshes_and_bodies(double dt);
+  void finish_bodies(double dt);
+  void build_mesh_candidates();
+  void mesh_forces(double dt_history);
+  void body_loads(double dt_history);
+  double mesh_displacement() const;
 
   WorldOptions opt_;
   MaterialTable mats_;
@@ -240,6 +318,29 @@ class World {
   double max_rel_overlap_ = 0;
   double max_disp2_ = 0;          // largest squared displacement since the last build (from the drift)
   std::size_t first_bad_ = 0;     // first row with a non-finite state, or n
+
+  // meshes, bodies, cables, measures
+  std::vector<MeshWall> meshes_;
+  std::vector<Body> bodies_;
+  std::vector<Cable> cables_;
+  std::vector<Measure> measures_;
+  struct MeshCandidate {
+    std::int32_t mesh, tri;
+  };
+  std::vector<std::int32_t> mcstart_;        // per ball row: CSR into mcand_ (empty when no meshes)
+  std::vector<MeshCandidate> mcand_;
+  std::vector<std::int32_t> mrows_;          // rows that have candidates
+  struct MeshContact {
+    std::int32_t row, slot;
+    std::uint32_t gen;
+    std::int32_t mesh;
+    std::uint32_t feature;                   // kind << 30 | index
+    Vec3 n;
+    ContactHistory h;
+    ContactAux aux;
+  };
+  std::vector<MeshContact> mesh_contacts_, old_mesh_contacts_;
+  double mesh_strain_ = 0, cable_strain_ = 0;
 
   Energy acc_;  // accumulated terms
   std::mt19937_64 rng_;

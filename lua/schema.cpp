@@ -119,6 +119,66 @@ const std::vector<CallSpec>& calls() {
            {"material", T::material, false, 0, 0, false, false, "material (default: rigid)"},
            {"vel", T::vec3, false, 0, 0, false, false, "prescribed velocity, m/s (default 0)"},
        }},
+      {"mesh", "w:mesh{ ... } -> mesh",
+       "A triangle-mesh wall from an ASCII or binary STL file or from triangles given in Lua. Corners are welded, "
+       "degenerate triangles dropped (counted in mesh.dropped), non-manifold edges reported. A ball touches each "
+       "connected surface patch once (face, edge or vertex), with the pair's contact model. The mesh frame is the "
+       "file's; pos and orientation place it (x_world = pos + R x_mesh). Mesh fields: id, triangles, vertices, "
+       "dropped, open_edges, nonmanifold_edges, closed, pos, orientation, vel, spin (writable unless the mesh "
+       "belongs to a body), force, torque (on the mesh, about its pivot), lo, hi (mesh-frame bounding box).",
+       {
+           {"file", T::string, false, 0, 0, false, false, "STL file (relative names: next to the script first)"},
+           {"triangles", T::table, false, 0, 0, false, false, "{ {a, b, c}, ... }: corners counter-clockwise seen from outside, m"},
+           {"scale", T::number, false, 0, kI, true, false, "factor applied to the coordinates (default 1; 1e-3 for a file in mm)"},
+           {"material", T::material, false, 0, 0, false, false, "material (default: rigid)"},
+           {"pos", T::vec3, false, 0, 0, false, false, "world position of the mesh frame's origin, m (default 0)"},
+           {"orientation", T::table, false, 0, 0, false, false, "unit quaternion {w, x, y, z}, mesh frame -> world (default identity)"},
+           {"vel", T::vec3, false, 0, 0, false, false, "prescribed velocity, m/s (default 0)"},
+           {"spin", T::vec3, false, 0, 0, false, false, "prescribed angular velocity about center, rad/s (default 0)"},
+           {"center", T::vec3, false, 0, 0, false, false, "world point the spin turns about (default: bounding-box centre)"},
+           {"contact", T::boolean, false, 0, 0, false, false, "false: a virtual mesh that touches nothing (a measure's volume; default true)"},
+       }},
+      {"body", "w:body{ ... } -> body",
+       "A free rigid body (thesis §3.1): Newton for its centre of gravity, Euler's equations in principal axes with "
+       "the quaternion update of eq. 3.1.9 for its rotation, second order as a whole. Its walls move with it and "
+       "the balls' contact forces on them act on it, with gravity and cables. Its reference frame is its meshes' "
+       "frame (the world frame when it has none). Body fields: pos (cg, world), vel, spin, orientation "
+       "(reference -> world), force, torque (about the cg, last step, without gravity), contact_force, pitch, "
+       "roll, yaw (rad; R = Rz(yaw) Ry(pitch) Rx(roll), right-handed about world y, x, z), mass, inertia (world), "
+       "moments (principal), cg (reference frame), id, kinetic; pos, vel, spin, orientation are writable.",
+       {
+           {"walls", T::any, false, 0, 0, false, false, "a mesh or a list of meshes sharing one frame"},
+           {"mass", T::number, false, 0, kI, true, false, "kg"},
+           {"density", T::number, false, 0, kI, true, false, "kg/m^3: mass, cg and inertia of the solid the closed meshes bound"},
+           {"cg", T::vec3, false, 0, 0, false, false, "centre of gravity in the reference frame, m (default: the meshes' centroid)"},
+           {"inertia", T::table, false, 0, 0, false, false, "3x3 tensor about the cg in the reference frame, kg m^2"},
+           {"vel", T::vec3, false, 0, 0, false, false, "initial velocity of the cg, m/s"},
+           {"spin", T::vec3, false, 0, 0, false, false, "initial angular velocity, world frame, rad/s"},
+           {"lock", T::any, false, 0, 0, false, false,
+            "degrees of freedom held fixed: any of \"x\", \"y\", \"z\", \"roll\", \"pitch\", \"yaw\" (world axes); "
+            "{ \"y\", \"roll\", \"yaw\" } keeps a body in the x-z plane (a symmetry plane)"},
+       }},
+      {"cable", "w:cable{ ... } -> cable",
+       "A virtual drag cable (thesis §3.2): a spring from a hitch point on a body to a fixed anchor, reeled in at a "
+       "constant speed. It starts taut at zero tension; its rest length shrinks by speed x dt each step and it "
+       "pulls with stiffness x (length - rest) along the hitch-anchor line only while stretched. Its stiffness "
+       "enters the automatic time step (body mass over total cable stiffness). Cable fields: force (on the body), "
+       "tension, length, rest, taut, work (done on the body), hitch (world), anchor, speed (writable), stiffness, id.",
+       {
+           {"body", T::any, true, 0, 0, false, false, "the body it pulls"},
+           {"hitch", T::vec3, true, 0, 0, false, false, "hitch point in the body's reference frame, m"},
+           {"anchor", T::vec3, true, 0, 0, false, false, "the fixed end (the drag origin), world, m"},
+           {"stiffness", T::number, true, 0, kI, true, false, "N/m"},
+           {"speed", T::number, false, -kI, kI, false, false, "reel-in speed, m/s (default 0)"},
+       }},
+      {"measure", "w:measure{ mesh = m } -> measure",
+       "Count the balls whose centres lie inside a closed mesh (thesis §3.3), moving with it. Reading a field "
+       "evaluates it for the current step (a winding-number test behind a bounding-box filter). Measure fields: "
+       "count, mass (kg), volume (of the mesh, m^3), ball_volume (of the balls inside, m^3), seconds (cost of "
+       "the last evaluation).",
+       {
+           {"mesh", T::any, true, 0, 0, false, false, "a closed mesh (an open one is an error naming its open edges)"},
+       }},
       {"box", "w:box{ ... } -> { walls }",
        "Six planes bounding a box (x-, x+, y-, y+, z-, z+), with any faces left open.",
        {
@@ -162,7 +222,7 @@ const std::vector<CallSpec>& calls() {
        "Bulk figures of the balls: kinetic energies (J), centre of mass (m), highest centre (m), total mass (kg), "
        "ball-ball contacts per ball.",
        {}},
-      {"timers", "w:timers() -> { edits, integrate_positions, neighbors, contact_forces, gather, integrate_velocities, checks, callbacks }",
+      {"timers", "w:timers() -> { edits, integrate_positions, neighbors, contact_forces, gather, mesh_contacts, integrate_velocities, checks, callbacks }",
        "Wall-clock seconds spent in each phase of the step so far (time-stamp counter, calibrated against the steady clock).", {}},
       {"clock", "scree.clock() -> seconds", "Wall-clock seconds (monotonic) for timing a script.", {}},
       {"vec3", "scree.vec3(x, y, z) -> vec3",

@@ -39,3 +39,10 @@ TEST_CASE("scenario 02: settling bed", "[scenario]") {
   REQUIRE(r.code == 0);
   REQUIRE_THAT(r.out, Catch::Contains("settle box: OK"));
 }
+
+TEST_CASE("scenario 03: bucket dragged through a bed", "[scenario]") {
+  const Result r = run_scenario("03_bucket_drag.lua", "--threads 2");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("bucket drag: OK"));
+}

@@ -1,0 +1,150 @@
+-- The thesis's numerical model (chapter 3) at its smallest: a 1:18 scale dragline bucket made of
+-- mesh walls, a free rigid body with the mass, inertia and centre of gravity of appendix A
+-- (eq. A.0.8), pulled by two virtual spring cables hitched 0.31 m apart and reeled in at
+-- 0.2 m/s, through a settled bed of balls. Logs, against the cg x-coordinate, the force in each
+-- cable, the pitch, the cg height, the work done and the mass inside the bucket (§3.3).
+--
+--   scree run scenarios/03_bucket_drag.lua [--set small=1] [--set speed=0.2] [--set kn=1e6]
+--                                          [--set distance=0.4] [--set planar=1] [--threads 2]
+--
+-- Bucket frame (the mesh frame): origin at the centre of the lip, x forward (the drag direction),
+-- y across, z up. Appendix A gives the CAD model's values with x across, y up and z forward; here
+-- they are the same numbers with the axes renamed: cg = (-0.042, 0, 0.062) m,
+-- I = {{0.161, 0, -0.014}, {0, 0.158, 0}, {-0.014, 0, 0.23}} kg m^2 about the cg.
+local small = scree.args.small == 1
+local speed = scree.args.speed or 0.2
+local kn = scree.args.kn or 1e6              -- softened from the thesis's 1e7 (table 4.1 trade) to run in minutes
+local distance = scree.args.distance or (small and 0.15 or 0.4)
+local planar = scree.args.planar ~= 0        -- symmetry: no sideways motion, roll or yaw (default on)
+
+-- bed and bucket sizes, m
+local L, W, H, A = 0.285, 0.25, 0.165, 0.06  -- floor length, width, side height, set-back of the sides' top front corner
+local TOOTH, DROP = 0.05, 0.02               -- the lip plate reaches TOOTH ahead of the lip and DROP below it
+local DEPTH = small and 0.025 or 0.03         -- the lip starts this far below the bed surface
+local HITCH_Y, HITCH_Z = 0.155, 0.05         -- hitch points 0.31 m apart, ahead of the side walls
+local bed = small and { x = 0.55, y = 0.36, z = 0.06 } or { x = 0.6 + distance, y = 0.45, z = 0.09 }
+local rmin, rmax = 0.009, 0.012
+if small then rmin, rmax = 0.011, 0.014 end
+
+local w = scree.world{ gravity = { 0, 0, -9.81 }, dt = "auto", safety = 0.8, seed = 7 }
+local rock = w:material{ name = "rock", density = 1523, kn = kn, ks = kn, friction = 0.48, local_damping = 0.15 }
+local steel = w:material{ name = "steel", density = 7850, kn = 10 * kn, ks = 10 * kn, friction = 0.3 }
+w:box{ min = { 0, -bed.y / 2, 0 }, max = { bed.x, bed.y / 2, 1 }, material = steel, open = "top" }
+
+-- 1. the bed: pour a loose cloud, settle it, cut it level
+local mean_vol = math.pi * (rmax ^ 4 - rmin ^ 4) / (rmax - rmin) / 3
+local n = math.floor(0.6 * bed.x * bed.y * bed.z * 1.15 / mean_vol)
+local cloud = n * mean_vol / (0.3 * bed.x * bed.y)
+w:generate{ region = { min = { 0, -bed.y / 2, 0.001 }, max = { bed.x, bed.y / 2, 0.001 + cloud } }, material = rock,
+            radius = { rmin, rmax }, count = n }
+w:run{ time = math.sqrt(2 * cloud / 9.81) + 0.1 }                    -- the fall
+local steps = w:solve{ ratio = small and 1e-2 or 2e-3, max_steps = small and 20000 or 80000 }
+local cut = {}
+for _, b in ipairs(w:balls()) do if b.pos.z > bed.z then cut[#cut + 1] = b end end
+for _, b in ipairs(cut) do w:delete(b) end
+w:run{ steps = 200 }
+print(string.format("bed: %d balls after %d settling steps, %d cut above z = %.3f m; dt = %.3g s", w.ball_count, steps, #cut, bed.z, w.dt))
+
+-- 2. the bucket, built from triangles in its own frame, every normal facing the inside
+local tris = {}
+local function quad(a, b, c, d) tris[#tris + 1] = { a, b, c }; tris[#tris + 1] = { a, c, d } end
+local y = W / 2
+quad({ 0, -y, 0 }, { 0, y, 0 }, { -L, y, 0 }, { -L, -y, 0 })                          -- floor
+quad({ -L, -y, 0 }, { -L, y, 0 }, { -L, y, H }, { -L, -y, H })                         -- back
+tris[#tris + 1] = { { 0, -y, 0 }, { -L, -y, 0 }, { -L, -y, H } }                     -- sides
+tris[#tris + 1] = { { 0, -y, 0 }, { -L, -y, H }, { -A, -y, H } }
+tris[#tris + 1] = { { 0, y, 0 }, { -L, y, H }, { -L, y, 0 } }
+tris[#tris + 1] = { { 0, y, 0 }, { -A, y, H }, { -L, y, H } }
+quad({ 0, -y, 0 }, { TOOTH, -y, -DROP }, { TOOTH, y, -DROP }, { 0, y, 0 })              -- lip and teeth
+
+-- the volume a measure counts in: the prism the floor, back and sides enclose (closed, outward)
+local function prism(poly, y0, y1)
+  local t, area = {}, 0
+  for i = 1, #poly do
+    local p, q = poly[i], poly[i % #poly + 1]
+    area = area + p[1] * q[2] - q[1] * p[2]
+  end
+  if area < 0 then local r = {}; for i = #poly, 1, -1 do r[#r + 1] = poly[i] end; poly = r end
+  for i = 2, #poly - 1 do                                              -- caps
+    t[#t + 1] = { { poly[1][1], y0, poly[1][2] }, { poly[i][1], y0, poly[i][2] }, { poly[i + 1][1], y0, poly[i + 1][2] } }
+    t[#t + 1] = { { poly[1][1], y1, poly[1][2] }, { poly[i + 1][1], y1, poly[i + 1][2] }, { poly[i][1], y1, poly[i][2] } }
+  end
+  for i = 1, #poly do                                                  -- sides
+    local p, q = poly[i], poly[i % #poly + 1]
+    t[#t + 1] = { { p[1], y0, p[2] }, { q[1], y1, q[2] }, { q[1], y0, q[2] } }
+    t[#t + 1] = { { p[1], y0, p[2] }, { p[1], y1, p[2] }, { q[1], y1, q[2] } }
+  end
+  return t
+end
+
+-- place the bucket at the back of the bed with its lip DEPTH below the surface, and clear the
+-- grains from its inside and around its walls and teeth (PFC's way of seating a wall in a bed)
+local top = 0
+for _, b in ipairs(w:balls()) do top = math.max(top, b.pos.z + b.radius) end
+local lip = { L + 0.02, 0, top - DEPTH }
+local carved = {}
+for _, b in ipairs(w:balls()) do
+  local p, r = b.pos, b.radius
+  local dx, dz = p.x - lip[1], p.z - lip[3]
+  local across = math.abs(p.y) < W / 2 + r
+  local body = dx > -L - r and dx < r and dz > -r and dz < H + r
+  local teeth = dx > -r and dx < TOOTH + r and dz > -DROP - r and dz < r
+  if across and (body or teeth) then carved[#carved + 1] = b end
+end
+for _, b in ipairs(carved) do w:delete(b) end
+local shell = w:mesh{ triangles = tris, material = steel, pos = lip }
+local volume = w:mesh{ triangles = prism({ { 0, 0 }, { -L, 0 }, { -L, H }, { -A, H } }, -y, y), pos = lip, contact = false }
+local bucket = w:body{ walls = { shell, volume }, mass = 7.891, cg = { -0.042, 0, 0.062 },
+                       inertia = { { 0.161, 0, -0.014 }, { 0, 0.158, 0 }, { -0.014, 0, 0.23 } },
+                       lock = planar and { "y", "roll", "yaw" } or nil }
+local inside = w:measure{ mesh = volume }
+print(string.format("bucket: %d triangles, measure volume %.2f L, cg at (%.3f, %.3f, %.3f) m; %d grains cleared", shell.triangles,
+                    inside.volume * 1e3, bucket.pos.x, bucket.pos.y, bucket.pos.z, #carved))
+
+-- 3. the cables: from the hitch points to a drag origin 2 m ahead, at the hitch height
+local cables = {}
+for k, s in ipairs({ -HITCH_Y, HITCH_Y }) do
+  local hitch = { -0.01, s, HITCH_Z }
+  cables[k] = w:cable{ body = bucket, hitch = hitch, anchor = { lip[1] + 2.0, s, lip[3] + HITCH_Z }, stiffness = 2e5, speed = 0 }
+end
+
+-- let the bucket settle into the surface with slack cables, then reel in
+w:run{ time = small and 0.05 or 0.15 }
+local log = w:series("bucket")
+local x0, fmax, entered = bucket.pos.x, 0, 0
+local taut_positive = true
+local function record(w)
+  local q = inside
+  local f1, f2 = cables[1].tension, cables[2].tension
+  if (cables[1].taut and f1 <= 0) or (cables[2].taut and f2 <= 0) then taut_positive = false end
+  fmax = math.max(fmax, f1 + f2)
+  entered = q.mass
+  log:row{ t = w.time, x = bucket.pos.x, z = bucket.pos.z, pitch = math.deg(bucket.pitch), force1 = f1, force2 = f2,
+           work = cables[1].work + cables[2].work, mass = q.mass, count = q.count }
+end
+-- reel in, ramping the speed up over RAMP s so the cables do not snap taut
+local RAMP, t0 = 0.1, w.time
+w:every(20, function(w)
+  local f = math.min(1, (w.time - t0) / RAMP)
+  for _, c in ipairs(cables) do c.speed = f * speed end
+end)
+w:every({ time = 0.005 }, record)
+record(w)
+w:frame()
+w:run{ time = distance / speed + RAMP / 2 }
+record(w)
+w:frame()
+
+local moved = bucket.pos.x - x0
+print(string.format("dragged %.3f m in %.2f s: peak drag %.1f N, pitch %.1f deg, cg z %.3f m, work %.2f J, mass inside %.3f kg (%d balls)",
+                    moved, distance / speed + RAMP / 2, fmax, math.deg(bucket.pitch), bucket.pos.z, cables[1].work + cables[2].work,
+                    inside.mass, inside.count))
+local t = w:timers()
+print(string.format("mesh contacts %.2f s, measures %.2g s each", t.mesh_contacts, inside.seconds))
+
+-- outcomes this scenario asserts
+assert(moved > 0.5 * distance, string.format("the bucket moved %.3f m of %.3f m", moved, distance))
+assert(entered > 0, "no mass entered the bucket")
+assert(taut_positive, "a taut cable reported a non-positive force")
+assert(fmax > 0, "the cables never pulled")
+print("bucket drag: OK")
