@@ -5,8 +5,11 @@
 
 #include "engine/core/error.hpp"
 #include "engine/dynamics/rigid_body.hpp"
+#include "checks.hpp"
 
 using namespace scree;
+using scree::test::check_abs;
+using scree::test::check_below;
 
 namespace {
 
@@ -65,25 +68,26 @@ TEST_CASE("torque-free body, case A (intermediate axis): VALIDATION §6 gates", 
   const double dt = 1e-3;
   const Run r = spin_free(I, w0, dt, 52);
   // omega at 10/25/50 s within 1e-5/1e-5/2e-5 of the exact solution
-  CHECK((at(r, 10) - reference_spin(w0, I, 10)).norm() < 1e-5);
-  CHECK((at(r, 25) - reference_spin(w0, I, 25)).norm() < 1e-5);
-  CHECK((at(r, 50) - reference_spin(w0, I, 50)).norm() < 2e-5);
-  CHECK(r.max_energy_error < 1e-6);
+  const std::string c = "body §6 case A";
+  check_below(c, "|w - w_exact| at 10 s, dt 1e-3", (at(r, 10) - reference_spin(w0, I, 10)).norm(), 1e-5);
+  check_below(c, "|w - w_exact| at 25 s", (at(r, 25) - reference_spin(w0, I, 25)).norm(), 1e-5);
+  check_below(c, "|w - w_exact| at 50 s", (at(r, 50) - reference_spin(w0, I, 50)).norm(), 2e-5);
+  check_below(c, "max |E - E0|, J", r.max_energy_error, 1e-6);
   // the flip: omega_2 changes sign at t = 10.916 s, then every T/2 = 19.5529 s (T = 39.105734 s)
   std::vector<double> flips;
   for (std::size_t i = 1; i < r.w.size(); ++i)
     if ((r.w[i - 1][1] > 0) != (r.w[i][1] > 0)) flips.push_back(r.t[i] - dt * r.w[i][1] / (r.w[i][1] - r.w[i - 1][1]));
   REQUIRE(flips.size() >= 3);
-  CHECK(flips[0] == Approx(10.916).margin(2e-3));
-  CHECK(flips[1] - flips[0] == Approx(39.105734 / 2).margin(2e-3));
-  CHECK(flips[2] - flips[1] == Approx(39.105734 / 2).margin(2e-3));
+  check_abs(c, "first sign change of w2, s", flips[0], 10.916, 2e-3);
+  check_abs(c, "second minus first, s (T/2)", flips[1] - flips[0], 39.105734 / 2, 2e-3);
+  check_abs(c, "third minus second, s (T/2)", flips[2] - flips[1], 39.105734 / 2, 2e-3);
   double m1 = 0, m3 = 0;
   for (const Vec3& w : r.w) {
     m1 = std::max(m1, std::abs(w[0]));
     m3 = std::max(m3, std::abs(w[2]));
   }
-  CHECK(m1 == Approx(1.00005).margin(1e-4));
-  CHECK(m3 == Approx(0.57744).margin(1e-4));
+  check_abs(c, "max |w1|, rad/s", m1, 1.00005, 1e-4);
+  check_abs(c, "max |w3|, rad/s", m3, 0.57744, 1e-4);
 }
 
 TEST_CASE("torque-free body, cases B and C", "[bodies]") {
@@ -96,8 +100,8 @@ TEST_CASE("torque-free body, cases B and C", "[bodies]") {
       if (r.w[i - 1][1] <= 0 && r.w[i][1] > 0) ups.push_back(r.t[i]);
     }
     REQUIRE(ups.size() >= 2);
-    CHECK(ups[1] - ups[0] == Approx(14.940779).margin(3e-3));
-    CHECK(m2 == Approx(std::sqrt(3.0) / 2).margin(1e-5));
+    check_abs("body §6 case B", "period of w, s", ups[1] - ups[0], 14.940779, 3e-3);
+    check_abs("body §6 case B", "max |w2|, rad/s", m2, std::sqrt(3.0) / 2, 1e-5);
   }
   SECTION("C: near the axis of the largest moment, stable") {
     const Run r = spin_free(Vec3(1, 2, 3), Vec3(0.01, 0.01, 1), 1e-3, 50);
@@ -118,7 +122,7 @@ TEST_CASE("symmetric top: omega_perp turns at (I3 - I1) w3 / I1 in the body fram
     worst = std::max(worst, (r.w[i] - Vec3(std::cos(2 * t), std::sin(2 * t), 2)).norm());
   }
   // second-order phase error: about Omega^3 dt^2 t / 12-ish, well under 1e-5 here
-  CHECK(worst < 1e-5);
+  check_below("body §6 symmetric top", "max |w - (cos 2t, sin 2t, 2)| over 5 s", worst, 1e-5);
 }
 
 TEST_CASE("the rotation integrator is second order", "[bodies]") {
@@ -132,11 +136,11 @@ TEST_CASE("the rotation integrator is second order", "[bodies]") {
     drift[k] = r.final_L_drift;
   }
   const double p1 = std::log2(err[0] / err[1]), p2 = std::log2(err[1] / err[2]);
-  CHECK(p1 == Approx(2).margin(0.15));
-  CHECK(p2 == Approx(2).margin(0.15));
+  check_abs("body §6 order", "log2 error ratio, dt 4e-3 -> 2e-3", p1, 2, 0.15);
+  check_abs("body §6 order", "log2 error ratio, dt 2e-3 -> 1e-3", p2, 2, 0.15);
   // a body-frame scheme: the world angular momentum drifts, and the drift shrinks like dt^2
-  CHECK(std::log2(drift[0] / drift[1]) == Approx(2).margin(0.2));
-  CHECK(std::log2(drift[1] / drift[2]) == Approx(2).margin(0.2));
+  check_abs("body §6 order", "log2 |L_world| drift ratio, 4e-3 -> 2e-3", std::log2(drift[0] / drift[1]), 2, 0.2);
+  check_abs("body §6 order", "log2 |L_world| drift ratio, 2e-3 -> 1e-3", std::log2(drift[1] / drift[2]), 2, 0.2);
 }
 
 TEST_CASE("principal axes rotated 45 degrees: spin about one of them stays constant", "[bodies]") {

@@ -209,3 +209,63 @@ TEST_CASE("scree help documents every call from the schema; docs/lua-api.md matc
   // regenerate with: build/scree help --markdown > docs/lua-api.md
   REQUIRE(md.out == ss.str());
 }
+
+TEST_CASE("mesh, body, cable and measure bad input names the script line (issue 4)", "[lua]") {
+  const std::string head(kHead);
+  const std::string box =  // a closed unit cube as triangles, line 3
+      "local c = { {0,0,0},{1,0,0},{1,1,0},{0,1,0},{0,0,1},{1,0,1},{1,1,1},{0,1,1} }\n"
+      "local function q(a, b, cc, d) return { c[a], c[b], c[cc] }, { c[a], c[cc], c[d] } end\n"
+      "local t = {}\n"
+      "for _, f in ipairs({ {1,4,3,2}, {5,6,7,8}, {1,2,6,5}, {2,3,7,6}, {3,4,8,7}, {4,1,5,8} }) do\n"
+      "  local x, y = q(f[1], f[2], f[3], f[4]); t[#t + 1] = x; t[#t + 1] = y\n"
+      "end\n";  // lines 3-8
+  // STL files: missing, empty, truncated
+  Result r = run_script(head + "w:mesh{ file = 'nope.stl' }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ") && Catch::Contains("nope.stl") && Catch::Contains("cannot open"));
+  {
+    const fs::path d = temp_dir();
+    std::ofstream(d / "empty.stl").close();
+    std::ofstream bin(d / "short.stl", std::ios::binary);
+    const std::string header(80, ' ');
+    bin.write(header.data(), 80);
+    const std::uint32_t n = 12;
+    bin.write(reinterpret_cast<const char*>(&n), 4);
+    bin.write(header.data(), 50);  // one facet of twelve
+  }
+  r = run_script(head + "w:mesh{ file = 'empty.stl' }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ") && Catch::Contains("empty.stl") && Catch::Contains("empty"));
+  r = run_script(head + "w:mesh{ file = 'short.stl' }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ") && Catch::Contains("truncated") && Catch::Contains("12"));
+  // neither or both sources; a bad corner
+  r = run_script(head + "w:mesh{ material = m }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: mesh: give file"));
+  r = run_script(head + "w:mesh{ triangles = { { {0,0,0}, {1,0,0}, 'x' } } }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: mesh: triangles[1][3] must be a vector"));
+  // bodies: mass, inertia (not symmetric, not positive definite)
+  r = run_script(head + box + "local s = w:mesh{ triangles = t }\nw:body{ walls = s, mass = 0, inertia = {{1,0,0},{0,1,0},{0,0,1}} }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:10: body: mass must be > 0 (got 0)"));
+  r = run_script(head + box + "local s = w:mesh{ triangles = t }\nw:body{ walls = s, mass = 1, inertia = {{1,0.5,0},{0,1,0},{0,0,1}} }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:10: body: the inertia tensor is not symmetric: entry (1,2) = 0.5 but (2,1) = 0"));
+  r = run_script(head + box + "local s = w:mesh{ triangles = t }\nw:body{ walls = s, mass = 1, inertia = {{1,0,0},{0,-1,0},{0,0,1}} }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:10: body: the inertia tensor is not positive definite"));
+  r = run_script(head + box + "local s = w:mesh{ triangles = t }\nw:body{ walls = s, mass = 1, inertia = {{1,0,0},{0,1,0}} }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:10: body: inertia must be a 3x3 table"));
+  r = run_script(head + box + "local s = w:mesh{ triangles = t }\nw:body{ walls = s, mass = 1, inertia = {{1,0,0},{0,1,0},{0,0,1}}, lock = 'sideways' }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:10: body: lock names degrees of freedom"));
+  // a body from a closed mesh and a density works, and its mass is the cube's
+  r = run_script(head + box + "local s = w:mesh{ triangles = t }\nlocal b = w:body{ walls = s, density = 500 }\nprint('mass', b.mass, b.pos.z)\n");
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("mass\t500.0\t0.5"));
+  // a far hitch warns; a cable without a body is named
+  r = run_script(head + box + "local s = w:mesh{ triangles = t }\nlocal b = w:body{ walls = s, density = 500 }\n"
+                 "w:cable{ body = b, hitch = { 100, 0, 0 }, anchor = { 200, 0, 0 }, stiffness = 1e4 }\n");
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("warning: cable 1: the hitch point is") && Catch::Contains("in metres"));
+  r = run_script(head + "w:cable{ body = m, hitch = {0,0,0}, anchor = {1,0,0}, stiffness = 1e4 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: cable: body must be a body from w:body"));
+  // an open mesh given to measure: the open edges are counted
+  r = run_script(head + box + "t[#t] = nil; t[#t] = nil\nlocal s = w:mesh{ triangles = t }\nw:measure{ mesh = s }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:11: measure: mesh 'triangles'") && Catch::Contains("4 open edges"));
+}

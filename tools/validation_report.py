@@ -5,7 +5,7 @@
 
 The tests record each key check when SCREE_VALIDATION_LOG names a file (tests/checks.hpp):
 `case,quantity,expected,measured,tolerance,pass`. This script runs build/tests/scree_tests
-"[physics]" with it set, and fills the {{MEASURED}} marker of tools/validation_template.md.
+"[physics],[bodies]" with it set, and fills the {{MEASURED}} marker of tools/validation_template.md.
 With --check it only reports whether docs/validation.md matches a fresh run.
 Never type numbers into docs/validation.md: rerun this.
 """
@@ -28,6 +28,7 @@ SECTIONS = [
     ("Chung & Ooi T7: opposite and equal spins", lambda c: c.startswith("T7 ")),
     ("Chung & Ooi T8: a bigger, denser partner", lambda c: c.startswith("T8 ")),
     ("Walton-Braun", lambda c: c.startswith("WB ")),
+    ("Rigid bodies: VALIDATION §6 (tests/test_bodies.cpp)", lambda c: c.startswith("body ")),
     ("Linear model, damping, integration, energy (tests/test_physics.cpp)", lambda c: True),
 ]
 
@@ -46,7 +47,7 @@ def run(build):
     with tempfile.TemporaryDirectory() as d:
         log = os.path.join(d, "checks.csv")
         env = dict(os.environ, SCREE_VALIDATION_LOG=log, OMP_NUM_THREADS=os.environ.get("OMP_NUM_THREADS", "2"))
-        r = subprocess.run([exe, "[physics]", "--order", "decl"], env=env, cwd=os.path.join(ROOT, build, "tests"),
+        r = subprocess.run([exe, "[physics],[bodies]", "--order", "decl"], env=env, cwd=os.path.join(ROOT, build, "tests"),
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         rows = list(csv.reader(open(log))) if os.path.exists(log) else []
     summary = r.stdout.strip().splitlines()[-1] if r.stdout.strip() else ""
@@ -72,6 +73,7 @@ def render(code, summary, rows):
         out.append("|---|---|---|---|---|---|")
         for case, qty, exp, meas, tol, ok in mine:
             exp_txt = ("< " + fmt(exp)) if tol == "below" else fmt(exp)
+            case, qty = case.replace("|", "\\|"), qty.replace("|", "\\|")
             out.append("| %s | %s | %s | %s | %s | %s |" % (case, qty, exp_txt, fmt(meas), tol, "yes" if ok == "1" else "**NO**"))
         out.append("")
     return "\n".join(out).rstrip() + "\n"

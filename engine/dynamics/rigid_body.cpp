@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <utility>
 
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
@@ -16,6 +17,7 @@ PrincipalAxes principal_axes(const Mat3& inertia, const char* what) {
   if (asym > 1e-9 * scale) {
     int r = 0, c = 1;
     (inertia - inertia.transpose()).cwiseAbs().maxCoeff(&r, &c);
+    if (r > c) std::swap(r, c);  // name the upper entry first
     throw Error(strf("%s: the inertia tensor is not symmetric: entry (%d,%d) = %g but (%d,%d) = %g", what, r + 1, c + 1, inertia(r, c), c + 1,
                      r + 1, inertia(c, r)));
   }
