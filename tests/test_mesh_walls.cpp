@@ -309,3 +309,95 @@ TEST_CASE("bad bodies, cables and measures are named", "[bodies]") {
   dense.density = 1000;
   CHECK_THROWS_WITH(w.add_body(dense), Catch::Contains("open"));
 }
+
+TEST_CASE("a ball on a moving mesh belt picks up 2/7 of the belt speed", "[bodies]") {
+  // friction accelerates the ball and spins it until its contact point moves with the belt:
+  // v + w r = V with v = mu g t and w r = 5/2 mu g t, so t = 2V/(7 mu g) and v = 2V/7
+  const double r = 0.01, g = 9.81, mu = 0.3, V = 0.5;
+  World w = make_world(1e-5, Vec3(0, 0, -g));
+  w.add_material(make_material("grain", 2500, kK, kK, mu));
+  ContactSpec cs;
+  cs.a = 1;
+  cs.b = 0;
+  cs.damping_normal = 0.7;  // no bounce from the initial overlap
+  w.set_contact(cs);
+  MeshSpec m;
+  m.mesh = mesh_of(flat_grid(1.0, 4));
+  m.vel = Vec3(V, 0, 0);
+  const std::size_t mi = w.add_mesh(m);
+  const double mass = sphere_mass(r, 2500);
+  BallSpec b;
+  b.pos = Vec3(0, 0, r - mass * g / kK);
+  b.radius = r;
+  b.material = 1;
+  const Handle h = w.add_ball(b);
+  double t_stick = -1;
+  while (w.time() < 0.1) {
+    w.step();
+    const std::size_t i = w.row(h);
+    const double slip = V - (w.balls().vel[i].x() - w.balls().spin[i].y() * r);
+    if (t_stick < 0 && slip < 1e-3 * V) t_stick = w.time();
+  }
+  const std::size_t i = w.row(h);
+  CHECK(t_stick == Approx(2 * V / (7 * mu * g)).epsilon(0.01));
+  CHECK(w.balls().vel[i].x() == Approx(2 * V / 7).epsilon(0.005));
+  // the mesh moved with its prescribed velocity
+  CHECK(w.meshes()[mi].to_world(Vec3::Zero()).x() == Approx(V * w.time()).epsilon(1e-9));
+}
+
+TEST_CASE("a spinning mesh turns about its centre", "[bodies]") {
+  World w = make_world(1e-3);
+  w.add_material(make_material("grain", 2500, kK, kK, 0.3));
+  MeshSpec m;
+  m.mesh = mesh_of(box_soup(Vec3(-1, -1, -1), Vec3(1, 1, 1)));
+  m.pos = Vec3(2, 0, 0);
+  m.spin = Vec3(0, 0, kPi / 2);  // a quarter turn per second about z through the box centre (2, 0, 0)
+  const std::size_t mi = w.add_mesh(m);
+  for (int s = 0; s < 1000; ++s) w.step();
+  const MeshWall& mw = w.meshes()[mi];
+  // the local corner (1, 0, 0) started at (3, 0, 0) and is now at (2, 1, 0)
+  CHECK((mw.to_world(Vec3(1, 0, 0)) - Vec3(2, 1, 0)).norm() < 1e-9);
+  CHECK((mw.velocity_at(Vec3(2, 1, 0)) - Vec3(-kPi / 2, 0, 0)).norm() < 1e-12);
+}
+
+TEST_CASE("a body and a ball collide elastically: momentum, angular momentum and energy kept", "[bodies]") {
+  const double r = 0.01;
+  World w = make_world(2e-6);
+  w.add_material(make_material("grain", 2500, kK, kK, 0.4));
+  w.enable_energy();
+  MeshSpec ms;
+  ms.mesh = mesh_of(box_soup(Vec3(-0.05, -0.05, -0.05), Vec3(0.05, 0.05, 0.05)));
+  ms.material = 1;
+  const std::size_t mi = w.add_mesh(ms);
+  BodySpec bs;
+  bs.walls = {static_cast<std::int32_t>(mi)};
+  bs.density = 50;  // 0.05 kg, a few times the ball
+  bs.vel = Vec3(1.0, 0, 0);
+  const std::size_t bi = w.add_body(bs);
+  BallSpec b;
+  b.pos = Vec3(0.05 + r + 0.002, 0.03, 0.01);  // off centre: the body must spin
+  b.radius = r;
+  b.material = 1;
+  b.vel = Vec3(-0.5, 0.2, 0);
+  const Handle h = w.add_ball(b);
+  auto totals = [&](Vec3& p, Vec3& l) {
+    const RigidBody& rb = w.bodies()[bi].rb;
+    const std::size_t i = w.row(h);
+    const double mb = w.balls().mass[i];
+    p = rb.mass() * rb.vel() + mb * w.balls().vel[i];
+    l = rb.angular_momentum() + rb.pos().cross(rb.mass() * rb.vel()) + w.balls().spin[i] / w.balls().inv_inertia[i] +
+        w.balls().pos[i].cross(mb * w.balls().vel[i]);
+  };
+  Vec3 p0, l0, p1, l1;
+  totals(p0, l0);
+  const double e0 = w.energy().kinetic;
+  for (int s = 0; s < 20000; ++s) w.step();
+  totals(p1, l1);
+  const Energy e = w.energy();
+  CHECK(w.mesh_contact_count() == 0);                  // the impact is over
+  CHECK(w.bodies()[bi].rb.spin().norm() > 1e-3);        // it spun the body
+  CHECK((p1 - p0).norm() < 1e-12 * p0.norm());
+  CHECK((l1 - l0).norm() < 1e-9 * (l0.norm() + p0.norm() * 0.1));
+  // friction acts (an oblique impact), so kinetic energy falls by what friction took
+  CHECK(e.kinetic + e.friction == Approx(e0).epsilon(1e-3));
+}
