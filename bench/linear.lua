@@ -1,5 +1,6 @@
 -- The "linear" benchmark scene of ../shared/peers/PEERS.md §2.4 (or, with --set model=hertz_mindlin,
--- the "settle" scene of §2.3), run the way LIGGGHTS runs it:
+-- the "settle" scene of §2.3; --set model=walton_braun: the linear scene's grains with the
+-- Walton-Braun model, e = 0.5), run the way LIGGGHTS runs it:
 -- same initial lattice (read from gen_scene.py's data file), same parameters, fixed dt = 4e-5 s,
 -- 10 000 steps, thermo line every 1000 steps. Prints LIGGGHTS-style lines so that one parser
 -- reads both codes' logs (bench/summarize.py).
@@ -16,6 +17,11 @@ if model == "hertz_mindlin" then
   -- the "settle" scene (PEERS §2.3): E = 5e7 Pa, nu = 0.3, e = 0.5, mu = 0.5; the walls are of the
   -- same material (not rigid), as in LIGGGHTS' in.settle
   m = w:material{ name = "grain", density = 2650, young = 5.0e7, poisson = 0.3, friction = 0.5 }
+  w:contact{ between = { m, m }, model = model, restitution = 0.5 }
+elseif model == "walton_braun" then
+  -- the same grains and walls as the linear scene; mode 1 with e = 0.5 (k2 = 4 k1), the
+  -- default tangential law (gamma = 1/3)
+  m = w:material{ name = "grain", density = 2650, kn = 4.0e4, ks = 2.0e4, friction = 0.5 }
   w:contact{ between = { m, m }, model = model, restitution = 0.5 }
 else
   -- particle-particle kn = 2e4 N/m from two materials of 4e4 in series; the walls get the same
@@ -63,7 +69,7 @@ end
 local loop = scree.clock() - t0
 local t = w:timers()
 local parts = {}
-for _, k in ipairs{ "edits", "integrate_positions", "neighbors", "contact_forces", "gather", "integrate_velocities", "checks", "callbacks" } do
+for _, k in ipairs{ "edits", "integrate_positions", "neighbors", "contact_forces", "gather", "mesh_contacts", "integrate_velocities", "checks", "callbacks" } do
   parts[#parts + 1] = string.format("%s %.0f%%", k, 100 * t[k] / loop)
 end
 print("Phases: " .. table.concat(parts, " "))
