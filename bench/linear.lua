@@ -22,7 +22,7 @@ elseif model == "walton_braun" then
   -- the same grains and walls as the linear scene; mode 1 with e = 0.5 (k2 = 4 k1), the
   -- default tangential law (gamma = 1/3)
   m = w:material{ name = "grain", density = 2650, kn = 4.0e4, ks = 2.0e4, friction = 0.5 }
-  w:contact{ between = { m, m }, model = model, restitution = 0.5 }
+  w:contact{ between = { m, m }, model = model, restitution = 0.5, gamma = a.gamma }
 else
   -- particle-particle kn = 2e4 N/m from two materials of 4e4 in series; the walls get the same
   -- material, so every contact has kn = 2e4, kt = 1e4 (PEERS §2.4)

@@ -37,7 +37,9 @@ inline double walton_braun_tangential(Vec3& fs, const Vec3& ds, double ks0, doub
     if (was != sigma) turn = t;  // a reversal: F' = the force now
     const double room = limit - sigma * turn;  // mu Fn - F' (growing) or mu Fn + F' (after a reversal)
     const double frac = room > 0 ? sigma * (t - turn) / room : 1.0;
-    ratio = frac >= 1 ? 0.0 : std::pow(1 - std::max(frac, 0.0), gamma);
+    // (1 - frac)^gamma; cbrt for the default gamma = 1/3 costs a third of pow
+    if (frac >= 1) ratio = 0;
+    else if (frac > 0) ratio = gamma == 1.0 / 3.0 ? std::cbrt(1 - frac) : std::pow(1 - frac, gamma);
   }
   fs += ratio * inc;
   const double mag = fs.norm();
