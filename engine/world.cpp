@@ -113,6 +113,7 @@ Handle World::add_ball(const BallSpec& s) {
   balls_.inv_mass[i] = 1.0 / mass;
   balls_.inv_inertia[i] = 1.0 / (0.4 * mass * s.radius * s.radius);
   balls_.material[i] = s.material;
+  balls_.owner[i] = -1;
   balls_.id[i] = next_id_++;
   std::int32_t slot;
   if (!free_slots_.empty()) {
@@ -157,7 +158,9 @@ Handle World::handle_of_row(std::size_t r) const {
 }
 
 void World::delete_ball(Handle h) {
-  (void)row(h);  // validates
+  const std::size_t r = row(h);  // validates
+  if (balls_.owner[r] >= 0)
+    throw Error(strf("ball %lld is a member of clump %d: delete the clump instead", static_cast<long long>(balls_.id[r]), balls_.owner[r] + 1));
   if (std::find(pending_delete_.begin(), pending_delete_.end(), h.slot) == pending_delete_.end()) pending_delete_.push_back(h.slot);
 }
 
@@ -448,7 +451,7 @@ void World::update_neighbors(bool force_rebuild) {
     for (std::size_t r = 0; r < n; ++r) row_of_slot_[static_cast<std::size_t>(balls_.slot[r])] = static_cast<std::int32_t>(r);
     grid_.build(balls_.pos, 2 * rmax + skin_);
   }
-  build_pair_list(balls_, grid_, skin_, pairs_);
+  build_pair_list(balls_, grid_, skin_, pairs_, !clumps_.empty());
   const std::size_t np = pairs_.size();
   // the row that halves the work of compute_forces: a touching pair costs about four apart ones
   // (the weights are fixed numbers, so the split never depends on timing or threads)
@@ -753,6 +756,7 @@ void World::compute_forces(double dt_hist) {
     mesh_forces(dt_hist);
   }
   if (!bodies_.empty()) body_loads(dt_hist);
+  if (!clumps_.empty()) clump_loads();
   // local damping (thesis eq. 2.4.1 per component): opposes each velocity component with a
   // fraction of that component of the unbalanced force
   any_local_damping_ = false;
@@ -772,8 +776,12 @@ void World::compute_forces(double dt_hist) {
       fdamp_[i] = fd;
       tdamp_[i] = td;
     });
+    if (!clumps_.empty()) clump_damping(dt_hist);
     if (track) {
-      work = det_sum(n, [&](std::size_t i) { return -(fdamp_[i].dot(vel[i]) + tdamp_[i].dot(spin[i])) * dt_hist; });
+      work = det_sum(n, [&](std::size_t i) {
+        if (!clumps_.empty() && balls_.owner[i] >= 0) return 0.0;
+        return -(fdamp_[i].dot(vel[i]) + tdamp_[i].dot(spin[i])) * dt_hist;
+      });
       acc_.damping += work;
     }
   }
@@ -783,7 +791,9 @@ void World::integrate_first_half(double dt) {
   const std::size_t n = balls_.size();
   const double h = 0.5 * dt;
   const bool damp = any_local_damping_ && fdamp_.size() == n;
+  const bool clumps = !clumps_.empty();
   const double max_d2 = par_max(n, [&](std::size_t i) {
+    if (clumps && balls_.owner[i] >= 0) return 0.0;  // moved with its clump below
     Vec3 f = balls_.force[i], t = balls_.torque[i];
     if (damp) {
       f += fdamp_[i];
@@ -795,6 +805,7 @@ void World::integrate_first_half(double dt) {
     return (balls_.pos[i] - balls_.pos0[i]).squaredNorm();
   });
   max_disp2_ = max_d2;
+  if (clumps) max_disp2_ = std::max(max_disp2_, move_clumps(dt, true));
   for (Plane& p : planes_) p.point += dt * p.vel;
   move_meshes_and_bodies(dt);
 }
@@ -804,8 +815,14 @@ void World::integrate_second_half(double dt) {
   const double h = 0.5 * dt;
   const bool damp = any_local_damping_ && fdamp_.size() == n;
   // the first row with a non-finite state (as a max of -row, to reuse the reduction)
+  const bool clumps = !clumps_.empty();
+  if (clumps) move_clumps(dt, false);
   const double neg_bad = par_max(n, [&](std::size_t i) -> double {
     Vec3 f = balls_.force[i], t = balls_.torque[i];
+    if (clumps && balls_.owner[i] >= 0) {
+      f.setZero();  // its velocity was set by its clump
+      t.setZero();
+    }
     if (damp) {
       f += fdamp_[i];
       t += tdamp_[i];
@@ -1022,11 +1039,17 @@ Energy World::energy() {
   Energy e = acc_;
   const std::size_t n = balls_.size();
   const auto& b = balls_;
+  const bool clumps = !clumps_.empty();
   e.kinetic = det_sum(n, [&](std::size_t i) {
+    if (clumps && b.owner[i] >= 0) return 0.0;  // counted with its clump
     return 0.5 * b.mass[i] * b.vel[i].squaredNorm() + 0.5 / b.inv_inertia[i] * b.spin[i].squaredNorm();
   });
   const Vec3 g = opt_.gravity;
-  e.gravity = det_sum(n, [&](std::size_t i) { return -b.mass[i] * g.dot(b.pos[i]); });
+  e.gravity = det_sum(n, [&](std::size_t i) { return clumps && b.owner[i] >= 0 ? 0.0 : -b.mass[i] * g.dot(b.pos[i]); });
+  for (const Clump& c : clumps_) {
+    e.kinetic += c.rb.kinetic_energy();
+    e.gravity -= c.rb.mass() * g.dot(c.rb.pos());
+  }
   for (const Body& body : bodies_) {
     e.kinetic += body.rb.kinetic_energy();
     e.gravity -= body.rb.mass() * g.dot(body.rb.pos());
@@ -1051,11 +1074,18 @@ double World::unbalanced_ratio() const {
   const std::size_t n = balls_.size();
   if (n == 0) return 0;
   // mean |resultant| over mean |normal contact force| (PFC's ratio, with normal forces)
-  const double fsum = det_sum(n, [&](std::size_t i) { return balls_.force[i].norm(); });
+  // a clump counts once, with its resultant (its members' forces do not balance one by one)
+  const bool clumps = !clumps_.empty();
+  double fsum = det_sum(n, [&](std::size_t i) { return clumps && balls_.owner[i] >= 0 ? 0.0 : balls_.force[i].norm(); });
+  std::size_t objects = n;
+  for (const Clump& c : clumps_) {
+    fsum += c.unbalanced.norm();
+    objects -= c.slots.size() - 1;
+  }
   const double csum = row_fn_.size() == n ? det_sum(n, [&](std::size_t i) { return row_fn_[i]; }) : 0.0;
   const std::size_t nc = contact_count();
   if (nc == 0 || csum == 0) return kInf;
-  return (fsum / static_cast<double>(n)) / (csum / static_cast<double>(nc));
+  return (fsum / static_cast<double>(objects)) / (csum / static_cast<double>(nc));
 }
 
 std::size_t World::contact_count() const {

@@ -14,6 +14,7 @@
 #include "engine/contact/frame.hpp"
 #include "engine/core/timer.hpp"
 #include "engine/core/types.hpp"
+#include "engine/dynamics/clump.hpp"
 #include "engine/dynamics/rigid_body.hpp"
 #include "engine/state/balls.hpp"
 #include "engine/state/materials.hpp"
@@ -99,6 +100,27 @@ struct Body {
   Vec3 to_world(const Vec3& x_local) const { return rb.pos() + rb.orientation() * (x_local - cg_local); }
 };
 
+/// Arguments of w:clump{...}.
+struct ClumpSpec {
+  std::int32_t tmpl = -1;               ///< template index
+  Vec3 pos = Vec3::Zero();              ///< world position of the union's centroid, m
+  Quat orientation = Quat::Identity();  ///< template frame -> world
+  std::int32_t material = -1;
+  Vec3 vel = Vec3::Zero();
+  Vec3 spin = Vec3::Zero();             ///< world frame, rad/s
+};
+
+/// A clump in the world: a rigid body whose member spheres are ordinary ball rows (owner = its
+/// index). Collision sees the members; their forces reduce onto the clump.
+struct Clump {
+  RigidBody rb;
+  std::int32_t tmpl = -1;
+  std::vector<std::int32_t> slots;  ///< member ball slots (stable across reorders)
+  std::vector<Vec3> local;          ///< member centres relative to the centroid, template frame
+  std::int64_t id = 0;
+  Vec3 unbalanced = Vec3::Zero();   ///< resultant of contacts and weight in the last step (no damping), N
+};
+
 /// Arguments of w:cable{...}.
 struct CableSpec {
   std::int32_t body = -1;
@@ -171,6 +193,15 @@ class World {
   std::size_t add_plane(const Vec3& point, const Vec3& normal, std::int32_t material, const Vec3& vel = Vec3::Zero());
   std::vector<Plane>& planes() { return planes_; }
   const std::vector<Plane>& planes() const { return planes_; }
+
+  // clumps
+  std::size_t add_clump_template(const ClumpTemplate& t);
+  std::size_t add_clump(const ClumpSpec& spec);
+  const std::vector<ClumpTemplate>& clump_templates() const { return templates_; }
+  std::vector<Clump>& clumps() { return clumps_; }
+  const std::vector<Clump>& clumps() const { return clumps_; }
+  /// Call after writing a clump's state directly: moves its members.
+  void touch_clumps();
 
   // meshes, bodies, cables, measures
   std::size_t add_mesh(const MeshSpec& spec);
@@ -257,6 +288,11 @@ class World {
   void mesh_forces(double dt_history);
   void body_loads(double dt_history);
   double mesh_displacement() const;
+  // clumps (world_clumps.cpp)
+  double move_clumps(double dt, bool first_half);
+  void place_members(Clump& c, bool positions);
+  void clump_loads();
+  void clump_damping(double dt_history);
 
   WorldOptions opt_;
   MaterialTable mats_;
@@ -319,6 +355,8 @@ class World {
   double max_disp2_ = 0;          // largest squared displacement since the last build (from the drift)
   std::size_t first_bad_ = 0;     // first row with a non-finite state, or n
 
+  std::vector<ClumpTemplate> templates_;
+  std::vector<Clump> clumps_;
   // meshes, bodies, cables, measures
   std::vector<MeshWall> meshes_;
   std::vector<Body> bodies_;

@@ -106,6 +106,8 @@ constexpr const char* kMeshMT = "scree.Mesh";
 constexpr const char* kBodyMT = "scree.Body";
 constexpr const char* kCableMT = "scree.Cable";
 constexpr const char* kMeasureMT = "scree.Measure";
+constexpr const char* kTemplateMT = "scree.ClumpTemplate";
+constexpr const char* kClumpMT = "scree.Clump";
 
 struct LWorld {
   World* w = nullptr;
@@ -1565,6 +1567,137 @@ int measure_index(lua_State* L) {
   return 1;
 }
 
+// ---------------------------------------------------------------- clumps
+
+struct LTemplate {
+  World* w;
+  std::size_t idx;
+};
+struct LClump {
+  World* w;
+  std::size_t idx;
+};
+
+int w_clump_template(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("clump_template"));
+  ClumpTemplate t;
+  t.name = opt_str(L, 2, "name", "");
+  lua_getfield(L, 2, "spheres");
+  const auto n = static_cast<lua_Integer>(lua_rawlen(L, -1));
+  if (n == 0) fail("clump_template: spheres is empty: give { {x, y, z, r}, ... }");
+  for (lua_Integer k = 1; k <= n; ++k) {
+    lua_rawgeti(L, -1, k);
+    if (lua_type(L, -1) != LUA_TTABLE || lua_rawlen(L, -1) != 4)
+      fail(strf("clump_template: spheres[%lld] must be {x, y, z, r} (got ", static_cast<long long>(k)) + describe(L, -1) + ")");
+    std::array<double, 4> s{};
+    for (int c = 0; c < 4; ++c) {
+      lua_rawgeti(L, -1, c + 1);
+      if (lua_type(L, -1) != LUA_TNUMBER) fail(strf("clump_template: spheres[%lld][%d] must be a number", static_cast<long long>(k), c + 1));
+      s[static_cast<std::size_t>(c)] = lua_tonumber(L, -1);
+      lua_pop(L, 1);
+    }
+    t.spheres.push_back(s);
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  const std::size_t idx = lw->w->add_clump_template(t);
+  push_child(L, kTemplateMT, 1, LTemplate{lw->w, idx});
+  return 1;
+}
+
+int template_index(lua_State* L) {
+  auto* h = static_cast<LTemplate*>(luaL_testudata(L, 1, kTemplateMT));
+  if (!h) fail("expected a clump template");
+  const ClumpTemplate& t = h->w->clump_templates()[h->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "name") lua_pushstring(L, t.name.c_str());
+  else if (k == "count") lua_pushinteger(L, static_cast<lua_Integer>(t.spheres.size()));
+  else if (k == "volume") lua_pushnumber(L, t.props.volume);
+  else if (k == "centroid") push_vec(L, t.props.centroid);
+  else if (k == "inertia") push_mat3(L, t.props.inertia);
+  else if (k == "error") lua_pushnumber(L, t.props.error);
+  else if (k == "method") lua_pushstring(L, t.props.method.c_str());
+  else fail("clump template has no field '" + k + "' (fields: name, count, volume, centroid, inertia (unit density), error, method)");
+  return 1;
+}
+
+int w_clump(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("clump"));
+  World& w = *lw->w;
+  ClumpSpec s;
+  lua_getfield(L, 2, "template");
+  if (auto* t = static_cast<LTemplate*>(luaL_testudata(L, -1, kTemplateMT))) {
+    if (t->w != lw->w) fail("clump: the template belongs to another world");
+    s.tmpl = static_cast<std::int32_t>(t->idx);
+  } else if (lua_type(L, -1) == LUA_TSTRING) {
+    const std::string name = lua_tostring(L, -1);
+    std::string known;
+    for (std::size_t k = 0; k < w.clump_templates().size(); ++k) {
+      if (w.clump_templates()[k].name == name) s.tmpl = static_cast<std::int32_t>(k);
+      known += (k ? ", " : "") + w.clump_templates()[k].name;
+    }
+    if (s.tmpl < 0) fail("clump: unknown template '" + name + "' (defined: " + (known.empty() ? "none" : known) + ")");
+  } else {
+    fail("clump: template must be a template from w:clump_template or its name (got " + describe(L, -1) + ")");
+  }
+  lua_pop(L, 1);
+  s.material = opt_mat(L, 2, "material", w, -1, "clump");
+  s.pos = opt_vec(L, 2, "pos", Vec3::Zero(), "clump");
+  lua_getfield(L, 2, "orientation");
+  if (lua_type(L, -1) == LUA_TSTRING) {
+    if (std::string(lua_tostring(L, -1)) != "random") fail("clump: orientation must be {w, x, y, z} or \"random\"");
+    // uniform over rotations (Shoemake), from the world's seeded generator
+    std::uniform_real_distribution<double> u(0, 1);
+    const double u1 = u(w.rng()), u2 = u(w.rng()), u3 = u(w.rng());
+    s.orientation = Quat(std::sqrt(u1) * std::cos(2 * kPi * u3), std::sqrt(1 - u1) * std::sin(2 * kPi * u2),
+                         std::sqrt(1 - u1) * std::cos(2 * kPi * u2), std::sqrt(u1) * std::sin(2 * kPi * u3));
+  } else if (!lua_isnil(L, -1)) {
+    s.orientation = check_quat(L, -1, "clump: orientation");
+  }
+  lua_pop(L, 1);
+  s.vel = opt_vec(L, 2, "vel", Vec3::Zero(), "clump");
+  s.spin = opt_vec(L, 2, "spin", Vec3::Zero(), "clump");
+  const std::size_t idx = w.add_clump(s);
+  push_child(L, kClumpMT, 1, LClump{lw->w, idx});
+  return 1;
+}
+
+int clump_index(lua_State* L) {
+  auto* h = static_cast<LClump*>(luaL_testudata(L, 1, kClumpMT));
+  if (!h) fail("expected a clump");
+  const Clump& c = h->w->clumps()[h->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "pos") push_vec(L, c.rb.pos());
+  else if (k == "vel") push_vec(L, c.rb.vel());
+  else if (k == "spin") push_vec(L, c.rb.spin());
+  else if (k == "orientation") push_quat(L, c.rb.orientation());
+  else if (k == "mass") lua_pushnumber(L, c.rb.mass());
+  else if (k == "inertia") push_mat3(L, c.rb.inertia_world());
+  else if (k == "moments") push_vec(L, c.rb.moments());
+  else if (k == "force") push_vec(L, c.unbalanced);
+  else if (k == "id") lua_pushinteger(L, c.id);
+  else if (k == "count") lua_pushinteger(L, static_cast<lua_Integer>(c.slots.size()));
+  else if (k == "template") lua_pushstring(L, h->w->clump_templates()[static_cast<std::size_t>(c.tmpl)].name.c_str());
+  else fail("clump has no field '" + k + "' (fields: pos, vel, spin, orientation, mass, inertia, moments, force, id, count, template)");
+  return 1;
+}
+
+int clump_newindex(lua_State* L) {
+  auto* h = static_cast<LClump*>(luaL_testudata(L, 1, kClumpMT));
+  if (!h) fail("expected a clump");
+  Clump& c = h->w->clumps()[h->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "vel") c.rb.set_vel(check_vec(L, 3, "clump.vel"));
+  else if (k == "spin") c.rb.set_spin(check_vec(L, 3, "clump.spin"));
+  else if (k == "pos") c.rb.set_pos(check_vec(L, 3, "clump.pos"));
+  else if (k == "orientation") c.rb.set_orientation(check_quat(L, 3, "clump.orientation"));
+  else fail("clump field '" + k + "' cannot be set (settable: pos, vel, spin, orientation)");
+  h->w->touch_clumps();
+  return 0;
+}
+
 // ---------------------------------------------------------------- group
 
 int group_count(lua_State* L) {
@@ -1608,6 +1741,8 @@ void open_scree(lua_State* L, RunContext* ctx) {
              {"body", guarded<w_body>},
              {"cable", guarded<w_cable>},
              {"measure", guarded<w_measure>},
+             {"clump_template", guarded<w_clump_template>},
+             {"clump", guarded<w_clump>},
              {"run", guarded<w_run>},
              {"solve", guarded<w_solve>},
              {"every", guarded<w_every>},
@@ -1627,6 +1762,8 @@ void open_scree(lua_State* L, RunContext* ctx) {
   make_meta(L, kBodyMT, {{"__index", guarded<body_index>}, {"__newindex", guarded<body_newindex>}}, {});
   make_meta(L, kCableMT, {{"__index", guarded<cable_index>}, {"__newindex", guarded<cable_newindex>}}, {});
   make_meta(L, kMeasureMT, {{"__index", guarded<measure_index>}}, {});
+  make_meta(L, kTemplateMT, {{"__index", guarded<template_index>}}, {});
+  make_meta(L, kClumpMT, {{"__index", guarded<clump_index>}, {"__newindex", guarded<clump_newindex>}}, {});
   make_meta(L, kVecMT,
             {{"__index", guarded<vec_index>},
              {"__add", guarded<vec_add>},

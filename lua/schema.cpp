@@ -179,6 +179,30 @@ const std::vector<CallSpec>& calls() {
        {
            {"mesh", T::any, true, 0, 0, false, false, "a closed mesh (an open one is an error naming its open edges)"},
        }},
+      {"clump_template", "w:clump_template{ name = ..., spheres = { {x, y, z, r}, ... } } -> template",
+       "A rigid set of spheres in its own frame. Its volume, centroid and inertia are those of the union (an "
+       "overlap counts once): exact for disjoint spheres, otherwise by exact chords over a 512 x 512 grid of "
+       "columns (the error estimate compares 256 columns; about 1e-6 for two spheres). Template fields: name, "
+       "count, volume, centroid, inertia (per unit density, about the centroid), error, method.",
+       {
+           {"name", T::string, true, 0, 0, false, false, "unique name"},
+           {"spheres", T::table, true, 0, 0, false, false, "{ {x, y, z, r}, ... } in the template frame, m"},
+       }},
+      {"clump", "w:clump{ template = t, pos = ..., material = ... } -> clump",
+       "A clump: a rigid body of the template's union (mass = density x union volume), its centroid at pos. Its "
+       "members are ordinary balls of the material that collide as spheres (members of one clump never touch "
+       "each other); their forces, less their own weight, reduce onto the clump, which carries the weight of "
+       "the union and integrates like w:body (Euler's equations in principal axes). Local damping acts on the "
+       "clump's resultant. Clump fields: pos, vel, spin, orientation, mass, inertia (world), moments, force "
+       "(resultant of the last step), id, count, template; pos, vel, spin, orientation are writable.",
+       {
+           {"template", T::any, true, 0, 0, false, false, "a template or its name"},
+           {"pos", T::vec3, true, 0, 0, false, false, "world position of the union's centroid, m"},
+           {"material", T::material, true, 0, 0, false, false, "material of the members"},
+           {"orientation", T::any, false, 0, 0, false, false, "unit quaternion {w, x, y, z} (template -> world) or \"random\" (seeded)"},
+           {"vel", T::vec3, false, 0, 0, false, false, "initial velocity, m/s"},
+           {"spin", T::vec3, false, 0, 0, false, false, "initial angular velocity, world frame, rad/s"},
+       }},
       {"box", "w:box{ ... } -> { walls }",
        "Six planes bounding a box (x-, x+, y-, y+, z-, z+), with any faces left open.",
        {

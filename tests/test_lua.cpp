@@ -269,3 +269,25 @@ TEST_CASE("mesh, body, cable and measure bad input names the script line (issue 
   REQUIRE(r.code == 1);
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:11: measure: mesh 'triangles'") && Catch::Contains("4 open edges"));
 }
+
+TEST_CASE("clump templates and clumps from Lua (issue 5)", "[lua]") {
+  const std::string head(kHead);
+  Result r = run_script(head +
+                        "local t = w:clump_template{ name = 'pair', spheres = { {0,0,0,0.01}, {0.01,0,0,0.01} } }\n"
+                        "local c = w:clump{ template = 'pair', pos = {0, 0, 1}, material = m, orientation = 'random' }\n"
+                        "w:run{ steps = 100 }\n"
+                        "print(string.format('clump %.4e %.4e %d %s %.4f', t.volume, c.mass, c.count, c.template, c.vel.z / (-9.81 * w.time)))\n");
+  REQUIRE(r.code == 0);
+  // V = (9/4) pi R^3 for d = R (VALIDATION §7), m = 2650 V, and the clump falls at g
+  REQUIRE_THAT(r.out, Catch::Contains("clump 7.0686e-06 1.8732e-02 2 pair 1.0000"));
+  r = run_script(head + "w:clump_template{ name = 'x', spheres = { {0,0,0,0.01}, {0.01,0,0,0} } }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: clump template: sphere 2 has radius 0 (must be > 0)"));
+  r = run_script(head + "w:clump_template{ name = 'x', spheres = {} }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: clump_template: spheres is empty"));
+  r = run_script(head + "w:clump{ template = 'nope', pos = {0,0,0}, material = m }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: clump: unknown template 'nope' (defined: none)"));
+  r = run_script(head + "w:clump_template{ name = 'p', spheres = { {0,0,0,0.01} } }\n"
+                        "local c = w:clump{ template = 'p', pos = {0,0,0}, material = m }\n"
+                        "w:delete(w:balls()[1])\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: ball 1 is a member of clump 1: delete the clump instead"));
+}

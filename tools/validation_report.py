@@ -29,6 +29,7 @@ SECTIONS = [
     ("Chung & Ooi T8: a bigger, denser partner", lambda c: c.startswith("T8 ")),
     ("Walton-Braun", lambda c: c.startswith("WB ")),
     ("Rigid bodies: VALIDATION §6 (tests/test_bodies.cpp)", lambda c: c.startswith("body ")),
+    ("Clumps: VALIDATION §7 (tests/test_clumps.cpp)", lambda c: c.startswith("clump ")),
     ("Linear model, damping, integration, energy (tests/test_physics.cpp)", lambda c: True),
 ]
 

@@ -59,8 +59,9 @@ void build_reverse(std::size_t n, PairList& out) {
 }
 }  // namespace
 
-void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, PairList& out) {
+void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, PairList& out, bool skip_same_owner) {
   const std::size_t n = balls.size();
+  const std::int32_t* owner = skip_same_owner ? balls.owner.data() : nullptr;
   const auto& pos = balls.pos;
   const auto& rad = balls.radius;
   out.start.assign(n + 1, 0);
@@ -94,6 +95,7 @@ void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, Pair
             for (std::int32_t s = grid.start[cc]; s < grid.start[cc + 1]; ++s) {
               const std::int32_t j = grid.order[static_cast<std::size_t>(s)];
               if (static_cast<std::size_t>(j) <= i) continue;
+              if (owner && owner[i] >= 0 && owner[i] == owner[j]) continue;
               const double reach = rad[i] + rad[static_cast<std::size_t>(j)] + skin;
               if ((pos[i] - pos[static_cast<std::size_t>(j)]).squaredNorm() < reach * reach) mine.push_back(j);
             }

@@ -35,8 +35,9 @@ struct PairList {
   std::size_t size() const { return other.size(); }
 };
 
-/// Build the half list from a binned grid: pairs with |xi - xj| < ri + rj + skin.
-void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, PairList& out);
+/// Build the half list from a binned grid: pairs with |xi - xj| < ri + rj + skin. With
+/// `skip_same_owner`, members of one clump (same owner >= 0) are never paired.
+void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, PairList& out, bool skip_same_owner = false);
 
 /// The same list by brute force (for tests).
 void build_pair_list_brute(const Balls& balls, double skin, PairList& out);

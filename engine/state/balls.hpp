@@ -30,7 +30,8 @@ enum FieldFlags : unsigned {
   X(pos0, Vec3, 3, "m", 0u, "position at the last neighbour-list build")                               \
   X(material, std::int32_t, 1, "", kFieldFrame | kFieldLuaRead, "material index")                      \
   X(id, std::int64_t, 1, "", kFieldFrame | kFieldLuaRead, "stable id, unique for the run")             \
-  X(slot, std::int32_t, 1, "", 0u, "handle slot that refers to this row")
+  X(slot, std::int32_t, 1, "", 0u, "handle slot that refers to this row")                              \
+  X(owner, std::int32_t, 1, "", kFieldLuaRead, "the clump this ball is a member of, or -1")
 
 /// The per-ball arrays; row i of every array is ball i. Rows move on removal and reordering:
 /// hold a Handle, not a row.

@@ -1,0 +1,36 @@
+#pragma once
+// Clump templates: rigid sets of overlapping spheres, with the mass properties of their union
+// (not the sum: overlaps count once). DESIGN §3, thesis §2.5.1 and §5.1.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/core/types.hpp"
+
+namespace scree {
+
+/// Volume, centroid and inertia (about the centroid, unit density) of a union of spheres.
+struct UnionProperties {
+  double volume = 0;             ///< m^3
+  Vec3 centroid = Vec3::Zero();  ///< m
+  Mat3 inertia = Mat3::Zero();   ///< kg m^2 per kg/m^3, about the centroid
+  double error = 0;              ///< estimated relative error of the volume (0 when exact)
+  std::string method;            ///< "sphere", "disjoint" (exact) or "columns N" (quadrature)
+};
+
+/// Mass properties of the union of spheres {x, y, z, r}. Exact when no two spheres overlap;
+/// otherwise each column of an N x N grid across the union gets the exact x-intervals the
+/// spheres cover (their union counted once) and the moments of those intervals, summed by the
+/// midpoint rule; the error estimate compares N with N/2. Throws scree::Error for an empty
+/// list or a non-positive radius (naming the sphere).
+UnionProperties union_properties(const std::vector<std::array<double, 4>>& spheres, int columns = 512);
+
+/// A clump template: member spheres in the template frame and the union's properties.
+struct ClumpTemplate {
+  std::string name;
+  std::vector<std::array<double, 4>> spheres;  ///< x, y, z, r in the template frame
+  UnionProperties props;
+};
+
+}  // namespace scree

@@ -1,0 +1,124 @@
+// Clumps: rigid sets of overlapping spheres (DESIGN §3). Members are ordinary ball rows that
+// collide as spheres; their contact forces reduce onto the clump, which integrates as a rigid
+// body (the integrator of engine/dynamics/rigid_body.hpp) and rewrites its members' poses.
+// A scene without clumps runs none of this.
+#include <cmath>
+
+#include "engine/core/error.hpp"
+#include "engine/core/log.hpp"
+#include "engine/world.hpp"
+
+namespace scree {
+
+std::size_t World::add_clump_template(const ClumpTemplate& t) {
+  for (const ClumpTemplate& o : templates_)
+    if (o.name == t.name) throw Error("clump_template: a template named '" + t.name + "' exists already");
+  ClumpTemplate c = t;
+  c.props = union_properties(c.spheres);  // validates the spheres
+  templates_.push_back(std::move(c));
+  return templates_.size() - 1;
+}
+
+std::size_t World::add_clump(const ClumpSpec& s) {
+  if (s.tmpl < 0 || static_cast<std::size_t>(s.tmpl) >= templates_.size()) throw Error("clump: unknown template");
+  if (s.material <= 0 || s.material >= mats_.size()) throw Error("clump: a clump needs a material (not 'rigid')");
+  const ClumpTemplate& t = templates_[static_cast<std::size_t>(s.tmpl)];
+  const double rho = mats_[s.material].density;
+  if (!(rho > 0)) throw Error("clump: material '" + mats_[s.material].name + "' needs a density > 0");
+  Clump c;
+  c.tmpl = s.tmpl;
+  c.id = static_cast<std::int64_t>(clumps_.size()) + 1;
+  c.rb = RigidBody(rho * t.props.volume, rho * t.props.inertia, s.pos, s.orientation);
+  c.rb.set_vel(s.vel);
+  c.rb.set_spin(s.spin);
+  const auto ci = static_cast<std::int32_t>(clumps_.size());
+  for (const auto& sp : t.spheres) {
+    BallSpec b;
+    b.radius = sp[3];
+    b.material = s.material;
+    const Handle h = add_ball(b);
+    balls_.owner[row(h)] = ci;
+    c.slots.push_back(h.slot);
+    c.local.push_back(Vec3(sp[0], sp[1], sp[2]) - t.props.centroid);
+  }
+  clumps_.push_back(std::move(c));
+  place_members(clumps_.back(), true);
+  list_valid_ = false;
+  forces_valid_ = false;
+  dt_dirty_ = true;
+  return clumps_.size() - 1;
+}
+
+void World::touch_clumps() {
+  for (Clump& c : clumps_) place_members(c, true);
+  forces_valid_ = false;
+  list_valid_ = false;
+}
+
+// member centres from the clump's pose (when `positions`), velocities and spins from its motion
+void World::place_members(Clump& c, bool positions) {
+  const Mat3 r = c.rb.orientation().toRotationMatrix();
+  const Vec3 x = c.rb.pos(), v = c.rb.vel(), w = c.rb.spin();
+  for (std::size_t k = 0; k < c.slots.size(); ++k) {
+    const auto i = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(c.slots[k])]);
+    const Vec3 arm = r * c.local[k];
+    if (positions) balls_.pos[i] = x + arm;
+    balls_.vel[i] = v + w.cross(arm);
+    balls_.spin[i] = w;
+  }
+}
+
+double World::move_clumps(double dt, bool first_half) {
+  double max_d2 = 0;
+  for (Clump& c : clumps_) {
+    if (first_half) c.rb.first_half(dt, opt_.gravity);
+    else c.rb.second_half(dt, opt_.gravity);
+    place_members(c, first_half);
+    if (first_half)
+      for (std::int32_t s : c.slots) {
+        const auto i = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(s)]);
+        max_d2 = std::max(max_d2, (balls_.pos[i] - balls_.pos0[i]).squaredNorm());
+      }
+  }
+  return max_d2;
+}
+
+// the members' contact forces (their force less their own weight: the clump carries the weight
+// of the union, not of the sum) and moments about the centroid
+void World::clump_loads() {
+  const Vec3 g = opt_.gravity;
+  for (Clump& c : clumps_) {
+    c.rb.clear_loads();
+    const Vec3 x = c.rb.pos();
+    for (std::int32_t s : c.slots) {
+      const auto i = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(s)]);
+      const Vec3 f = balls_.force[i] - balls_.mass[i] * g;
+      c.rb.add_force(f);
+      c.rb.add_torque((balls_.pos[i] - x).cross(f) + balls_.torque[i]);
+    }
+    c.unbalanced = c.rb.force() + c.rb.mass() * g;
+  }
+}
+
+// PFC local damping on the clump's resultant (weight included), per component, with the
+// damping coefficient of its members' material
+void World::clump_damping(double dt_hist) {
+  const Vec3 g = opt_.gravity;
+  for (Clump& c : clumps_) {
+    const auto i0 = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(c.slots[0])]);
+    const double a = mats_[balls_.material[i0]].local_damping;
+    if (!(a > 0)) continue;
+    const Vec3 f = c.rb.force() + c.rb.mass() * g, t = c.rb.torque();
+    const Vec3 v = c.rb.vel(), w = c.rb.spin();
+    Vec3 fd, td;
+    for (int k = 0; k < 3; ++k) {
+      fd[k] = -a * std::abs(f[k]) * (v[k] > 0 ? 1.0 : (v[k] < 0 ? -1.0 : 0.0));
+      td[k] = -a * std::abs(t[k]) * (w[k] > 0 ? 1.0 : (w[k] < 0 ? -1.0 : 0.0));
+    }
+    c.rb.add_force(fd);
+    c.rb.add_torque(td);
+    if (acc_.tracking) acc_.damping += -(fd.dot(v) + td.dot(w)) * dt_hist;
+  }
+}
+
+}  // namespace scree

@@ -1,0 +1,149 @@
+// Clumps: the mass properties of a union of spheres (VALIDATION §7), principal axes, a clump
+// falling at g, coming to rest on a plane, and bad templates.
+#include <catch2/catch.hpp>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "checks.hpp"
+#include "engine/core/error.hpp"
+#include "helpers.hpp"
+
+using namespace scree;
+using scree::test::check_rel;
+using scree::test::make_material;
+using scree::test::make_world;
+
+TEST_CASE("two overlapping spheres: the union's exact mass and inertia (VALIDATION §7)", "[bodies]") {
+  // R = 0.01 m, d = 0.01 m, rho = 2500: V = 2 (4/3) pi R^3 - pi (4R + d)(2R - d)^2 / 12
+  const double R = 0.01, d = 0.01, rho = 2500;
+  const UnionProperties u = union_properties({{{-d / 2, 0, 0, R}}, {{d / 2, 0, 0, R}}});
+  const double v_exact = 2 * 4.0 / 3.0 * kPi * R * R * R - kPi * (4 * R + d) * (2 * R - d) * (2 * R - d) / 12;
+  const std::string c = "clump §7 two spheres";
+  check_rel(c, "volume, m^3 (closed form)", u.volume, v_exact, 1e-3);
+  check_rel(c, "volume, m^3 (VALIDATION: 7.068583e-6)", u.volume, 7.068583e-6, 1e-3);
+  check_rel(c, "mass, kg", rho * u.volume, 1.767146e-2, 1e-3);
+  check_rel(c, "I_xx (axis), kg m^2", rho * u.inertia(0, 0), 7.510370e-7, 1e-3);
+  check_rel(c, "I_yy, kg m^2", rho * u.inertia(1, 1), 1.303270e-6, 1e-3);
+  check_rel(c, "I_zz, kg m^2", rho * u.inertia(2, 2), 1.303270e-6, 1e-3);
+  CHECK(u.centroid.norm() < 1e-12);
+  CHECK(std::abs(u.inertia(0, 1)) + std::abs(u.inertia(0, 2)) + std::abs(u.inertia(1, 2)) < 1e-6 * u.inertia(0, 0));
+  CHECK(u.error < 1e-3);
+  // the naive sum double-counts the lens: 1.1852 x the mass
+  CHECK(2 * 4.0 / 3.0 * kPi * R * R * R / u.volume == Approx(1.1852).epsilon(1e-3));
+  // an offset pair: the centroid is the midpoint
+  const UnionProperties off = union_properties({{{1.0, 2.0, 3.0, R}}, {{1.0 + d, 2.0, 3.0, R}}});
+  CHECK((off.centroid - Vec3(1.0 + d / 2, 2.0, 3.0)).norm() < 1e-9);
+  CHECK(off.volume == Approx(u.volume).epsilon(1e-6));
+}
+
+TEST_CASE("an asymmetric three-sphere clump: principal axes of the exact tensor", "[bodies]") {
+  // disjoint spheres: the union is the sum, exact by the parallel-axis theorem
+  const std::vector<std::array<double, 4>> sp = {{{0, 0, 0, 0.01}}, {{0.03, 0.005, 0, 0.008}}, {{0.004, 0.025, 0.012, 0.006}}};
+  const UnionProperties u = union_properties(sp);
+  CHECK(u.method == "disjoint");
+  double v = 0;
+  Vec3 c = Vec3::Zero();
+  for (const auto& s : sp) {
+    const double vi = 4.0 / 3.0 * kPi * s[3] * s[3] * s[3];
+    v += vi;
+    c += vi * Vec3(s[0], s[1], s[2]);
+  }
+  c /= v;
+  Mat3 exact = Mat3::Zero();
+  for (const auto& s : sp) {
+    const double vi = 4.0 / 3.0 * kPi * s[3] * s[3] * s[3];
+    const Vec3 r = Vec3(s[0], s[1], s[2]) - c;
+    exact += vi * (0.4 * s[3] * s[3] * Mat3::Identity() + r.squaredNorm() * Mat3::Identity() - r * r.transpose());
+  }
+  CHECK((u.inertia - exact).norm() < 1e-12 * exact.norm());
+  // a clump of it: its principal axes are the eigenvectors of the exact tensor
+  World w = make_world(1e-5);
+  w.add_material(make_material("rock", 2000, 1e6, 1e6, 0.5));
+  ClumpTemplate t;
+  t.name = "three";
+  t.spheres = sp;
+  ClumpSpec cs;
+  cs.tmpl = static_cast<std::int32_t>(w.add_clump_template(t));
+  cs.material = 1;
+  const std::size_t k = w.add_clump(cs);
+  const RigidBody& rb = w.clumps()[k].rb;
+  Eigen::SelfAdjointEigenSolver<Mat3> es(2000 * exact);
+  for (int a = 0; a < 3; ++a) {
+    CHECK(rb.moments()[a] == Approx(es.eigenvalues()[a]).epsilon(1e-10));
+    const Vec3 axis = rb.principal_orientation() * Vec3::Unit(a);
+    CHECK(std::abs(axis.dot(es.eigenvectors().col(a))) == Approx(1).epsilon(1e-9));
+  }
+  CHECK(rb.mass() == Approx(2000 * v).epsilon(1e-12));
+}
+
+TEST_CASE("a clump of overlapping spheres falls at g and tumbles freely", "[bodies]") {
+  const double g = 9.81;
+  World w = make_world(1e-4, Vec3(0, 0, -g));
+  w.add_material(make_material("rock", 2500, 1e6, 1e6, 0.5));
+  ClumpTemplate t;
+  t.name = "rod";
+  t.spheres = {{{0, 0, 0, 0.01}}, {{0.012, 0, 0, 0.01}}, {{0.024, 0, 0, 0.01}}};
+  ClumpSpec cs;
+  cs.tmpl = static_cast<std::int32_t>(w.add_clump_template(t));
+  cs.material = 1;
+  cs.pos = Vec3(0, 0, 1);
+  cs.spin = Vec3(0, 3, 0);
+  const std::size_t k = w.add_clump(cs);
+  for (int s = 0; s < 2000; ++s) w.step();
+  const Clump& c = w.clumps()[k];
+  // no double-counted weight: the centroid falls exactly as a point (velocity Verlet is exact)
+  CHECK(c.rb.pos().z() == Approx(1 - 0.5 * g * 0.04).epsilon(1e-12));
+  CHECK(c.rb.vel().z() == Approx(-g * 0.2).epsilon(1e-12));
+  CHECK(c.rb.spin().y() == Approx(3).epsilon(1e-12));
+  // members sit at their template places, turned with the clump
+  const Mat3 r = c.rb.orientation().toRotationMatrix();
+  for (std::size_t m = 0; m < c.slots.size(); ++m) {
+    const Handle h{c.slots[m], 0};
+    const std::size_t i = w.row(h);
+    CHECK((w.balls().pos[i] - (c.rb.pos() + r * c.local[m])).norm() < 1e-12);
+    CHECK((w.balls().vel[i] - (c.rb.vel() + c.rb.spin().cross(r * c.local[m]))).norm() < 1e-12);
+  }
+  CHECK(std::abs(r(2, 0)) > 0.5);  // it turned 0.6 rad about y
+}
+
+TEST_CASE("a clump comes to rest on a plane and its weight is carried", "[bodies]") {
+  const double g = 9.81;
+  World w = make_world(2e-5, Vec3(0, 0, -g));
+  w.add_material(make_material("rock", 2500, 1e6, 1e6, 0.5, 0.3));
+  const std::size_t floor = w.add_plane(Vec3::Zero(), Vec3::UnitZ(), 0);
+  ClumpTemplate t;
+  t.name = "tri";
+  t.spheres = {{{0, 0, 0, 0.01}}, {{0.015, 0, 0, 0.01}}, {{0.007, 0.013, 0.004, 0.008}}};
+  ClumpSpec cs;
+  cs.tmpl = static_cast<std::int32_t>(w.add_clump_template(t));
+  cs.material = 1;
+  cs.pos = Vec3(0, 0, 0.03);
+  cs.orientation = Quat(Eigen::AngleAxisd(0.4, Vec3(1, 1, 0).normalized()));
+  const std::size_t k = w.add_clump(cs);
+  for (int s = 0; s < 40000; ++s) w.step();
+  const Clump& c = w.clumps()[k];
+  CHECK(c.rb.vel().norm() < 1e-4);
+  CHECK(c.rb.spin().norm() < 1e-2);
+  CHECK(-w.planes()[floor].force.z() == Approx(c.rb.mass() * g).epsilon(1e-3));  // the wall feels the weight of the union
+  CHECK(w.unbalanced_ratio() < 1e-3);
+  const Energy e = w.energy();
+  CHECK(e.kinetic < 1e-9);
+}
+
+TEST_CASE("bad clump templates are named", "[bodies]") {
+  CHECK_THROWS_WITH(union_properties({}), Catch::Contains("no spheres"));
+  CHECK_THROWS_WITH(union_properties({{{0, 0, 0, 0.01}}, {{0.01, 0, 0, -0.002}}}), Catch::Contains("sphere 2 has radius -0.002"));
+  World w = make_world(1e-5);
+  w.add_material(make_material("rock", 2500, 1e6, 1e6, 0.5));
+  ClumpTemplate t;
+  t.name = "a";
+  t.spheres = {{{0, 0, 0, 0.01}}};
+  w.add_clump_template(t);
+  CHECK_THROWS_WITH(w.add_clump_template(t), Catch::Contains("exists already"));
+  ClumpSpec cs;
+  cs.tmpl = 0;
+  cs.material = 1;
+  w.add_clump(cs);
+  // a member cannot be deleted on its own
+  CHECK_THROWS_WITH(w.delete_ball(w.handle_of_row(0)), Catch::Contains("member of clump 1"));
+}
