@@ -652,8 +652,29 @@ int w_generate(lua_State* L) {
   lua_pop(L, 1);
   s.material = opt_mat(L, 2, "material", *lw->w, -1, "generate");
   if (s.material == 0) fail("generate: material 'rigid' is for walls");
+  const bool by_radius = has(L, 2, "radius"), by_psd = has(L, 2, "psd");
+  if (by_radius == by_psd) fail("generate: give exactly one of radius and psd");
+  if (by_psd) {
+    lua_getfield(L, 2, "psd");
+    std::vector<std::pair<double, double>> pts;
+    for (lua_Integer k = 1; k <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++k) {
+      lua_rawgeti(L, -1, k);
+      lua_rawgeti(L, -1, 1);
+      lua_rawgeti(L, -2, 2);
+      if (lua_type(L, -1) != LUA_TNUMBER || lua_type(L, -2) != LUA_TNUMBER)
+        fail(strf("generate: psd[%lld] must be { size, fraction passing } (two numbers)", static_cast<long long>(k)));
+      pts.emplace_back(lua_tonumber(L, -2), lua_tonumber(L, -1));
+      lua_pop(L, 3);
+    }
+    lua_pop(L, 1);
+    const std::string basis = opt_str(L, 2, "basis", "number");
+    if (basis != "number" && basis != "mass") fail("generate: basis must be \"number\" or \"mass\" (got \"" + basis + "\")");
+    s.psd.emplace(pts, basis == "mass");
+  }
   lua_getfield(L, 2, "radius");
-  if (lua_type(L, -1) == LUA_TNUMBER) {
+  if (by_psd) {
+    // sizes from the sieve data
+  } else if (lua_type(L, -1) == LUA_TNUMBER) {
     s.rmin = s.rmax = lua_tonumber(L, -1);
   } else if (lua_type(L, -1) == LUA_TTABLE && lua_rawlen(L, -1) == 2) {
     lua_rawgeti(L, -1, 1);
@@ -677,6 +698,25 @@ int w_generate(lua_State* L) {
   push_group(L, 1, lw->w, r.balls);
   lua_pushnumber(L, r.porosity);
   lua_setfield(L, -2, "porosity");
+  if (s.psd) {
+    // { {size, target, produced}, ... } and the worst deviation, also logged
+    lua_createtable(L, static_cast<int>(r.psd_table.size()), 0);
+    std::string line;
+    for (std::size_t k = 0; k < r.psd_table.size(); ++k) {
+      lua_createtable(L, 3, 0);
+      for (int col = 0; col < 3; ++col) {
+        lua_pushnumber(L, r.psd_table[k][static_cast<std::size_t>(col)]);
+        lua_rawseti(L, -2, col + 1);
+      }
+      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+      line += strf(" %g: %.3f/%.3f", r.psd_table[k][0], r.psd_table[k][2], r.psd_table[k][1]);
+    }
+    lua_setfield(L, -2, "psd");
+    lua_pushnumber(L, r.psd_worst);
+    lua_setfield(L, -2, "psd_error");
+    log_line(LogLevel::info, strf("generate: %zu balls; passing by %s, produced/target at each size:%s (worst %.3f)", r.balls.size(),
+                                  s.psd->by_mass() ? "mass" : "number", line.c_str(), r.psd_worst));
+  }
   return 1;
 }
 

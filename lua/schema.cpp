@@ -105,7 +105,13 @@ const std::vector<CallSpec>& calls() {
        {
            {"region", T::table, true, 0, 0, false, false, "{ min = vec3, max = vec3 }"},
            {"material", T::material, true, 0, 0, false, false, "material handle or name"},
-           {"radius", T::any, true, 0, 0, false, false, "a radius, or a uniform range { min, max }, m"},
+           {"radius", T::any, false, 0, 0, false, false, "a radius, or a uniform range { min, max }, m (or give psd)"},
+           {"psd", T::table, false, 0, 0, false, false,
+            "sieve data { {size, passing}, ... }: diameters (m) increasing, cumulative fractions passing ending at 1, "
+            "interpolated linearly between sizes (thesis §5.3); the group gets psd = { {size, target, produced}, ... } "
+            "and psd_error (the largest deviation)"},
+           {"basis", T::string, false, 0, 0, false, false,
+            "\"number\" (default: fractions of the particle count, as the thesis used them) or \"mass\" (a sieve analysis)"},
            {"count", T::integer, false, 0, 1e9, false, false, "number of balls"},
            {"porosity", T::number, false, 0, 1, true, true, "target porosity of the region"},
            {"vel", T::vec3, false, 0, 0, false, false, "initial velocity, m/s (default 0)"},

@@ -291,3 +291,20 @@ TEST_CASE("clump templates and clumps from Lua (issue 5)", "[lua]") {
                         "w:delete(w:balls()[1])\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: ball 1 is a member of clump 1: delete the clump instead"));
 }
+
+TEST_CASE("generate from sieve data reports its distribution (issue 5)", "[lua]") {
+  const std::string head(kHead);
+  Result r = run_script(head +
+                        "local g = w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, count = 2000,\n"
+                        "                      psd = { {0.004, 0}, {0.008, 0.5}, {0.012, 1} } }\n"
+                        "print(#g, #g.psd, g.psd[2][1], g.psd[2][2], g.psd_error < 0.05)\n");
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("2000\t3\t0.008\t0.5\ttrue"));
+  REQUIRE_THAT(r.out, Catch::Contains("passing by number, produced/target at each size"));
+  r = run_script(head + "w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, count = 10,\n"
+                        "            psd = { {0.004, 0}, {0.003, 1} } }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: psd: sizes must increase: point 2 (0.003) follows 0.004"));
+  r = run_script(head + "w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, count = 10, radius = 0.01,\n"
+                        "            psd = { {0.004, 0}, {0.008, 1} } }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: generate: give exactly one of radius and psd"));
+}

@@ -9,10 +9,18 @@
 
 namespace scree {
 
-GenerateResult generate_balls(World& w, const GenerateSpec& s) {
-  const Vec3 ext = s.hi - s.lo;
+GenerateResult generate_balls(World& w, const GenerateSpec& spec_in) {
+  const Vec3 ext = spec_in.hi - spec_in.lo;
   if (!(ext.x() > 0 && ext.y() > 0 && ext.z() > 0))
     throw Error(strf("generate: region max must exceed min on every axis (size %g x %g x %g)", ext.x(), ext.y(), ext.z()));
+  GenerateSpec s = spec_in;
+  if (s.psd) {
+    s.rmin = 0.5 * s.psd->dmin();
+    s.rmax = 0.5 * s.psd->dmax();
+  }
+  auto draw = [&](std::mt19937_64& g, std::uniform_real_distribution<double>& u) {
+    return s.psd ? 0.5 * s.psd->sample(g) : s.rmin + (s.rmax - s.rmin) * u(g);
+  };
   if (!(s.rmin > 0) || s.rmax < s.rmin)
     throw Error(strf("generate: radius range must satisfy 0 < min <= max (got %g, %g)", s.rmin, s.rmax));
   if (2 * s.rmax > ext.minCoeff())
@@ -27,13 +35,13 @@ GenerateResult generate_balls(World& w, const GenerateSpec& s) {
   std::vector<double> radii;
   if (s.count >= 0) {
     radii.resize(static_cast<std::size_t>(s.count));
-    for (double& r : radii) r = s.rmin + (s.rmax - s.rmin) * uni(rng);
+    for (double& r : radii) r = draw(rng, uni);
   } else {
     if (!(s.porosity > 0 && s.porosity < 1)) throw Error(strf("generate: porosity must be in (0, 1) (got %g)", s.porosity));
     const double target = (1 - s.porosity) * vol_region;
     double v = 0;
     while (v < target) {
-      const double r = s.rmin + (s.rmax - s.rmin) * uni(rng);
+      const double r = draw(rng, uni);
       // stop at the ball that lands closest to the target volume
       if (v + vol(r) > target && (v + vol(r) - target) > (target - v)) break;
       radii.push_back(r);
@@ -120,6 +128,19 @@ GenerateResult generate_balls(World& w, const GenerateSpec& s) {
     out.balls.push_back(w.add_ball(bs));
   }
   out.porosity = 1 - solid / vol_region;
+  if (s.psd) {
+    // the produced distribution at each sieve size, on the basis the target was given in
+    double total = 0;
+    for (const Placed& q : placed) total += s.psd->by_mass() ? q.r * q.r * q.r : 1.0;
+    for (const auto& [d, f] : s.psd->points()) {
+      double below = 0;
+      for (const Placed& q : placed)
+        if (2 * q.r <= d * (1 + 1e-12)) below += s.psd->by_mass() ? q.r * q.r * q.r : 1.0;
+      const double produced = total > 0 ? below / total : 0.0;
+      out.psd_table.push_back({d, f, produced});
+      out.psd_worst = std::max(out.psd_worst, std::abs(produced - f));
+    }
+  }
   return out;
 }
 

@@ -1,8 +1,11 @@
 #pragma once
 // Random non-overlapping placement of balls in a box region (PFC's `ball generate`).
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include "engine/generate/psd.hpp"
 #include "engine/world.hpp"
 
 namespace scree {
@@ -11,7 +14,8 @@ namespace scree {
 struct GenerateSpec {
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< region corners, m
   std::int32_t material = -1;
-  double rmin = 0, rmax = 0;        ///< uniform radius range, m
+  double rmin = 0, rmax = 0;        ///< uniform radius range, m (ignored with psd)
+  std::optional<SieveDistribution> psd;  ///< diameters from sieve data instead
   std::int64_t count = -1;          ///< number of balls, or
   double porosity = -1;             ///< target porosity of the region (count follows from it)
   std::int64_t attempts = 0;        ///< placement tries; 0 = 200 per ball + 10000
@@ -23,6 +27,9 @@ struct GenerateResult {
   std::vector<Handle> balls;
   double porosity = 0;       ///< porosity of the region after placement
   std::int64_t attempts = 0; ///< tries used
+  /// with a psd: at each sieve size, the target fraction passing and the produced one (same basis)
+  std::vector<std::array<double, 3>> psd_table;
+  double psd_worst = 0;      ///< largest |produced - target| over the sieve sizes
 };
 
 /// Place balls uniformly at random, each wholly inside the region, overlapping neither each other
