@@ -271,6 +271,13 @@ class World {
   /// Hash of the state bits (positions, velocities, spins, forces, histories) for determinism tests.
   std::uint64_t state_hash() const;
 
+  /// Save the complete state (balls, materials and pair table, walls, meshes, bodies, cables,
+  /// measures, clumps, contact lists and histories, energy terms, the random generator) so that
+  /// a restored world continues bit for bit. Callbacks (Lua functions) are not saved.
+  void checkpoint(const std::string& path) const;
+  /// A world from a checkpoint; throws scree::Error for another version or a damaged file.
+  static std::unique_ptr<World> restore(const std::string& path);
+
  private:
   void apply_edits();
   void update_neighbors(bool force);
@@ -293,6 +300,9 @@ class World {
   void place_members(Clump& c, bool positions);
   void clump_loads();
   void clump_damping(double dt_history);
+  // checkpoints (world_checkpoint.cpp)
+  void save_state(std::vector<unsigned char>& out) const;
+  void load_state(const std::vector<unsigned char>& in, const std::string& what);
 
   WorldOptions opt_;
   MaterialTable mats_;

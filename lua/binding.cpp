@@ -430,6 +430,8 @@ int vec_unit(lua_State* L) {
 
 // ---------------------------------------------------------------- world
 
+void push_world(lua_State* L, World* world);
+
 int l_world(lua_State* L) {
   WorldOptions opt;
   if (!lua_isnoneornil(L, 1)) {
@@ -449,13 +451,19 @@ int l_world(lua_State* L) {
     opt.energy = lua_toboolean(L, -1);
     lua_pop(L, 1);
   }
+  push_world(L, new World(opt));
+  if (g_ctx) g_ctx->file().meta_number("seed", static_cast<double>(opt.seed));
+  return 1;
+}
+
+// a world userdata owning `world`, with the progress line wired to the run
+void push_world(lua_State* L, World* world) {
   auto* lw = static_cast<LWorld*>(lua_newuserdatauv(L, sizeof(LWorld), 0));
   new (lw) LWorld();
   luaL_setmetatable(L, kWorldMT);
-  lw->w = new World(opt);
+  lw->w = world;
   lw->ctx = g_ctx;
   if (g_ctx) {
-    g_ctx->file().meta_number("seed", static_cast<double>(opt.seed));
     // progress on the terminal, or plain lines every 10 s in a log
     RunContext* ctx = g_ctx;
     World* w = lw->w;
@@ -481,6 +489,30 @@ int l_world(lua_State* L) {
       std::fflush(stderr);
     };
   }
+}
+
+// relative checkpoint names live in the run's output folder
+std::string checkpoint_path(const std::string& name) {
+  if (name.empty()) fail("checkpoint: give a file name");
+  if (name[0] == '/' || !g_ctx) return name;
+  return (std::filesystem::path(g_ctx->out_dir) / name).string();
+}
+
+int w_checkpoint(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  if (lua_type(L, 2) != LUA_TSTRING) fail("checkpoint: give a file name, w:checkpoint(\"settled.h5\") (got " + describe(L, 2) + ")");
+  const std::string path = checkpoint_path(lua_tostring(L, 2));
+  lw->w->checkpoint(path);
+  lua_pushstring(L, path.c_str());
+  return 1;
+}
+
+int l_restore(lua_State* L) {
+  if (lua_type(L, 1) != LUA_TSTRING) fail("restore: give a checkpoint file name (got " + describe(L, 1) + ")");
+  std::string path = lua_tostring(L, 1);
+  // as given (relative to the working folder), else in the run's output folder
+  if (!std::filesystem::exists(path)) path = checkpoint_path(path);
+  push_world(L, World::restore(path).release());
   return 1;
 }
 
@@ -1783,6 +1815,7 @@ void open_scree(lua_State* L, RunContext* ctx) {
              {"measure", guarded<w_measure>},
              {"clump_template", guarded<w_clump_template>},
              {"clump", guarded<w_clump>},
+             {"checkpoint", guarded<w_checkpoint>},
              {"run", guarded<w_run>},
              {"solve", guarded<w_solve>},
              {"every", guarded<w_every>},
@@ -1831,6 +1864,8 @@ void open_scree(lua_State* L, RunContext* ctx) {
   lua_setfield(L, -2, "world");
   lua_pushcfunction(L, guarded<l_vec3>);
   lua_setfield(L, -2, "vec3");
+  lua_pushcfunction(L, guarded<l_restore>);
+  lua_setfield(L, -2, "restore");
   lua_pushcfunction(L, l_clock);
   lua_setfield(L, -2, "clock");
   lua_pushcfunction(L, guarded<l_help>);

@@ -209,6 +209,17 @@ const std::vector<CallSpec>& calls() {
            {"vel", T::vec3, false, 0, 0, false, false, "initial velocity, m/s"},
            {"spin", T::vec3, false, 0, 0, false, false, "initial angular velocity, world frame, rad/s"},
        }},
+      {"checkpoint", "w:checkpoint(file) -> path",
+       "Save the complete state: balls, materials and the pair table, planes, meshes, bodies, cables, measures, "
+       "clumps, the neighbour list with every contact history, the energy terms and the random generator, so that "
+       "scree.restore(file) continues bit for bit. Callbacks (w:every) are not saved: register them again. A "
+       "relative name goes into the run's output folder. Written to file.tmp and renamed, so an existing file "
+       "is replaced only by a complete one.",
+       {}},
+      {"restore", "scree.restore(file) -> world",
+       "A world from a checkpoint (a relative name: as given, else in the output folder). A file of another "
+       "checkpoint format, a truncated or damaged one is an error naming it, and nothing is overwritten.",
+       {}},
       {"box", "w:box{ ... } -> { walls }",
        "Six planes bounding a box (x-, x+, y-, y+, z-, z+), with any faces left open.",
        {

@@ -308,3 +308,21 @@ TEST_CASE("generate from sieve data reports its distribution (issue 5)", "[lua]"
                         "            psd = { {0.004, 0}, {0.008, 1} } }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: generate: give exactly one of radius and psd"));
 }
+
+TEST_CASE("checkpoint and restore from Lua (issue 5)", "[lua][io]") {
+  const std::string head(kHead);
+  Result r = run_script(head +
+                        "w:box{ min = {0,0,0}, max = {0.1,0.1,1}, open = 'top' }\n"
+                        "w:generate{ region = { min = {0,0,0}, max = {0.1,0.1,0.1} }, material = m, radius = 0.005, count = 100 }\n"
+                        "w:run{ steps = 200 }\n"
+                        "local path = w:checkpoint('bed.h5')\n"
+                        "w:run{ steps = 200 }\n"
+                        "local w2 = scree.restore('bed.h5')\n"
+                        "w2:run{ steps = 200 }\n"
+                        "local a, b = w:balls()[7].pos, w2:balls()[7].pos\n"
+                        "print('same', a == b, w2.step, path)\n");
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("same\ttrue\t400\tout/bed.h5"));
+  r = run_script(head + "local w2 = scree.restore('missing.h5')\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: checkpoint 'out/missing.h5': no such file"));
+}
