@@ -27,6 +27,8 @@ find_package(OpenMP REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 
 # the physics: knows nothing of Lua or GL
 file(GLOB_RECURSE SCREE_ENGINE_SRC CONFIGURE_DEPENDS engine/*.cpp)
@@ -37,11 +39,17 @@ target_link_libraries(scree_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF
 target_compile_options(scree_engine PRIVATE ${SCREE_WARN})
 target_compile_definitions(scree_engine PUBLIC SCREE_VERSION="${PROJECT_VERSION}")
 
+# the renderer: scene -> OSMesa -> PNG, and plots through gnuplot; the engine never links GL
+file(GLOB SCREE_RENDER_SRC CONFIGURE_DEPENDS render/*.cpp)
+add_library(scree_render STATIC ${SCREE_RENDER_SRC})
+target_link_libraries(scree_render PUBLIC scree_engine PRIVATE PkgConfig::OSMESA PkgConfig::PNG)
+target_compile_options(scree_render PRIVATE ${SCREE_WARN})
+
 # the Lua binding and CLI host
 file(GLOB SCREE_LUA_SRC CONFIGURE_DEPENDS lua/*.cpp)
 list(REMOVE_ITEM SCREE_LUA_SRC ${CMAKE_CURRENT_SOURCE_DIR}/lua/main.cpp)
 add_library(scree_lua STATIC ${SCREE_LUA_SRC})
-target_link_libraries(scree_lua PUBLIC scree_engine PkgConfig::LUA)
+target_link_libraries(scree_lua PUBLIC scree_engine scree_render PkgConfig::LUA)
 target_compile_options(scree_lua PRIVATE ${SCREE_WARN})
 target_compile_definitions(scree_lua PRIVATE SCREE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 

@@ -5,11 +5,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "engine/core/error.hpp"
+#include "engine/io/h5file.hpp"
+#include "render/draw.hpp"
+#include "render/scene.hpp"
 #include "lua/binding.hpp"
 #include "lua/schema.hpp"
 
@@ -17,6 +21,8 @@ namespace {
 
 int usage(FILE* f) {
   std::fputs("usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet]\n"
+             "       scree render run.h5 [--frame K] [--out file.png] [--camera iso] [--color speed] [--colormap viridis]\n"
+             "                    [--size 1280x720]   draw a saved frame (default: the last) without rerunning\n"
              "       scree help [topic]        documentation of every call (scree help --markdown: the API reference)\n"
              "       scree --version\n",
              f);
@@ -106,6 +112,73 @@ int run(int argc, char** argv) {
   return rc;
 }
 
+// scree render run.h5 --frame K ...: a saved frame to PNG
+int render_cmd(int argc, char** argv) {
+  std::string file, out, camera = "iso", color = "speed", map = "viridis";
+  int frame = -1, width = 1280, height = 720;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&](const char* what) -> std::string {
+      if (i + 1 >= argc) throw scree::Error(std::string(what) + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--frame") {
+      const std::string v = next("--frame");
+      char* end = nullptr;
+      frame = static_cast<int>(std::strtol(v.c_str(), &end, 10));
+      if (v.empty() || !end || *end || frame < 0) throw scree::Error("--frame must be an integer >= 0 (got '" + v + "')");
+    } else if (a == "--out") {
+      out = next("--out");
+    } else if (a == "--camera") {
+      camera = next("--camera");
+    } else if (a == "--color") {
+      color = next("--color");
+    } else if (a == "--colormap") {
+      map = next("--colormap");
+    } else if (a == "--size") {
+      const std::string v = next("--size");
+      if (std::sscanf(v.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16)
+        throw scree::Error("--size must be WIDTHxHEIGHT, each at least 16 (got '" + v + "')");
+    } else if (file.empty() && a.rfind("--", 0) != 0) {
+      file = a;
+    } else {
+      std::fprintf(stderr, "scree: unknown option '%s'\n", a.c_str());
+      return usage(stderr);
+    }
+  }
+  if (file.empty()) return usage(stderr);
+  if (frame < 0) {
+    const int n = scree::io::count_frames(file);
+    if (n == 0) throw scree::Error("'" + file + "' holds no frames (w:frame() writes them)");
+    frame = n - 1;
+  }
+  const scree::io::FrameData f = scree::io::read_frame(file, frame);
+  scree::render::SceneOptions o;
+  o.width = width;
+  o.height = height;
+  o.camera.preset = camera;
+  scree::render::Rgb fixed;
+  if (scree::render::parse_color(color, fixed)) {
+    o.color.field = "fixed";
+    o.color.fixed = fixed;
+  } else {
+    o.color.field = color;
+  }
+  if (color == "inside") throw scree::Error("--color inside needs the measure's mesh, which the run file does not hold");
+  o.color.map = map;
+  o.caption_text = std::filesystem::path(file).filename().string() + " frame " + std::to_string(frame);
+  const scree::render::Scene scene =
+      scree::render::build_scene(scree::render::input_from_frame(f, scree::io::read_meta_string(file, "materials")), o);
+  for (const auto& w : scene.warnings) std::fprintf(stderr, "scree render: warning: %s\n", w.c_str());
+  if (out.empty()) {
+    const std::filesystem::path p(file);
+    out = (p.parent_path() / (p.stem().string() + "_frame" + std::to_string(frame) + ".png")).string();
+  }
+  scree::render::snapshot(scene, out);
+  std::printf("%s\n", out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -136,6 +209,14 @@ int main(int argc, char** argv) {
       return run(argc, argv);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "scree: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (cmd == "render") {
+    try {
+      return render_cmd(argc, argv);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "scree render: %s\n", e.what());
       return 1;
     }
   }

@@ -209,6 +209,68 @@ const std::vector<CallSpec>& calls() {
        "An HDF5 time-series table /series/<name>. The first row fixes the columns (stored in alphabetical order).",
        {}},
       {"frame", "w:frame() -> k", "Write a ball snapshot /frames/<k> (pos, vel, spin, force, radius, material, id) into the run file.", {}},
+      {"snapshot", "w:snapshot{ file = \"fill_%04d.png\", ... } -> path",
+       "Render the world to a PNG off screen (OSMesa): balls as shaded spheres, meshes flat-shaded with their feature "
+       "edges, planes as patches seen from the balls' side (the near walls of a box stay open), cables as lines, a "
+       "legend and a caption with the time and step. A relative file goes into the run's output folder, beside the "
+       ".h5 file; one %04d in the name is replaced by the world's snapshot counter (0, 1, ...). Call it from w:every "
+       "for a film. Returns the path written.",
+       {
+           {"file", T::string, true, 0, 0, false, false, "PNG file name; may hold one %d-style frame number such as %04d"},
+           {"width", T::integer, false, 16, 16384, false, false, "pixels (default 1280)"},
+           {"height", T::integer, false, 16, 16384, false, false, "pixels (default 720)"},
+           {"camera", T::any, false, 0, 0, false, false,
+            "a preset fitted to the scene: \"front\" (from +x), \"side\" (from -y, x to the right), \"top\", \"iso\" (default); "
+            "or { eye =, target =, up =, fov = (degrees, default 30), view = preset }; or { follow = body, view = preset, "
+            "size = half-width framed about its cg (m) }"},
+           {"color", T::any, false, 0, 0, false, false,
+            "\"speed\" (default), \"force\", \"z\", \"radius\", \"spin\", \"material\", { field = \"inside\", measure = q }, or a "
+            "fixed colour: a name (\"grey\", \"sand\", ...), \"#rrggbb\" or {r, g, b} in [0, 1]"},
+           {"colormap", T::string, false, 0, 0, false, false, "\"viridis\" (default), \"inferno\", \"coolwarm\", \"rainbow\", \"gray\""},
+           {"range", T::table, false, 0, 0, false, false, "{lo, hi} of the colour map (default: the visible balls' extremes)"},
+           {"legend", T::boolean, false, 0, 0, false, false, "colour bar or category list on the right (default true)"},
+           {"cut", T::table, false, 0, 0, false, false,
+            "{ point =, normal = }: a cutaway; balls whose centre lies on the normal's side are hidden and walls are clipped"},
+           {"hide", T::any, false, 0, 0, false, false,
+            "a group or list of groups not drawn: \"balls\", \"walls\", \"planes\", \"meshes\", \"bodies\", \"virtual\", \"cables\" "
+            "(default { \"virtual\" }: contact = false meshes; hide = \"none\" shows them translucent)"},
+           {"caption", T::any, false, 0, 0, false, false, "true (default): time and step at the bottom; a string is shown before them; false: none"},
+           {"edges", T::boolean, false, 0, 0, false, false, "draw the meshes' feature edges (default true)"},
+           {"background", T::any, false, 0, 0, false, false, "background colour (default white)"},
+       }},
+      {"plot", "scree.plot{ file = \"drag.png\", x = {...}, y = {...} | series = { {x =, y =, label =}, ... }, ... } -> path",
+       "A line plot to PNG through gnuplot (Debian's gnuplot-nox, run as a child process; SCREE_GNUPLOT names another "
+       "executable). A relative file goes into the run's output folder.",
+       {
+           {"file", T::string, true, 0, 0, false, false, "PNG file name"},
+           {"x", T::table, false, 0, 0, false, false, "x values (default 1, 2, ...)"},
+           {"y", T::table, false, 0, 0, false, false, "y values (one curve)"},
+           {"label", T::string, false, 0, 0, false, false, "the curve's label (with x and y)"},
+           {"series", T::table, false, 0, 0, false, false, "several curves: { {x = ..., y = ..., label = ...}, ... }"},
+           {"title", T::string, false, 0, 0, false, false, "plot title"},
+           {"xlabel", T::string, false, 0, 0, false, false, "x-axis label"},
+           {"ylabel", T::string, false, 0, 0, false, false, "y-axis label"},
+           {"width", T::integer, false, 64, 8192, false, false, "pixels (default 900)"},
+           {"height", T::integer, false, 64, 8192, false, false, "pixels (default 560)"},
+           {"points", T::boolean, false, 0, 0, false, false, "mark the data points too (default false)"},
+           {"logy", T::boolean, false, 0, 0, false, false, "logarithmic y axis (default false)"},
+       }},
+      {"plot_series", "w:plot{ series = \"bucket\", x = \"x\", y = { \"force1\", \"force2\" }, file = ... } -> path",
+       "Plot columns of one of the run's series (w:series, /series/<name> in the .h5 file) against another, through "
+       "gnuplot as scree.plot does. Rows logged so far are flushed first.",
+       {
+           {"series", T::string, true, 0, 0, false, false, "series name"},
+           {"x", T::string, true, 0, 0, false, false, "column on the x axis"},
+           {"y", T::any, true, 0, 0, false, false, "a column name or a list of them (one curve each)"},
+           {"file", T::string, true, 0, 0, false, false, "PNG file name"},
+           {"title", T::string, false, 0, 0, false, false, "plot title (default: the series name)"},
+           {"xlabel", T::string, false, 0, 0, false, false, "x-axis label (default: the x column)"},
+           {"ylabel", T::string, false, 0, 0, false, false, "y-axis label (default: the y column when there is one)"},
+           {"width", T::integer, false, 64, 8192, false, false, "pixels (default 900)"},
+           {"height", T::integer, false, 64, 8192, false, false, "pixels (default 560)"},
+           {"points", T::boolean, false, 0, 0, false, false, "mark the data points too (default false)"},
+           {"logy", T::boolean, false, 0, 0, false, false, "logarithmic y axis (default false)"},
+       }},
       {"energy", "w:energy() -> { kinetic, gravity, strain, friction, damping, boundary }",
        "Energy budget in J. friction, damping and boundary accumulate from the first call (or from step 0 with "
        "scree.world{ energy = true }); kinetic + gravity + strain + friction + damping - boundary stays constant.",
@@ -270,6 +332,7 @@ std::string help_text(std::string_view topic) {
   if (topic.empty()) {
     s << "Scree " << SCREE_VERSION << " - DEM workbench scripted from Lua\n\n"
       << "usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet]\n"
+      << "       scree render run.h5 --frame K [--out file.png] [--camera iso] [--color speed] [--size WxH]\n"
       << "       scree help [topic]\n\ncalls (scree help <name> for options):\n";
     for (const CallSpec& c : calls()) s << "  " << c.signature << "\n";
     s << "\nother topics: models (contact models and their parameters)\n";

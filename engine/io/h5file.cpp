@@ -494,6 +494,118 @@ void H5Run::frame_field_i64(int k, const std::string& name, const long long* dat
 
 int H5Run::frames() const { return impl_->frames; }
 
+int H5Run::find_series(const std::string& name) const {
+  auto it = impl_->series_ids.find(name);
+  return it == impl_->series_ids.end() ? -1 : it->second;
+}
+
+std::vector<double> H5Run::column(int series_id, const std::string& name) {
+  const Series& s0 = impl_->series_at(series_id);
+  auto it = s0.index.find(name);
+  if (it == s0.index.end()) {
+    std::string known;
+    for (const auto& c : s0.columns) known += (known.empty() ? "" : ", ") + c;
+    throw Error("series '" + s0.name + "' has no column '" + name + "' (columns: " + (known.empty() ? "none yet" : known) + ")");
+  }
+  flush();
+  const Series& s = impl_->series_at(series_id);
+  std::vector<double> out(s.flushed);
+  if (s.flushed == 0) return out;
+  const hsize_t start = 0, count = s.flushed;
+  Hid fspace(H5Dget_space(s.datasets[it->second].get()), H5Sclose);
+  Hid mspace(H5Screate_simple(1, &count, nullptr), H5Sclose);
+  if (!fspace.valid() || !mspace.valid() ||
+      H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr) < 0 ||
+      H5Dread(s.datasets[it->second].get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, out.data()) < 0)
+    impl_->fail("read column '" + name + "' of series '" + s.name + "'");
+  return out;
+}
+
+namespace {
+Hid open_read(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw Error("cannot open '" + path + "': no such file");
+  Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5Pset_file_locking(fapl.get(), false, true);
+  Hid f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose);
+  if (!f.valid()) {
+    const std::string reason = hdf5_reason();
+    throw Error("cannot open '" + path + "' as an HDF5 run file" + (reason.empty() ? "" : ": " + reason));
+  }
+  return f;
+}
+
+herr_t count_link(hid_t, const char*, const H5L_info_t*, void* data) {
+  ++*static_cast<int*>(data);
+  return 0;
+}
+
+herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
+  static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+  return 0;
+}
+}  // namespace
+
+int count_frames(const std::string& path) {
+  Hid f = open_read(path);
+  if (H5Lexists(f.get(), "frames", H5P_DEFAULT) <= 0) return 0;
+  Hid g(H5Gopen2(f.get(), "frames", H5P_DEFAULT), H5Gclose);
+  int n = 0;
+  if (!g.valid() || H5Literate(g.get(), H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, count_link, &n) < 0)
+    throw Error("cannot read the frames of '" + path + "'");
+  return n;
+}
+
+FrameData read_frame(const std::string& path, int k) {
+  Hid f = open_read(path);
+  const int n = count_frames(path);
+  const std::string name = "frames/" + std::to_string(k);
+  if (k < 0 || H5Lexists(f.get(), "frames", H5P_DEFAULT) <= 0 || H5Lexists(f.get(), name.c_str(), H5P_DEFAULT) <= 0) {
+    H5Eclear2(H5E_DEFAULT);
+    throw Error("'" + path + "' has no frame " + std::to_string(k) +
+                (n == 0 ? " (it holds no frames)" : " (it holds frames 0 to " + std::to_string(n - 1) + ")"));
+  }
+  Hid g(H5Gopen2(f.get(), name.c_str(), H5P_DEFAULT), H5Gclose);
+  FrameData out;
+  if (H5Aexists(g.get(), "time") > 0) {
+    Hid a(H5Aopen(g.get(), "time", H5P_DEFAULT), H5Aclose);
+    H5Aread(a.get(), H5T_NATIVE_DOUBLE, &out.time);
+  }
+  if (H5Aexists(g.get(), "step") > 0) {
+    Hid a(H5Aopen(g.get(), "step", H5P_DEFAULT), H5Aclose);
+    H5Aread(a.get(), H5T_NATIVE_LLONG, &out.step);
+  }
+  std::vector<std::string> names;
+  H5Literate(g.get(), H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, collect_name, &names);
+  for (const std::string& field : names) {
+    Hid d(H5Dopen2(g.get(), field.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!d.valid()) continue;
+    Hid space(H5Dget_space(d.get()), H5Sclose);
+    hsize_t dims[2] = {0, 1};
+    const int rank = H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+    if (rank < 1 || rank > 2) continue;
+    std::vector<double> v(static_cast<std::size_t>(dims[0] * (rank == 2 ? dims[1] : 1)));
+    if (!v.empty() && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      throw Error("cannot read field '" + field + "' of frame " + std::to_string(k) + " in '" + path + "'");
+    out.n = static_cast<std::size_t>(dims[0]);
+    out.fields.emplace_back(field, std::move(v));
+  }
+  return out;
+}
+
+std::string read_meta_string(const std::string& path, const std::string& name) {
+  Hid f = open_read(path);
+  if (H5Lexists(f.get(), "meta", H5P_DEFAULT) <= 0) return "";
+  Hid g(H5Gopen2(f.get(), "meta", H5P_DEFAULT), H5Gclose);
+  if (H5Aexists(g.get(), name.c_str()) <= 0) return "";
+  Hid a(H5Aopen(g.get(), name.c_str(), H5P_DEFAULT), H5Aclose);
+  Hid type = vlen_utf8_type();
+  char* text = nullptr;
+  if (H5Aread(a.get(), type.get(), &text) < 0 || !text) return "";
+  std::string s = text;
+  H5free_memory(text);
+  return s;
+}
+
 void H5Run::flush() {
   for (auto& s : impl_->series) impl_->flush_series(s);
   impl_->pending_values = 0;

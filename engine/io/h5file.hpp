@@ -9,6 +9,25 @@
 
 namespace scree::io {
 
+/// A frame read back from a run file (scree render): its fields by name, row-major.
+struct FrameData {
+  double time = 0;
+  long long step = 0;
+  std::size_t n = 0;
+  std::vector<std::pair<std::string, std::vector<double>>> fields;  ///< name -> n * components values
+  const std::vector<double>* field(const std::string& name) const {
+    for (const auto& [k, v] : fields)
+      if (k == name) return &v;
+    return nullptr;
+  }
+};
+/// Number of frames in a run file; throws naming the file if it cannot be read.
+int count_frames(const std::string& path);
+/// Frame k of a run file, every field as float64; throws naming the file and the frames it holds.
+FrameData read_frame(const std::string& path, int k);
+/// A string attribute of /meta ("" if absent).
+std::string read_meta_string(const std::string& path, const std::string& name);
+
 /// One HDF5 output file for a run (DESIGN.md §6).
 ///
 /// Crash safety: series rows are buffered in memory and only reach the file in flush(); every
@@ -45,6 +64,10 @@ class H5Run {
   std::size_t rows(int series_id) const;
   /// Column names of the series in their fixed order (empty before the first row).
   const std::vector<std::string>& columns(int series_id) const;
+  /// The id of series `name`, or -1 if the run has no series of that name.
+  int find_series(const std::string& name) const;
+  /// Every value of one column so far (flushes first); throws naming the known columns.
+  std::vector<double> column(int series_id, const std::string& name);
 
   /// Starts snapshot /frames/<k> with attributes time [s] and step; returns k = 0, 1, 2, ...
   /// Written and flushed at once.
