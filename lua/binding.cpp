@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "engine/contact/registry.hpp"
@@ -116,7 +117,7 @@ struct LWorld {
   RunContext* ctx = nullptr;
   lua_State* running = nullptr;  // the thread inside w:run, for callbacks
   int self_ref = LUA_NOREF;
-  int snapshots = 0;             // w:snapshot's counter, for frame-numbered file names
+  std::map<std::string, int>* snapshots = nullptr;  // w:snapshot's counter per file pattern (frame numbers)
 };
 struct LBall {
   World* w;
@@ -492,6 +493,10 @@ int world_gc(lua_State* L) {
   if (lw && lw->w) {
     delete lw->w;
     lw->w = nullptr;
+  }
+  if (lw) {
+    delete lw->snapshots;
+    lw->snapshots = nullptr;
   }
   return 0;
 }
@@ -1800,11 +1805,13 @@ int w_snapshot(lua_State* L) {
 
   const std::string pattern = opt_str(L, 2, "file", "");
   if (pattern.empty()) fail("snapshot: file must be a non-empty name");
-  const std::string path = out_path(lw->ctx, numbered(pattern, lw->snapshots, "snapshot"));
+  if (!lw->snapshots) lw->snapshots = new std::map<std::string, int>();
+  int& counter = (*lw->snapshots)[pattern];
+  const std::string path = out_path(lw->ctx, numbered(pattern, counter, "snapshot"));
   const render::Scene scene = render::build_scene(render::input_from_world(w, measure), o);
   for (const auto& msg : scene.warnings) log_line(LogLevel::warn, "snapshot " + path + ": " + msg);
   render::snapshot(scene, path);
-  ++lw->snapshots;
+  ++counter;
   lua_pushstring(L, path.c_str());
   return 1;
 }

@@ -213,7 +213,7 @@ const std::vector<CallSpec>& calls() {
        "Render the world to a PNG off screen (OSMesa): balls as shaded spheres, meshes flat-shaded with their feature "
        "edges, planes as patches seen from the balls' side (the near walls of a box stay open), cables as lines, a "
        "legend and a caption with the time and step. A relative file goes into the run's output folder, beside the "
-       ".h5 file; one %04d in the name is replaced by the world's snapshot counter (0, 1, ...). Call it from w:every "
+       ".h5 file; one %04d in the name is replaced by a frame number counted per name pattern (0, 1, ...). Call it from w:every "
        "for a film. Returns the path written.",
        {
            {"file", T::string, true, 0, 0, false, false, "PNG file name; may hold one %d-style frame number such as %04d"},

@@ -77,7 +77,7 @@ void plot(const PlotSpec& p) {
     std::ofstream g(script);
     g << "set terminal pngcairo size " << p.width << "," << p.height << " font 'sans,11' noenhanced\n"
       << "set output " << quote(p.file) << "\n"
-      << "set grid lc rgb '#dddddd'\nset key top left box opaque\nset border lw 1\n";
+      << "set grid lc rgb '#dddddd'\nset key top left box opaque\nset border lw 1\nset format x '%g'\nset format y '%g'\n";
     if (!p.title.empty()) g << "set title " << quote(p.title) << "\n";
     if (!p.xlabel.empty()) g << "set xlabel " << quote(p.xlabel) << "\n";
     if (!p.ylabel.empty()) g << "set ylabel " << quote(p.ylabel) << "\n";
@@ -86,7 +86,7 @@ void plot(const PlotSpec& p) {
     for (std::size_t k = 0; k < p.series.size(); ++k) {
       const auto& s = p.series[k];
       g << (k ? ", " : "") << quote(data) << " index " << k << " using 1:2 with " << (p.points ? "linespoints pt 7 ps 0.6" : "lines")
-        << " lw 2 title " << quote(s.label.empty() ? "series " + std::to_string(k + 1) : s.label);
+        << " lw 2 dt " << (k % 4 + 1) << " title " << quote(s.label.empty() ? "series " + std::to_string(k + 1) : s.label);
     }
     g << "\nunset output\n";
   }

@@ -227,7 +227,7 @@ int legend_width(const Legend& l, int width, int height) {
     for (int k = 0; k <= 4; ++k) lw = std::max(lw, text_width(fmt3(l.lo + (l.hi - l.lo) * k / 4.0), s));
     w = std::max(w, 16 * s + lw);
   }
-  return std::min(width / 2, w + 2 * pad);
+  return std::min(width / 2, w + 3 * pad);
 }
 
 Scene build_scene(const SceneInput& in, const SceneOptions& opt) {
@@ -355,7 +355,7 @@ Scene build_scene(const SceneInput& in, const SceneOptions& opt) {
   };
   std::vector<Patch> patches;
   if (!walls_hidden && !hidden("planes")) {
-    const double g = std::max(0.03 * (hi - lo).norm(), 3 * rmax);
+    const double g = std::max(0.01 * (hi - lo).norm(), rmax);
     const Vec3 plo = lo - Vec3::Constant(g), phi = hi + Vec3::Constant(g);
     for (const auto& p : in.planes) {
       std::vector<Vec3> poly = clip_polygon(plane_box_polygon(p.point, p.normal.normalized(), plo, phi), side);
@@ -406,7 +406,7 @@ Scene build_scene(const SceneInput& in, const SceneOptions& opt) {
       for (const auto& m : in.meshes)
         if (m.body == c.follow)
           for (const Vec3& v : m.verts) size = std::max(size, (v - cg).norm());
-      size = size > 0 ? 1.3 * size : 0.5;
+      size = size > 0 ? 0.75 * size : 0.5;
     }
     s.camera = fit_camera(c.preset, cg - Vec3::Constant(size), cg + Vec3::Constant(size), aspect, c.fov_deg);
   } else {

@@ -65,7 +65,7 @@ struct CameraSpec {
   std::optional<Vec3> eye, target, up;
   double fov_deg = 30;
   int follow = -1;             ///< body index: frame a region about its cg
-  double follow_size = 0;      ///< half-width of that region, m (0: 1.3 x the body's mesh radius)
+  double follow_size = 0;      ///< half-width of that region, m (0: 0.75 x the body's mesh radius)
 };
 
 /// The camera presets.
