@@ -56,6 +56,17 @@ for _, r in ipairs(results) do
 end
 print("inside the thesis's 2% band (in flight): safety " .. table.concat(inside, ", "))
 
+-- the study as a picture (out/ball_drop_error.png): the energy error against the safety factor
+local fs, ef, ec = {}, {}, {}
+for _, r in ipairs(results) do
+  fs[#fs + 1] = r.safety
+  ef[#ef + 1] = math.max(r.error, 1e-9)
+  ec[#ec + 1] = math.max(r.error_contact, 1e-9)
+end
+scree.plot{ file = "ball_drop_error.png", title = "ball drop: energy error against the safety factor (thesis fig. 4.10)",
+            xlabel = "safety factor", ylabel = "largest |dE| / E0", logy = true, points = true,
+            series = { { x = fs, y = ef, label = "in flight" }, { x = fs, y = ec, label = "any time (in contact too)" } } }
+
 -- outcomes this scenario asserts. The error of one impact depends on where the contact starts
 -- within a step (it cancels when the contact lasts a whole number of steps), so it is not
 -- monotonic in the factor bounce by bounce; what must hold is that small factors are accurate

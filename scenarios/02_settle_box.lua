@@ -36,9 +36,19 @@ local function record(w)
 end
 w:every(200, record)
 w:frame()
+-- pictures go beside the .h5 file; small runs (the test suite) draw them small
+local W, H = 1280, 720
+if small then W, H = 320, 180 end
+w:snapshot{ file = "settle_poured.png", width = W, height = H, camera = "iso", color = "z", caption = "poured" }
 local steps = w:solve{ ratio = small and 2e-3 or 1e-3, max_steps = small and 40000 or 120000 }
 record(w)
 w:frame()
+w:snapshot{ file = "settle_settled.png", width = W, height = H, camera = "iso", color = "z", caption = "settled" }
+-- a cutaway at mid-depth coloured by grain size: how the sizes mixed on the way down
+w:snapshot{ file = "settle_cut_radius.png", width = W, height = H, camera = "side", color = "radius",
+            cut = { point = { 0, ly / 2, 0 }, normal = { 0, -1, 0 } }, caption = "cut at y = " .. ly / 2 }
+w:plot{ series = "settle", x = "t", y = "kinetic", file = "settle_kinetic.png", logy = true, xlabel = "t [s]", ylabel = "kinetic energy [J]" }
+w:plot{ series = "settle", x = "t", y = "z_com", file = "settle_zcom.png", xlabel = "t [s]", ylabel = "centre of mass z [m]" }
 
 -- the bed: porosity below 80 % of the highest centre, away from the walls' ordering
 local s = w:summary()

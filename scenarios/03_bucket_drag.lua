@@ -108,6 +108,16 @@ for k, s in ipairs({ -HITCH_Y, HITCH_Y }) do
   cables[k] = w:cable{ body = bucket, hitch = hitch, anchor = { lip[1] + 2.0, s, lip[3] + HITCH_Z }, stiffness = 2e5, speed = 0 }
 end
 
+-- pictures beside the .h5 file: a side view cut at the symmetry plane y = 0 (the near half hidden),
+-- coloured by speed, and a view that follows the bucket; small runs (the test suite) draw them small
+local W, H = 1280, 720
+if small then W, H = 320, 180 end
+local halve = { point = { 0, 0, 0 }, normal = { 0, -1, 0 } }
+local function side(name, caption)
+  w:snapshot{ file = name, width = W, height = H, camera = "side", color = "speed", range = { 0, 1.5 * speed }, cut = halve, caption = caption }
+end
+side("bucket_start.png", "bucket drag, cut at y = 0")
+
 -- let the bucket settle into the surface with slack cables, then reel in
 w:run{ time = small and 0.05 or 0.15 }
 local log = w:series("bucket")
@@ -129,11 +139,27 @@ w:every(20, function(w)
   for _, c in ipairs(cables) do c.speed = f * speed end
 end)
 w:every({ time = 0.005 }, record)
+if not small then   -- a film: frame-numbered side views as the bucket fills
+  w:every({ time = (distance / speed) / 12 }, function(w) side("bucket_fill_%04d.png", "bucket drag, cut at y = 0") end)
+end
 record(w)
 w:frame()
 w:run{ time = distance / speed + RAMP / 2 }
 record(w)
 w:frame()
+
+side("bucket_end.png", "bucket drag, cut at y = 0")
+w:snapshot{ file = "bucket_follow.png", width = W, height = H, camera = { follow = bucket, view = "iso" }, cut = halve,
+            color = { field = "inside", measure = inside }, caption = "inside the bucket, cut at y = 0" }
+-- the logged series against the cg x-coordinate, as the thesis plots them
+local function plot(y, file, ylabel)
+  w:plot{ series = "bucket", x = "x", y = y, file = file, xlabel = "cg x [m]", ylabel = ylabel }
+end
+plot({ "force1", "force2" }, "bucket_forces.png", "cable force [N]")
+plot("pitch", "bucket_pitch.png", "pitch [deg]")
+plot("z", "bucket_cgz.png", "cg z [m]")
+plot("work", "bucket_work.png", "work done by the cables [J]")
+plot("mass", "bucket_mass.png", "mass inside the bucket [kg]")
 
 local moved = bucket.pos.x - x0
 print(string.format("dragged %.3f m in %.2f s: peak drag %.1f N, pitch %.1f deg, cg z %.3f m, work %.2f J, mass inside %.3f kg (%d balls)",
