@@ -157,6 +157,20 @@ Handle World::handle_of_row(std::size_t r) const {
   return Handle{slot, gen_of_slot_[static_cast<std::size_t>(slot)]};
 }
 
+void World::set_ball_material(Handle h, std::int32_t material) {
+  const std::size_t i = row(h);
+  if (material <= 0 || material >= mats_.size()) throw Error("set_material: a ball needs a material (not 'rigid')");
+  if (balls_.owner[i] >= 0) throw Error(strf("ball %lld is a member of clump %d: its material is the clump's", static_cast<long long>(balls_.id[i]), balls_.owner[i] + 1));
+  const double r = balls_.radius[i];
+  const double mass = 4.0 / 3.0 * kPi * r * r * r * mats_[material].density;
+  if (!(mass > 0)) throw Error("set_material: material '" + mats_[material].name + "' needs a density > 0");
+  balls_.material[i] = material;
+  balls_.mass[i] = mass;
+  balls_.inv_mass[i] = 1.0 / mass;
+  balls_.inv_inertia[i] = 1.0 / (0.4 * mass * r * r);
+  touch_balls(true);  // the pair's model may need other per-contact arrays: rebuild the list
+}
+
 void World::delete_ball(Handle h) {
   const std::size_t r = row(h);  // validates
   if (balls_.owner[r] >= 0)

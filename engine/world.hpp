@@ -179,6 +179,8 @@ class World {
   Handle handle_of_row(std::size_t row) const;
   /// Remove a ball at the start of the next step.
   void delete_ball(Handle h);
+  /// Give a ball another material; its mass and inertia follow the new density.
+  void set_ball_material(Handle h, std::int32_t material);
   Balls& balls() { return balls_; }
   const Balls& balls() const { return balls_; }
   /// Call after writing ball state directly: invalidates the cached forces and dt, and the

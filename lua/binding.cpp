@@ -926,8 +926,47 @@ int w_delete(lua_State* L) {
 
 int w_balls(lua_State* L) {
   LWorld* lw = check_world(L, 1);
+  const Balls& b = lw->w->balls();
+  // optional filters: a box region, a sphere, a material, clump members or free balls
+  bool box = false, sphere = false;
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero(), centre = Vec3::Zero();
+  double radius = 0;
+  std::int32_t mat = -1;
+  int owned = -1;  // -1 any, 0 free balls only, 1 clump members only
+  if (!lua_isnoneornil(L, 2)) {
+    check_opts(L, 2, spec_of("balls"));
+    if (has(L, 2, "region")) {
+      lua_getfield(L, 2, "region");
+      if (lua_type(L, -1) != LUA_TTABLE || !has(L, -1, "min") || !has(L, -1, "max")) fail("balls: region needs min and max corners");
+      lo = opt_vec(L, -1, "min", lo, "balls: region");
+      hi = opt_vec(L, -1, "max", hi, "balls: region");
+      box = true;
+      lua_pop(L, 1);
+    }
+    if (has(L, 2, "sphere")) {
+      lua_getfield(L, 2, "sphere");
+      if (lua_type(L, -1) != LUA_TTABLE || !has(L, -1, "center") || !has(L, -1, "radius")) fail("balls: sphere needs center and radius");
+      centre = opt_vec(L, -1, "center", centre, "balls: sphere");
+      radius = opt_num(L, -1, "radius", 0);
+      sphere = true;
+      lua_pop(L, 1);
+    }
+    mat = opt_mat(L, 2, "material", *lw->w, -1, "balls");
+    if (has(L, 2, "clumped")) {
+      lua_getfield(L, 2, "clumped");
+      owned = lua_toboolean(L, -1) ? 1 : 0;
+      lua_pop(L, 1);
+    }
+  }
   std::vector<Handle> hs;
-  for (std::size_t r = 0; r < lw->w->balls().size(); ++r) hs.push_back(lw->w->handle_of_row(r));
+  for (std::size_t r = 0; r < b.size(); ++r) {
+    const Vec3& p = b.pos[r];
+    if (box && ((p.array() < lo.array()).any() || (p.array() > hi.array()).any())) continue;
+    if (sphere && (p - centre).norm() > radius) continue;
+    if (mat >= 0 && b.material[r] != mat) continue;
+    if (owned >= 0 && (b.owner[r] >= 0) != (owned == 1)) continue;
+    hs.push_back(lw->w->handle_of_row(r));
+  }
   push_group(L, 1, lw->w, hs);
   return 1;
 }
@@ -2145,6 +2184,43 @@ int group_count(lua_State* L) {
   return 1;
 }
 
+// the live balls of a group (deleted ones are skipped), with their world
+std::vector<LBall*> group_balls(lua_State* L, int idx, const char* what) {
+  if (lua_type(L, idx) != LUA_TTABLE) fail(std::string(what) + ": expected a group (got " + describe(L, idx) + ")");
+  std::vector<LBall*> out;
+  const auto n = static_cast<lua_Integer>(lua_rawlen(L, idx));
+  for (lua_Integer i = 1; i <= n; ++i) {
+    lua_rawgeti(L, idx, i);
+    auto* b = static_cast<LBall*>(luaL_testudata(L, -1, kBallMT));
+    lua_pop(L, 1);
+    if (!b) fail(strf("%s: group element %lld is not a ball", what, static_cast<long long>(i)));
+    if (b->w->alive(b->h)) out.push_back(b);
+  }
+  return out;
+}
+
+int group_mass(lua_State* L) {
+  double m = 0;
+  for (LBall* b : group_balls(L, 1, "group:mass")) m += b->w->balls().mass[b->w->row(b->h)];
+  lua_pushnumber(L, m);
+  return 1;
+}
+
+int group_delete(lua_State* L) {
+  for (LBall* b : group_balls(L, 1, "group:delete")) b->w->delete_ball(b->h);
+  return 0;
+}
+
+int group_set_material(lua_State* L) {
+  const auto balls = group_balls(L, 1, "group:set_material");
+  if (balls.empty()) return 0;
+  World& w = *balls.front()->w;
+  const std::int32_t m = to_material(L, 2, w, "group:set_material");
+  if (m == 0) fail("group:set_material: material 'rigid' is for walls");
+  for (LBall* b : balls) w.set_ball_material(b->h, m);
+  return 0;
+}
+
 int l_help(lua_State* L) {
   const char* topic = lua_tostring(L, 1);
   lua_pushstring(L, help_text(topic ? topic : "").c_str());
@@ -2223,7 +2299,8 @@ void open_scree(lua_State* L, RunContext* ctx) {
   lua_getfield(L, -1, "methods");
   lua_setfield(L, -2, "__index");
   lua_pop(L, 1);
-  make_meta(L, kGroupMT, {}, {{"count", group_count}});
+  make_meta(L, kGroupMT, {}, {{"count", group_count}, {"mass", guarded<group_mass>}, {"delete", guarded<group_delete>},
+                              {"set_material", guarded<group_set_material>}});
   luaL_getmetatable(L, kGroupMT);
   lua_getfield(L, -1, "methods");
   lua_setfield(L, -2, "__index");

@@ -319,7 +319,17 @@ const std::vector<CallSpec>& calls() {
       {"critical_dt", "w:critical_dt() -> dt, info",
        "Critical step without the safety factor; info = { ball = id, material, other, mode = \"normal\"|\"shear\", stiffness }.", {}},
       {"delete", "w:delete(ball | group)", "Remove balls at the start of the next step.", {}},
-      {"balls", "w:balls() -> group", "A group of every ball.", {}},
+      {"balls", "w:balls{ ... } -> group",
+       "A group of balls: every ball, or those passing the filters. A group is a sequence of ball handles "
+       "(#g, g[i], ipairs) with methods g:count(), g:mass() (kg, live balls), g:delete() (at the next step), "
+       "g:set_material(m) (the mass follows the new density). w:generate returns the group it made, so a "
+       "generation call tags its balls.",
+       {
+           {"region", T::table, false, 0, 0, false, false, "{ min = vec3, max = vec3 }: centres inside the box"},
+           {"sphere", T::table, false, 0, 0, false, false, "{ center = vec3, radius = r }: centres inside the sphere"},
+           {"material", T::material, false, 0, 0, false, false, "balls of this material"},
+           {"clumped", T::boolean, false, 0, 0, false, false, "true: clump members only; false: free balls only"},
+       }},
       {"unbalanced", "w:unbalanced() -> ratio", "The mean unbalanced-force ratio of the last step.", {}},
       {"summary", "w:summary() -> { kinetic_translation, kinetic_rotation, com, max_z, mass, coordination }",
        "Bulk figures of the balls: kinetic energies (J), centre of mass (m), highest centre (m), total mass (kg), "

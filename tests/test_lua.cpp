@@ -326,3 +326,24 @@ TEST_CASE("checkpoint and restore from Lua (issue 5)", "[lua][io]") {
   r = run_script(head + "local w2 = scree.restore('missing.h5')\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: checkpoint 'out/missing.h5': no such file"));
 }
+
+TEST_CASE("groups: filters, count, mass, set_material, delete (issue 5)", "[lua]") {
+  const std::string head(kHead);
+  const Result r = run_script(head +
+                              "local heavy = w:material{ name = 'heavy', density = 5300, kn = 1e6 }\n"
+                              "local g = w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, radius = 0.01, count = 400 }\n"
+                              "local low = w:balls{ region = { min = {0,0,0}, max = {1,1,0.5} } }\n"
+                              "local n_low = #low\n"
+                              "for _, b in ipairs(low) do assert(b.pos.z <= 0.5) end\n"
+                              "local m1 = low:mass()\n"
+                              "low:set_material(heavy)\n"
+                              "print('ratio', string.format('%.6f', low:mass() / m1), #w:balls{ material = heavy } == n_low)\n"
+                              "local s = w:balls{ sphere = { center = {0.5,0.5,0.5}, radius = 0.3 } }\n"
+                              "for _, b in ipairs(s) do assert((b.pos - scree.vec3(0.5,0.5,0.5)):norm() <= 0.3) end\n"
+                              "g:delete()\n"
+                              "w:run{ steps = 1 }\n"
+                              "print('left', w.ball_count, #w:balls{ clumped = true })\n");
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("ratio\t2.000000\ttrue"));
+  REQUIRE_THAT(r.out, Catch::Contains("left\t0\t0"));
+}
