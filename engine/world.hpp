@@ -128,6 +128,7 @@ struct CableSpec {
   Vec3 anchor = Vec3::Zero();  ///< world
   double stiffness = 0;        ///< N/m
   double speed = 0;            ///< reel-in speed, m/s
+  double damping = 0;          ///< critical-damping ratio zeta of a dashpot beside the spring (with the body's mass)
 };
 
 /// The energy budget (w:energy()). friction, damping and boundary accumulate from the moment

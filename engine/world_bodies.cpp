@@ -136,6 +136,8 @@ std::size_t World::add_cable(const CableSpec& s) {
   c.anchor = s.anchor;
   c.stiffness = s.stiffness;
   c.speed = s.speed;
+  if (!(s.damping >= 0) || !std::isfinite(s.damping)) throw Error(strf("cable: damping must be >= 0 (got %g)", s.damping));
+  c.damping = 2 * s.damping * std::sqrt(s.stiffness * b.rb.mass());
   c.hitch = b.to_world(s.hitch);
   c.length = (c.anchor - c.hitch).norm();
   if (!(c.length > 0)) throw Error("cable: the anchor coincides with the hitch point");
@@ -451,7 +453,21 @@ void World::body_loads(double dt_hist) {
     const Vec3 d = c.anchor - hitch;
     c.length = d.norm();
     const double stretch = c.length - c.rest;
-    c.tension = stretch > 0 ? c.stiffness * stretch : 0.0;
+    // a dashpot beside the spring acts on the stretch rate (hitch moving away, reel pulling in),
+    // only while stretched, and never pushes
+    double dash = 0;
+    if (stretch > 0 && c.damping > 0 && c.length > 0) {
+      const Vec3 vh = b.rb.vel() + b.rb.spin().cross(hitch - b.rb.pos());
+      const double rate = -vh.dot(d / c.length) + c.speed;
+      dash = c.damping * rate;
+    }
+    c.tension = stretch > 0 ? std::max(0.0, c.stiffness * stretch + dash) : 0.0;
+    if (acc_.tracking && dt_hist > 0 && stretch > 0 && c.damping > 0) {
+      // what the dashpot takes: its force (tension less the spring's, also while the two cancel) x rate
+      const Vec3 vh = b.rb.vel() + b.rb.spin().cross(hitch - b.rb.pos());
+      const double rate = -vh.dot(d / c.length) + c.speed;
+      acc_.damping += (c.tension - c.stiffness * stretch) * rate * dt_hist;
+    }
     c.force = c.length > 0 ? Vec3(c.tension * d / c.length) : Vec3::Zero();
     c.hitch = hitch;
     if (dt_hist > 0) {

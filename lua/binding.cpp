@@ -1623,6 +1623,7 @@ int w_cable(lua_State* L) {
   s.anchor = opt_vec(L, 2, "anchor", Vec3::Zero(), "cable");
   s.stiffness = opt_num(L, 2, "stiffness", 0);
   s.speed = opt_num(L, 2, "speed", 0);
+  s.damping = opt_num(L, 2, "damping", 0);
   const std::size_t idx = lw->w->add_cable(s);
   push_child(L, kCableMT, 1, LCable{lw->w, idx});
   return 1;

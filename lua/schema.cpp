@@ -176,6 +176,8 @@ const std::vector<CallSpec>& calls() {
            {"anchor", T::vec3, true, 0, 0, false, false, "the fixed end (the drag origin), world, m"},
            {"stiffness", T::number, true, 0, kI, true, false, "N/m"},
            {"speed", T::number, false, -kI, kI, false, false, "reel-in speed, m/s (default 0)"},
+           {"damping", T::number, false, 0, kI, false, false,
+            "critical-damping ratio of a dashpot beside the spring, c = 2 zeta sqrt(k m_body) (default 0: the thesis's pure spring)"},
        }},
       {"measure", "w:measure{ mesh = m } -> measure",
        "Count the balls whose centres lie inside a closed mesh (thesis §3.3), moving with it. Reading a field "

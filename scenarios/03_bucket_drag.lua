@@ -5,7 +5,8 @@
 -- cable, the pitch, the cg height, the work done and the mass inside the bucket (§3.3).
 --
 --   scree run scenarios/03_bucket_drag.lua [--set small=1] [--set speed=0.2] [--set kn=1e6]
---                                          [--set distance=0.4] [--set planar=1] [--threads 2]
+--                                          [--set distance=0.4] [--set planar=1] [--set cable_damping=0]
+--                                          [--threads 2]
 --
 -- Bucket frame (the mesh frame): origin at the centre of the lip, x forward (the drag direction),
 -- y across, z up. Appendix A gives the CAD model's values with x across, y up and z forward; here
@@ -16,6 +17,7 @@ local speed = scree.args.speed or 0.2
 local kn = scree.args.kn or 1e6              -- softened from the thesis's 1e7 (table 4.1 trade) to run in minutes
 local distance = scree.args.distance or (small and 0.15 or 0.4)
 local planar = scree.args.planar ~= 0        -- symmetry: no sideways motion, roll or yaw (default on)
+local cable_damping = scree.args.cable_damping or 0   -- 0: the thesis's pure springs (§3.2); 0.5 calms the stick-slip
 
 -- bed and bucket sizes, m
 local L, W, H, A = 0.285, 0.25, 0.165, 0.06  -- floor length, width, side height, set-back of the sides' top front corner
@@ -105,7 +107,8 @@ print(string.format("bucket: %d triangles, measure volume %.2f L, cg at (%.3f, %
 local cables = {}
 for k, s in ipairs({ -HITCH_Y, HITCH_Y }) do
   local hitch = { -0.01, s, HITCH_Z }
-  cables[k] = w:cable{ body = bucket, hitch = hitch, anchor = { lip[1] + 2.0, s, lip[3] + HITCH_Z }, stiffness = 2e5, speed = 0 }
+  cables[k] = w:cable{ body = bucket, hitch = hitch, anchor = { lip[1] + 2.0, s, lip[3] + HITCH_Z }, stiffness = 2e5, speed = 0,
+                       damping = cable_damping }
 end
 
 -- pictures beside the .h5 file: a side view cut at the symmetry plane y = 0 (the near half hidden),

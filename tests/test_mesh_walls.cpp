@@ -401,3 +401,52 @@ TEST_CASE("a body and a ball collide elastically: momentum, angular momentum and
   // friction acts (an oblique impact), so kinetic energy falls by what friction took
   CHECK(e.kinetic + e.friction == Approx(e0).epsilon(1e-3));
 }
+
+TEST_CASE("a damped cable: the stretch follows the damped oscillator, the budget closes", "[bodies]") {
+  // u = s t - x obeys u'' + 2 zeta w u' + w^2 u = 0 while stretched: u = (s/w_d) e^{-zeta w t} sin(w_d t)
+  const double m = 2.0, k = 800.0, s = 0.3, zeta = 0.3;
+  const double om = std::sqrt(k / m), wd = om * std::sqrt(1 - zeta * zeta);
+  auto run = [&](double dt, Energy* budget) {
+    World w = make_world(dt);
+    w.enable_energy();
+    BodySpec bs;
+    bs.mass = m;
+    bs.inertia = Mat3(Vec3(0.1, 0.1, 0.1).asDiagonal());
+    const std::size_t bi = w.add_body(bs);
+    CableSpec cs;
+    cs.body = static_cast<std::int32_t>(bi);
+    cs.anchor = Vec3(5, 0, 0);
+    cs.stiffness = k;
+    cs.speed = s;
+    cs.damping = zeta;
+    w.add_cable(cs);
+    double worst = 0;
+    // compare while the closed-form force k u + c u' stays a pull (a cable cannot push: after
+    // that the tension is clipped at zero and the motion leaves the linear oscillator)
+    for (;;) {
+      w.step();
+      const double t = w.time();
+      const double ex = std::exp(-zeta * om * t);
+      const double u_exact = s / wd * ex * std::sin(wd * t);
+      const double du_exact = s * ex * (std::cos(wd * t) - zeta * om / wd * std::sin(wd * t));
+      if (k * u_exact + 2 * zeta * std::sqrt(k * m) * du_exact <= 0) break;
+      const double u = s * t - w.bodies()[bi].rb.pos().x();
+      worst = std::max(worst, std::abs(u - u_exact));
+      REQUIRE(w.cables()[0].tension >= 0);
+    }
+    if (budget) {
+      for (int i = 0; i < 20000; ++i) w.step();  // through the slack phase
+      *budget = w.energy();
+    }
+    return worst;
+  };
+  Energy e;
+  const double dt = 1e-4;
+  const double e1 = run(dt, &e), e2 = run(dt / 2, nullptr);
+  // the dashpot reads the velocity after the first half kick, so the error is first order in
+  // zeta w dt: within a few times pi zeta w dt of the amplitude, and halving dt halves it
+  CHECK(e1 < 10 * kPi * zeta * om * dt * s / om);
+  CHECK(e1 / e2 == Approx(2).margin(0.3));
+  CHECK(e.damping > 0);
+  CHECK(e.kinetic + e.strain + e.damping - e.boundary == Approx(0).margin(1e-3 * e.boundary));
+}

@@ -50,6 +50,7 @@ struct Cable {
   Vec3 anchor = Vec3::Zero();       ///< world
   double stiffness = 0;             ///< N/m
   double speed = 0;                 ///< reel-in speed, m/s
+  double damping = 0;               ///< dashpot coefficient c = 2 zeta sqrt(k m_body), N s/m (0: the thesis's spring)
   double rest = 0;                  ///< unstretched length now, m
   // state after the last force evaluation
   Vec3 hitch = Vec3::Zero();        ///< hitch point, world
