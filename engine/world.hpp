@@ -108,6 +108,7 @@ struct ClumpSpec {
   std::int32_t material = -1;
   Vec3 vel = Vec3::Zero();
   Vec3 spin = Vec3::Zero();             ///< world frame, rad/s
+  double scale = 1;                     ///< the template's lengths times this
 };
 
 /// A clump in the world: a rigid body whose member spheres are ordinary ball rows (owner = its
@@ -178,6 +179,8 @@ class World {
   bool alive(Handle h) const;
   /// The handle of the ball in a row.
   Handle handle_of_row(std::size_t row) const;
+  /// The current handle of a slot (e.g. a clump member's).
+  Handle handle_of_slot(std::int32_t slot) const { return Handle{slot, gen_of_slot_[static_cast<std::size_t>(slot)]}; }
   /// Remove a ball at the start of the next step.
   void delete_ball(Handle h);
   /// Give a ball another material; its mass and inertia follow the new density.

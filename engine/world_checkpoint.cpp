@@ -124,6 +124,7 @@ void World::save_state(std::vector<unsigned char>& out) const {
     w.put(t.props.inertia);
     w.put(t.props.error);
     w.put_str(t.props.method);
+    w.put(t.bound);
   }
   w.put<std::uint64_t>(clumps_.size());
   for (const Clump& c : clumps_) {
@@ -276,6 +277,7 @@ void World::load_state(const std::vector<unsigned char>& in, const std::string& 
     t.props.inertia = r.get<Mat3>();
     t.props.error = r.get<double>();
     t.props.method = r.get_str();
+    t.bound = r.get<double>();
     templates_.push_back(std::move(t));
   }
   const auto ncl = r.get<std::uint64_t>();

@@ -15,6 +15,8 @@ std::size_t World::add_clump_template(const ClumpTemplate& t) {
     if (o.name == t.name) throw Error("clump_template: a template named '" + t.name + "' exists already");
   ClumpTemplate c = t;
   c.props = union_properties(c.spheres);  // validates the spheres
+  c.bound = 0;
+  for (const auto& s : c.spheres) c.bound = std::max(c.bound, (Vec3(s[0], s[1], s[2]) - c.props.centroid).norm() + s[3]);
   templates_.push_back(std::move(c));
   return templates_.size() - 1;
 }
@@ -28,18 +30,20 @@ std::size_t World::add_clump(const ClumpSpec& s) {
   Clump c;
   c.tmpl = s.tmpl;
   c.id = static_cast<std::int64_t>(clumps_.size()) + 1;
-  c.rb = RigidBody(rho * t.props.volume, rho * t.props.inertia, s.pos, s.orientation);
+  if (!(s.scale > 0) || !std::isfinite(s.scale)) throw Error(strf("clump: scale must be > 0 (got %g)", s.scale));
+  const double k = s.scale;
+  c.rb = RigidBody(rho * t.props.volume * k * k * k, rho * t.props.inertia * (k * k * k * k * k), s.pos, s.orientation);
   c.rb.set_vel(s.vel);
   c.rb.set_spin(s.spin);
   const auto ci = static_cast<std::int32_t>(clumps_.size());
   for (const auto& sp : t.spheres) {
     BallSpec b;
-    b.radius = sp[3];
+    b.radius = k * sp[3];
     b.material = s.material;
     const Handle h = add_ball(b);
     balls_.owner[row(h)] = ci;
     c.slots.push_back(h.slot);
-    c.local.push_back(Vec3(sp[0], sp[1], sp[2]) - t.props.centroid);
+    c.local.push_back(k * (Vec3(sp[0], sp[1], sp[2]) - t.props.centroid));
   }
   clumps_.push_back(std::move(c));
   place_members(clumps_.back(), true);

@@ -133,6 +133,14 @@ struct LWall {
   World* w;
   std::size_t idx;
 };
+struct LTemplate {
+  World* w;
+  std::size_t idx;
+};
+struct LClump {
+  World* w;
+  std::size_t idx;
+};
 struct LSeries {
   RunContext* ctx;
   int id;
@@ -694,6 +702,27 @@ int w_generate(lua_State* L) {
   lua_pop(L, 1);
   s.material = opt_mat(L, 2, "material", *lw->w, -1, "generate");
   if (s.material == 0) fail("generate: material 'rigid' is for walls");
+  if (has(L, 2, "shapes")) {
+    // { {template, fraction}, ... }: clumps instead of balls
+    lua_getfield(L, 2, "shapes");
+    for (lua_Integer k = 1; k <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++k) {
+      lua_rawgeti(L, -1, k);
+      if (lua_type(L, -1) != LUA_TTABLE || lua_rawlen(L, -1) != 2)
+        fail(strf("generate: shapes[%lld] must be { template, fraction }", static_cast<long long>(k)));
+      lua_rawgeti(L, -1, 1);
+      std::int32_t t = -1;
+      if (auto* tp = static_cast<LTemplate*>(luaL_testudata(L, -1, kTemplateMT))) t = static_cast<std::int32_t>(tp->idx);
+      else if (lua_type(L, -1) == LUA_TSTRING)
+        for (std::size_t q = 0; q < lw->w->clump_templates().size(); ++q)
+          if (lw->w->clump_templates()[q].name == lua_tostring(L, -1)) t = static_cast<std::int32_t>(q);
+      if (t < 0) fail(strf("generate: shapes[%lld][1] must be a clump template or the name of one (got ", static_cast<long long>(k)) + describe(L, -1) + ")");
+      lua_rawgeti(L, -2, 2);
+      if (lua_type(L, -1) != LUA_TNUMBER) fail(strf("generate: shapes[%lld][2] must be a number fraction", static_cast<long long>(k)));
+      s.shapes.emplace_back(t, lua_tonumber(L, -1));
+      lua_pop(L, 3);
+    }
+    lua_pop(L, 1);
+  }
   const bool by_radius = has(L, 2, "radius"), by_psd = has(L, 2, "psd");
   if (by_radius == by_psd) fail("generate: give exactly one of radius and psd");
   if (by_psd) {
@@ -740,6 +769,14 @@ int w_generate(lua_State* L) {
   push_group(L, 1, lw->w, r.balls);
   lua_pushnumber(L, r.porosity);
   lua_setfield(L, -2, "porosity");
+  if (!r.clumps.empty()) {
+    lua_createtable(L, static_cast<int>(r.clumps.size()), 0);
+    for (std::size_t k = 0; k < r.clumps.size(); ++k) {
+      push_child(L, kClumpMT, 1, LClump{lw->w, r.clumps[k]});
+      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+    }
+    lua_setfield(L, -2, "clumps");
+  }
   if (s.psd) {
     // { {size, target, produced}, ... } and the worst deviation, also logged
     lua_createtable(L, static_cast<int>(r.psd_table.size()), 0);
@@ -1691,14 +1728,6 @@ int measure_index(lua_State* L) {
 
 // ---------------------------------------------------------------- clumps
 
-struct LTemplate {
-  World* w;
-  std::size_t idx;
-};
-struct LClump {
-  World* w;
-  std::size_t idx;
-};
 
 int w_clump_template(lua_State* L) {
   LWorld* lw = check_world(L, 1);
@@ -1740,6 +1769,7 @@ int template_index(lua_State* L) {
   else if (k == "inertia") push_mat3(L, t.props.inertia);
   else if (k == "error") lua_pushnumber(L, t.props.error);
   else if (k == "method") lua_pushstring(L, t.props.method.c_str());
+  else if (k == "bound") lua_pushnumber(L, t.bound);
   else fail("clump template has no field '" + k + "' (fields: name, count, volume, centroid, inertia (unit density), error, method)");
   return 1;
 }
@@ -1781,8 +1811,45 @@ int w_clump(lua_State* L) {
   lua_pop(L, 1);
   s.vel = opt_vec(L, 2, "vel", Vec3::Zero(), "clump");
   s.spin = opt_vec(L, 2, "spin", Vec3::Zero(), "clump");
+  s.scale = opt_num(L, 2, "scale", 1.0);
   const std::size_t idx = w.add_clump(s);
   push_child(L, kClumpMT, 1, LClump{lw->w, idx});
+  return 1;
+}
+
+// The four rock shapes of thesis §5.1 (fig. 5.1) as clump templates, each with a bounding
+// diameter of 1 (scale them with w:clump{ scale = } or let w:generate size them)
+int w_rock_shapes(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  struct Shape {
+    const char* name;
+    std::vector<std::array<double, 4>> spheres;
+  };
+  const std::vector<Shape> shapes = {
+      // 1: long, sides in a ratio above 2
+      {"elongated", {{{-0.3, 0, 0, 0.18}}, {{-0.1, 0, 0, 0.2}}, {{0.1, 0, 0, 0.2}}, {{0.3, 0, 0, 0.18}}}},
+      // 2: a pyramid: a wide base of three and an apex
+      {"pyramid", {{{0.22, 0, -0.1, 0.2}}, {{-0.11, 0.19, -0.1, 0.2}}, {{-0.11, -0.19, -0.1, 0.2}}, {{0, 0, 0.18, 0.16}}}},
+      // 3: flat: length / width < 2, height / length < 0.5
+      {"flat", {{{-0.2, -0.14, 0, 0.15}}, {{0.2, -0.14, 0, 0.15}}, {{-0.2, 0.14, 0, 0.15}}, {{0.2, 0.14, 0, 0.15}}, {{0, 0, 0, 0.15}}}},
+      // 4: round, slightly out of true
+      {"round", {{{-0.06, 0, 0, 0.42}}, {{0.06, 0.02, 0, 0.42}}}},
+  };
+  lua_newtable(L);
+  for (const Shape& sh : shapes) {
+    ClumpTemplate t;
+    t.name = sh.name;
+    t.spheres = sh.spheres;
+    // normalise the bounding diameter to 1
+    const UnionProperties u = union_properties(t.spheres, 64);
+    double bound = 0;
+    for (const auto& sp : t.spheres) bound = std::max(bound, (Vec3(sp[0], sp[1], sp[2]) - u.centroid).norm() + sp[3]);
+    for (auto& sp : t.spheres)
+      for (double& v : sp) v *= 0.5 / bound;
+    const std::size_t idx = lw->w->add_clump_template(t);
+    push_child(L, kTemplateMT, 1, LTemplate{lw->w, idx});
+    lua_setfield(L, -2, sh.name);
+  }
   return 1;
 }
 
@@ -2260,6 +2327,7 @@ void open_scree(lua_State* L, RunContext* ctx) {
              {"measure", guarded<w_measure>},
              {"clump_template", guarded<w_clump_template>},
              {"clump", guarded<w_clump>},
+             {"rock_shapes", guarded<w_rock_shapes>},
              {"checkpoint", guarded<w_checkpoint>},
              {"run", guarded<w_run>},
              {"solve", guarded<w_solve>},

@@ -110,6 +110,9 @@ const std::vector<CallSpec>& calls() {
             "sieve data { {size, passing}, ... }: diameters (m) increasing, cumulative fractions passing ending at 1, "
             "interpolated linearly between sizes (thesis §5.3); the group gets psd = { {size, target, produced}, ... } "
             "and psd_error (the largest deviation)"},
+           {"shapes", T::table, false, 0, 0, false, false,
+            "{ {template, fraction}, ... }: clumps instead of balls, templates by number fraction (summing to 1), the drawn "
+            "size their bounding diameter, orientations random; needs count; the group (of member balls) gets clumps = { ... }"},
            {"basis", T::string, false, 0, 0, false, false,
             "\"number\" (default: fractions of the particle count, as the thesis used them) or \"mass\" (a sieve analysis)"},
            {"count", T::integer, false, 0, 1e9, false, false, "number of balls"},
@@ -210,7 +213,13 @@ const std::vector<CallSpec>& calls() {
            {"orientation", T::any, false, 0, 0, false, false, "unit quaternion {w, x, y, z} (template -> world) or \"random\" (seeded)"},
            {"vel", T::vec3, false, 0, 0, false, false, "initial velocity, m/s"},
            {"spin", T::vec3, false, 0, 0, false, false, "initial angular velocity, world frame, rad/s"},
+           {"scale", T::number, false, 0, kI, true, false, "the template's lengths times this (default 1)"},
        }},
+      {"rock_shapes", "w:rock_shapes() -> { elongated, pyramid, flat, round }",
+       "Define the four crushed-rock shapes of thesis §5.1 as clump templates (named elongated, pyramid, flat and "
+       "round), each with a bounding diameter of 1 m so that a size from w:generate or a clump's scale is its "
+       "bounding diameter.",
+       {}},
       {"checkpoint", "w:checkpoint(file) -> path",
        "Save the complete state: balls, materials and the pair table, planes, meshes, bodies, cables, measures, "
        "clumps, the neighbour list with every contact history, the energy terms and the random generator, so that "

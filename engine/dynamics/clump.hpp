@@ -31,6 +31,7 @@ struct ClumpTemplate {
   std::string name;
   std::vector<std::array<double, 4>> spheres;  ///< x, y, z, r in the template frame
   UnionProperties props;
+  double bound = 0;  ///< radius of the smallest sphere about the centroid that holds every member, m
 };
 
 }  // namespace scree

@@ -26,6 +26,16 @@ GenerateResult generate_balls(World& w, const GenerateSpec& spec_in) {
   if (2 * s.rmax > ext.minCoeff())
     throw Error(strf("generate: balls of radius %g do not fit in a region %g wide", s.rmax, ext.minCoeff()));
   if (s.material <= 0 || s.material >= w.materials().size()) throw Error("generate: unknown material");
+  if (!s.shapes.empty()) {
+    if (s.count < 0) throw Error("generate: shapes need count = N (porosity counts balls, not clumps)");
+    double sum = 0;
+    for (const auto& [t, f] : s.shapes) {
+      if (t < 0 || static_cast<std::size_t>(t) >= w.clump_templates().size()) throw Error("generate: unknown clump template in shapes");
+      if (!(f >= 0)) throw Error(strf("generate: shape fractions must be >= 0 (got %g)", f));
+      sum += f;
+    }
+    if (std::abs(sum - 1) > 1e-9) throw Error(strf("generate: shape fractions must sum to 1 (they sum to %.6g)", sum));
+  }
   std::mt19937_64& rng = w.rng();
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   const double vol_region = ext.x() * ext.y() * ext.z();
@@ -117,6 +127,50 @@ GenerateResult generate_balls(World& w, const GenerateSpec& spec_in) {
                        placed.size(), radii.size(), static_cast<long long>(out.attempts), 1 - solid / vol_region));
     }
   }
+  // with a psd: the produced distribution at each sieve size, on the basis the target was given in
+  // (for clumps: of their bounding diameters)
+  auto report_psd = [&]() {
+    if (!s.psd) return;
+    double total = 0;
+    for (const Placed& q : placed) total += s.psd->by_mass() ? q.r * q.r * q.r : 1.0;
+    for (const auto& [d, f] : s.psd->points()) {
+      double below = 0;
+      for (const Placed& q : placed)
+        if (2 * q.r <= d * (1 + 1e-12)) below += s.psd->by_mass() ? q.r * q.r * q.r : 1.0;
+      const double produced = total > 0 ? below / total : 0.0;
+      out.psd_table.push_back({d, f, produced});
+      out.psd_worst = std::max(out.psd_worst, std::abs(produced - f));
+    }
+  };
+  report_psd();
+  if (!s.shapes.empty()) {
+    // a clump in each placed bounding sphere: template by number fraction, random orientation
+    solid = 0;
+    for (const Placed& q : placed) {
+      double u = uni(rng), acc = 0;
+      std::size_t k = 0;
+      for (; k + 1 < s.shapes.size(); ++k) {
+        acc += s.shapes[k].second;
+        if (u < acc) break;
+      }
+      const ClumpTemplate& t = w.clump_templates()[static_cast<std::size_t>(s.shapes[k].first)];
+      const double u1 = uni(rng), u2 = uni(rng), u3 = uni(rng);
+      ClumpSpec cs;
+      cs.tmpl = s.shapes[k].first;
+      cs.material = s.material;
+      cs.pos = q.p;
+      cs.vel = s.vel;
+      cs.scale = q.r / t.bound;
+      cs.orientation = Quat(std::sqrt(u1) * std::cos(2 * kPi * u3), std::sqrt(1 - u1) * std::sin(2 * kPi * u2),
+                            std::sqrt(1 - u1) * std::cos(2 * kPi * u2), std::sqrt(u1) * std::sin(2 * kPi * u3));
+      const std::size_t ci = w.add_clump(cs);
+      out.clumps.push_back(ci);
+      for (std::int32_t slot : w.clumps()[ci].slots) out.balls.push_back(w.handle_of_slot(slot));
+      solid += t.props.volume * cs.scale * cs.scale * cs.scale;
+    }
+    out.porosity = 1 - solid / vol_region;
+    return out;
+  }
   // add them in placement order
   out.balls.reserve(placed.size());
   for (const Placed& q : placed) {
@@ -128,19 +182,6 @@ GenerateResult generate_balls(World& w, const GenerateSpec& spec_in) {
     out.balls.push_back(w.add_ball(bs));
   }
   out.porosity = 1 - solid / vol_region;
-  if (s.psd) {
-    // the produced distribution at each sieve size, on the basis the target was given in
-    double total = 0;
-    for (const Placed& q : placed) total += s.psd->by_mass() ? q.r * q.r * q.r : 1.0;
-    for (const auto& [d, f] : s.psd->points()) {
-      double below = 0;
-      for (const Placed& q : placed)
-        if (2 * q.r <= d * (1 + 1e-12)) below += s.psd->by_mass() ? q.r * q.r * q.r : 1.0;
-      const double produced = total > 0 ? below / total : 0.0;
-      out.psd_table.push_back({d, f, produced});
-      out.psd_worst = std::max(out.psd_worst, std::abs(produced - f));
-    }
-  }
   return out;
 }
 
