@@ -313,6 +313,7 @@ CriticalStep World::critical_step() {
       best.body = static_cast<std::int32_t>(bi);
     }
   }
+  if (!bonds_.empty()) bond_critical_step(best, kn_max, ks_max, damp_n, damp_s);
   return best;
 }
 
@@ -328,6 +329,11 @@ void World::recompute_dt() {
     if (nd != dt_ && c.body >= 0)
       log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by the cables of body %d (%.4g N/m in all)", nd,
                                     opt_.safety, c.dt, c.body + 1, c.stiffness));
+    else if (nd != dt_ && c.bond >= 0)
+      log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by ball %lld (%s) and its bond %lld, %s stiffness %.4g %s",
+                                    nd, opt_.safety, c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
+                                    static_cast<long long>(c.bond), c.rotational ? "rotational" : "translational", c.stiffness,
+                                    c.rotational ? "N m/rad" : "N/m"));
     else if (nd != dt_ && c.stiffness == 0)
       log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): the Rayleigh time of ball %lld (%s)", nd, opt_.safety, c.dt,
                                     static_cast<long long>(c.ball_id), mats_[c.material].name.c_str()));
@@ -367,6 +373,7 @@ void World::apply_edits() {
     free_slots_.push_back(slot);
   }
   pending_delete_.clear();
+  if (!bonds_.empty()) remove_dead_bonds();
   list_valid_ = false;
   forces_valid_ = false;
   dt_dirty_ = true;
@@ -755,6 +762,11 @@ void World::compute_forces(double dt_hist) {
     phase.emplace(times_, Phase::mesh_contacts);
     mesh_forces(dt_hist);
   }
+  if (!bonds_.empty()) {
+    phase.emplace(times_, Phase::bonds);
+    bond_forces(dt_hist);
+    phase.emplace(times_, Phase::gather);
+  }
   if (!bodies_.empty()) body_loads(dt_hist);
   if (!clumps_.empty()) clump_loads();
   // local damping (thesis eq. 2.4.1 per component): opposes each velocity component with a
@@ -1055,6 +1067,7 @@ Energy World::energy() {
     e.gravity -= body.rb.mass() * g.dot(body.rb.pos());
   }
   e.strain += cable_strain_;
+  if (!bonds_.empty()) e.strain += bond_strain();
   if (acc_.tracking) {
     // fold the per-contact accumulators into the totals (histories of separated contacts were
     // already folded when the list was rebuilt)
@@ -1119,6 +1132,12 @@ std::uint64_t World::state_hash() const {
     mix(&balls_.id[i], 8);
   }
   for (const auto& hh : hist_) mix(hh.ft.data(), 24);
+  for (const Bond& b : bonds_) {
+    mix(&b.fn, 8);
+    mix(b.fs.data(), 24);
+    mix(&b.mt, 8);
+    mix(b.mb.data(), 24);
+  }
   return h;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/collision/neighbors.hpp"
+#include "engine/contact/bond.hpp"
 #include "engine/contact/frame.hpp"
 #include "engine/core/timer.hpp"
 #include "engine/core/types.hpp"
@@ -151,6 +152,7 @@ struct CriticalStep {
   bool rotational = false;     ///< limited by the rotational (shear) mode
   double stiffness = 0;        ///< that contact's stiffness, N/m
   std::int32_t body = -1;      ///< limited by the cables of this body instead
+  std::int64_t bond = -1;      ///< limited by this bond (its stiffness added to the pair's contact)
 };
 
 /// A callback schedule: every `steps` steps, or every `time` seconds of simulated time.
@@ -202,6 +204,20 @@ class World {
   const std::vector<Clump>& clumps() const { return clumps_; }
   /// Call after writing a clump's state directly: moves its members.
   void touch_clumps();
+
+  // bonds (world_bonds.cpp)
+  /// Bond two balls that touch (or are within spec.gap); returns the bond id.
+  std::int64_t add_bond(Handle a, Handle b, const BondSpec& spec);
+  /// Bond every pair that touches within spec.gap (of `group` only, when given) and is not
+  /// bonded yet; returns the number of new bonds.
+  std::size_t bond_all(const BondSpec& spec, const std::vector<Handle>* group = nullptr);
+  /// The intact bonds, in ascending id.
+  const std::vector<Bond>& bonds() const { return bonds_; }
+  /// An intact bond by id, or nullptr when it broke or was removed with a ball.
+  const Bond* find_bond(std::int64_t id) const;
+  const std::vector<BondBreak>& bond_breaks() const { return bond_breaks_; }
+  /// Strain energy released by broken bonds since energy tracking started, J (in Energy::damping).
+  double bond_energy_released() const { return bond_released_; }
 
   // meshes, bodies, cables, measures
   std::size_t add_mesh(const MeshSpec& spec);
@@ -288,6 +304,12 @@ class World {
   void mesh_forces(double dt_history);
   void body_loads(double dt_history);
   double mesh_displacement() const;
+  // bonds (world_bonds.cpp)
+  void bond_forces(double dt_history);
+  void remove_dead_bonds();
+  void bond_critical_step(CriticalStep& best, const std::vector<double>& kn_max, const std::vector<double>& ks_max,
+                          const std::vector<double>& damp_n, const std::vector<double>& damp_s) const;
+  double bond_strain() const;
   // clumps (world_clumps.cpp)
   double move_clumps(double dt, bool first_half);
   void place_members(Clump& c, bool positions);
@@ -354,6 +376,17 @@ class World {
   double max_rel_overlap_ = 0;
   double max_disp2_ = 0;          // largest squared displacement since the last build (from the drift)
   std::size_t first_bad_ = 0;     // first row with a non-finite state, or n
+
+  // bonds, in ascending id; loads of the last evaluation (per bond) and the break log
+  std::vector<Bond> bonds_;
+  struct BondLoad {
+    Vec3 f, ta, tb;
+    bool broke;
+  };
+  std::vector<BondLoad> bond_load_;
+  std::vector<BondBreak> bond_breaks_;
+  std::int64_t next_bond_id_ = 1;
+  double bond_released_ = 0;
 
   std::vector<ClumpTemplate> templates_;
   std::vector<Clump> clumps_;

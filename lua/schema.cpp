@@ -209,6 +209,48 @@ const std::vector<CallSpec>& calls() {
            {"vel", T::vec3, false, 0, 0, false, false, "initial velocity, m/s"},
            {"spin", T::vec3, false, 0, 0, false, false, "initial angular velocity, world frame, rad/s"},
        }},
+      {"bond", "w:bond{ a = ball, b = ball, kind = \"parallel\"|\"contact\", kn = , ks = , strength = { normal = , shear = }, radius = } -> bond",
+       "Bond two touching balls (thesis §2.5.2, PFC style). The bond starts unloaded and acts alongside the contact "
+       "model. Its forces grow incrementally with the relative motion of the contact point: normal force += -K_n "
+       "v_n dt, shear force += -K_s v_t dt; a parallel bond (a cement disk of radius R = radius x the smaller ball "
+       "radius, A = pi R^2, I = pi R^4/4, J = pi R^4/2) has K_n = kn A, K_s = ks A and also twisting and bending "
+       "moments (stiffness ks J, kn I); a contact bond has K_n = kn, K_s = ks and no moments. It breaks when the "
+       "tensile stress -F_n/A + |M_b| R/I exceeds strength.normal or the shear stress |F_s|/A + |M_t| R/J exceeds "
+       "strength.shear (contact bond: tensile force, shear force); the break is logged (w:bond_breaks()) and the "
+       "pair is an ordinary contact again. Bond fields: id, intact, a, b, kind, kn, ks, radius (of the disk, m), "
+       "normal_force (N, > 0 compression), shear_force (vec3, on a), twist (N m), bending (vec3, N m), sigma, tau "
+       "(Pa; contact bond: N), strain (J).",
+       {
+           {"a", T::any, true, 0, 0, false, false, "a ball"},
+           {"b", T::any, true, 0, 0, false, false, "another ball, touching a (within gap)"},
+           {"kind", T::string, false, 0, 0, false, false, "\"parallel\" (default: a cement disk with moments) or \"contact\" (a point of glue)"},
+           {"kn", T::number, true, 0, kI, true, false, "normal stiffness: parallel Pa/m (stress per metre of normal displacement), contact N/m"},
+           {"ks", T::number, true, 0, kI, true, false, "shear stiffness: parallel Pa/m, contact N/m"},
+           {"strength", T::table, false, 0, 0, false, false,
+            "{ normal = , shear = }: tensile and shear strength; parallel: stresses in Pa, contact: forces in N (default: unbreakable)"},
+           {"radius", T::number, false, 0, kI, true, false, "parallel: disk radius as a multiple of the smaller ball radius (default 1)"},
+           {"gap", T::number, false, 0, kI, false, false, "the balls may be this far from touching, m (default 0)"},
+       }},
+      {"bond_all", "w:bond_all{ gap = 0, balls = group, kn = , ks = , ... } -> count",
+       "Bond every pair of balls (of the group, when given) that touch within the gap and are not bonded yet, "
+       "with the options of w:bond; members of one clump are skipped. Returns the number of new bonds. "
+       "w.bonds counts the intact bonds, w.broken_bonds the broken ones.",
+       {
+           {"balls", T::table, false, 0, 0, false, false, "a group or list of balls (default: all)"},
+           {"kind", T::string, false, 0, 0, false, false, "\"parallel\" (default: a cement disk with moments) or \"contact\" (a point of glue)"},
+           {"kn", T::number, true, 0, kI, true, false, "normal stiffness: parallel Pa/m (stress per metre of normal displacement), contact N/m"},
+           {"ks", T::number, true, 0, kI, true, false, "shear stiffness: parallel Pa/m, contact N/m"},
+           {"strength", T::table, false, 0, 0, false, false,
+            "{ normal = , shear = }: tensile and shear strength; parallel: stresses in Pa, contact: forces in N (default: unbreakable)"},
+           {"radius", T::number, false, 0, kI, true, false, "parallel: disk radius as a multiple of the smaller ball radius (default 1)"},
+           {"gap", T::number, false, 0, kI, false, false, "the balls may be this far from touching, m (default 0)"},
+       }},
+      {"bond_breaks", "w:bond_breaks() -> { { step, time, bond, a, b, cause, sigma, tau, energy }, ... }",
+       "The broken bonds in the order they broke: step and time, bond id, ball ids a and b, cause (\"tension\" "
+       "or \"shear\": the larger of sigma / strength.normal and tau / strength.shear), the stresses at breakage "
+       "(contact bond: forces) and the strain energy released (J; counted in w:energy().damping while energy is "
+       "tracked).",
+       {}},
       {"box", "w:box{ ... } -> { walls }",
        "Six planes bounding a box (x-, x+, y-, y+, z-, z+), with any faces left open.",
        {
@@ -252,7 +294,7 @@ const std::vector<CallSpec>& calls() {
        "Bulk figures of the balls: kinetic energies (J), centre of mass (m), highest centre (m), total mass (kg), "
        "ball-ball contacts per ball.",
        {}},
-      {"timers", "w:timers() -> { edits, integrate_positions, neighbors, contact_forces, gather, mesh_contacts, integrate_velocities, checks, callbacks }",
+      {"timers", "w:timers() -> { edits, integrate_positions, neighbors, contact_forces, gather, mesh_contacts, bonds, integrate_velocities, checks, callbacks }",
        "Wall-clock seconds spent in each phase of the step so far (time-stamp counter, calibrated against the steady clock).", {}},
       {"clock", "scree.clock() -> seconds", "Wall-clock seconds (monotonic) for timing a script.", {}},
       {"vec3", "scree.vec3(x, y, z) -> vec3",
