@@ -5,7 +5,7 @@
 
 The tests record each key check when SCREE_VALIDATION_LOG names a file (tests/checks.hpp):
 `case,quantity,expected,measured,tolerance,pass`. This script runs build/tests/scree_tests
-"[physics],[bodies]" with it set, and fills the {{MEASURED}} marker of tools/validation_template.md.
+"[physics],[bodies],[bonds]" with it set, and fills the {{MEASURED}} marker of tools/validation_template.md.
 With --check it only reports whether docs/validation.md matches a fresh run.
 Never type numbers into docs/validation.md: rerun this.
 """
@@ -30,6 +30,7 @@ SECTIONS = [
     ("Walton-Braun", lambda c: c.startswith("WB ")),
     ("Rigid bodies: VALIDATION §6 (tests/test_bodies.cpp)", lambda c: c.startswith("body ")),
     ("Clumps: VALIDATION §7 (tests/test_clumps.cpp)", lambda c: c.startswith("clump ")),
+    ("Bonds: VALIDATION §8 (tests/test_bonds.cpp)", lambda c: c.startswith("bond")),
     ("Linear model, damping, integration, energy (tests/test_physics.cpp)", lambda c: True),
 ]
 
@@ -48,7 +49,7 @@ def run(build):
     with tempfile.TemporaryDirectory() as d:
         log = os.path.join(d, "checks.csv")
         env = dict(os.environ, SCREE_VALIDATION_LOG=log, OMP_NUM_THREADS=os.environ.get("OMP_NUM_THREADS", "2"))
-        r = subprocess.run([exe, "[physics],[bodies]", "--order", "decl"], env=env, cwd=os.path.join(ROOT, build, "tests"),
+        r = subprocess.run([exe, "[physics],[bodies],[bonds]", "--order", "decl"], env=env, cwd=os.path.join(ROOT, build, "tests"),
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         rows = list(csv.reader(open(log))) if os.path.exists(log) else []
     summary = r.stdout.strip().splitlines()[-1] if r.stdout.strip() else ""
