@@ -20,6 +20,8 @@ static_assert(io::kBlittable<Energy>);
 static_assert(io::kBlittable<WorldOptions>);
 static_assert(io::kBlittable<ContactHistory>);
 static_assert(io::kBlittable<ContactAux>);
+static_assert(io::kBlittable<Bond>);
+static_assert(io::kBlittable<BondBreak>);
 
 constexpr std::uint64_t kMagic = 0x5343524545434b31ull;  // "SCREECK1"
 
@@ -184,6 +186,10 @@ void World::save_state(std::vector<unsigned char>& out) const {
   w.put_vec(mesh_contacts_);
   w.put(mesh_strain_);
   w.put(cable_strain_);
+  w.put_vec(bonds_);
+  w.put_vec(bond_breaks_);
+  w.put(next_bond_id_);
+  w.put(bond_released_);
   w.put(acc_);
   std::ostringstream rng;
   rng << rng_;
@@ -349,6 +355,10 @@ void World::load_state(const std::vector<unsigned char>& in, const std::string& 
   r.get_vec(mesh_contacts_);
   mesh_strain_ = r.get<double>();
   cable_strain_ = r.get<double>();
+  r.get_vec(bonds_);
+  r.get_vec(bond_breaks_);
+  next_bond_id_ = r.get<std::int64_t>();
+  bond_released_ = r.get<double>();
   acc_ = r.get<Energy>();
   std::istringstream rng(r.get_str());
   rng >> rng_;

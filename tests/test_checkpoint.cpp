@@ -87,6 +87,17 @@ std::unique_ptr<World> make_scene() {
   c.speed = 0.05;
   w->add_cable(c);
   w->add_measure(static_cast<std::int32_t>(mi));
+  // a few parallel bonds in the lower layer, weak enough that some break when the body lands
+  BondSpec bond;
+  bond.kind = BondKind::parallel;
+  bond.kn = 1e8;
+  bond.ks = 1e8;
+  bond.normal_strength = 3e4;
+  bond.shear_strength = 3e4;
+  bond.gap = 3e-3;
+  std::vector<Handle> first;
+  for (std::size_t i = 0; i < 200; ++i) first.push_back(w->handle_of_row(i));
+  w->bond_all(bond, &first);
   return w;
 }
 
@@ -95,19 +106,21 @@ struct Fingerprint {
   Vec3 body_pos, body_spin, clump_pos;
   Quat clump_q;
   double tension, work, strain, damping, friction, boundary;
-  std::size_t mesh_contacts;
+  std::size_t mesh_contacts, bonds, breaks;
 };
 
 Fingerprint print(World& w) {
   const Energy e = w.energy();
   return {w.state_hash(), w.bodies()[0].rb.pos(), w.bodies()[0].rb.spin(), w.clumps()[2].rb.pos(), w.clumps()[2].rb.orientation(),
-          w.cables()[0].tension, w.cables()[0].work, e.strain, e.damping, e.friction, e.boundary, w.mesh_contact_count()};
+          w.cables()[0].tension, w.cables()[0].work, e.strain, e.damping, e.friction, e.boundary, w.mesh_contact_count(),
+          w.bonds().size(), w.bond_breaks().size()};
 }
 
 bool same(const Fingerprint& a, const Fingerprint& b) {
   return a.hash == b.hash && a.body_pos == b.body_pos && a.body_spin == b.body_spin && a.clump_pos == b.clump_pos &&
          a.clump_q.coeffs() == b.clump_q.coeffs() && a.tension == b.tension && a.work == b.work && a.strain == b.strain &&
-         a.damping == b.damping && a.friction == b.friction && a.boundary == b.boundary && a.mesh_contacts == b.mesh_contacts;
+         a.damping == b.damping && a.friction == b.friction && a.boundary == b.boundary && a.mesh_contacts == b.mesh_contacts &&
+         a.bonds == b.bonds && a.breaks == b.breaks;
 }
 
 }  // namespace
@@ -139,6 +152,7 @@ TEST_CASE("a restored checkpoint continues bit for bit", "[io]") {
   CHECK(c->time() == a->time());
   CHECK(touched > 100);  // the body reached the grains
   CHECK(same(resumed, whole));
+  CHECK(resumed.bonds > 0);
   CHECK(c->measure(0).count == a->measure(0).count);
 }
 
