@@ -970,6 +970,7 @@ int w_balls(lua_State* L) {
   double radius = 0;
   std::int32_t mat = -1;
   int owned = -1;  // -1 any, 0 free balls only, 1 clump members only
+  std::int32_t tmpl = -1;  // members of clumps of this template
   if (!lua_isnoneornil(L, 2)) {
     check_opts(L, 2, spec_of("balls"));
     if (has(L, 2, "region")) {
@@ -989,6 +990,12 @@ int w_balls(lua_State* L) {
       lua_pop(L, 1);
     }
     mat = opt_mat(L, 2, "material", *lw->w, -1, "balls");
+    if (has(L, 2, "template")) {
+      const std::string name = opt_str(L, 2, "template", "");
+      for (std::size_t k = 0; k < lw->w->clump_templates().size(); ++k)
+        if (lw->w->clump_templates()[k].name == name) tmpl = static_cast<std::int32_t>(k);
+      if (tmpl < 0) fail("balls: unknown clump template '" + name + "'");
+    }
     if (has(L, 2, "clumped")) {
       lua_getfield(L, 2, "clumped");
       owned = lua_toboolean(L, -1) ? 1 : 0;
@@ -1002,6 +1009,7 @@ int w_balls(lua_State* L) {
     if (sphere && (p - centre).norm() > radius) continue;
     if (mat >= 0 && b.material[r] != mat) continue;
     if (owned >= 0 && (b.owner[r] >= 0) != (owned == 1)) continue;
+    if (tmpl >= 0 && (b.owner[r] < 0 || lw->w->clumps()[static_cast<std::size_t>(b.owner[r])].tmpl != tmpl)) continue;
     hs.push_back(lw->w->handle_of_row(r));
   }
   push_group(L, 1, lw->w, hs);

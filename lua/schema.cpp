@@ -382,6 +382,7 @@ const std::vector<CallSpec>& calls() {
            {"sphere", T::table, false, 0, 0, false, false, "{ center = vec3, radius = r }: centres inside the sphere"},
            {"material", T::material, false, 0, 0, false, false, "balls of this material"},
            {"clumped", T::boolean, false, 0, 0, false, false, "true: clump members only; false: free balls only"},
+           {"template", T::string, false, 0, 0, false, false, "members of clumps of this template (by name)"},
        }},
       {"unbalanced", "w:unbalanced() -> ratio", "The mean unbalanced-force ratio of the last step.", {}},
       {"summary", "w:summary() -> { kinetic_translation, kinetic_rotation, com, max_z, mass, coordination }",

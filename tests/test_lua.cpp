@@ -359,10 +359,14 @@ TEST_CASE("the four rock shapes, generated as a mix by number fraction (issue 5)
                         "for _, c in ipairs(g.clumps) do n[c.template] = (n[c.template] or 0) + 1 end\n"
                         "print(string.format('mix %d %.2f %.2f %.2f %.2f %.3f', #g.clumps, n.elongated / 2000, n.pyramid / 2000,\n"
                         "  n.flat / 2000, n.round / 2000, shapes.round.bound))\n"
+                        "local members = 0\n"
+                        "for _, c in ipairs(g.clumps) do if c.template == 'flat' then members = members + c.count end end\n"
+                        "print('flat members', #w:balls{ template = 'flat' } == members)\n"
                         "w:run{ steps = 10 }\n");
   REQUIRE(r.code == 0);
   // number fractions within sampling error (sigma = sqrt(p(1-p)/2000) <= 0.011): printed to 0.01
   REQUIRE_THAT(r.out, Catch::Matches("(.|\\n)*mix 2000 0\\.3[3-7] 0\\.2[3-7] 0\\.1[3-7] 0\\.2[3-7] 0\\.500(.|\\n)*"));
+  REQUIRE_THAT(r.out, Catch::Contains("flat members\ttrue"));
   r = run_script(head + "local s = w:rock_shapes()\n"
                         "w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, count = 10, radius = 0.01,\n"
                         "  shapes = { {s.flat, 0.5}, {s.round, 0.4} } }\n");
