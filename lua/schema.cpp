@@ -197,7 +197,11 @@ const std::vector<CallSpec>& calls() {
        "count, volume, centroid, inertia (per unit density, about the centroid), error, method.",
        {
            {"name", T::string, true, 0, 0, false, false, "unique name"},
-           {"spheres", T::table, true, 0, 0, false, false, "{ {x, y, z, r}, ... } in the template frame, m"},
+           {"spheres", T::table, false, 0, 0, false, false, "{ {x, y, z, r}, ... } in the template frame, m"},
+           {"fill", T::table, false, 0, 0, false, false,
+            "instead of spheres: fill a closed shape, { mesh = m | file = \"rock.stl\", scale = 1, count = 20, coverage = 0.95, "
+            "resolution = 24 }: the deepest uncovered point of a resolution^3 grid inside the shape becomes a sphere touching its "
+            "surface, until count spheres or coverage of the grid points; the log gives the union's share of the shape's volume"},
        }},
       {"clump", "w:clump{ template = t, pos = ..., material = ... } -> clump",
        "A clump: a rigid body of the template's union (mass = density x union volume), its centroid at pos. Its "

@@ -6,6 +6,7 @@
 
 #include "checks.hpp"
 #include "engine/core/error.hpp"
+#include "engine/geometry/mesh.hpp"
 #include "helpers.hpp"
 
 using namespace scree;
@@ -146,4 +147,31 @@ TEST_CASE("bad clump templates are named", "[bodies]") {
   w.add_clump(cs);
   // a member cannot be deleted on its own
   CHECK_THROWS_WITH(w.delete_ball(w.handle_of_row(0)), Catch::Contains("member of clump 1"));
+}
+
+TEST_CASE("a clump template fills a closed shape with spheres inside it", "[bodies]") {
+  // a 1 x 1 x 3 box: the first sphere is the inscribed one (r = 0.5), every sphere lies inside,
+  // and more spheres cover more of the volume
+  const TriMesh box = make_mesh(box_soup(Vec3(0, 0, 0), Vec3(1, 1, 3)));
+  const auto few = fill_mesh(box, 3, 1.0);
+  const auto many = fill_mesh(box, 30, 1.0);
+  REQUIRE(few.size() == 3);
+  CHECK(few[0][3] == Approx(0.5).margin(1.5 / 24));  // a grid point within half a cell of the axis
+  for (const auto& s : many) {
+    const Vec3 c(s[0], s[1], s[2]);
+    const double lo = std::min({c.x(), c.y(), c.z(), 1 - c.x(), 1 - c.y(), 3 - c.z()});
+    CHECK(s[3] <= lo + 1e-12);  // inside the box
+  }
+  const double v3 = union_properties(few).volume, v30 = union_properties(many).volume;
+  CHECK(v30 > v3);
+  CHECK(v30 < 3.0);
+  CHECK(v30 > 0.6 * 3.0);
+  // the union's centroid sits on the box's axis of symmetry (to the grid's resolution)
+  const UnionProperties u = union_properties(many);
+  CHECK(std::abs(u.centroid.x() - 0.5) < 0.05);
+  CHECK(std::abs(u.centroid.y() - 0.5) < 0.05);
+  CHECK_THROWS_WITH(fill_mesh(box, 0, 0.9), Catch::Contains("spheres must be >= 1"));
+  TriangleSoup open = box_soup(Vec3::Zero(), Vec3::Ones());
+  open.pop_back();
+  CHECK_THROWS_WITH(fill_mesh(make_mesh(open), 5, 0.9), Catch::Contains("open"));
 }

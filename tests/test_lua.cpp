@@ -372,3 +372,24 @@ TEST_CASE("the four rock shapes, generated as a mix by number fraction (issue 5)
                         "  shapes = { {s.flat, 0.5}, {s.round, 0.4} } }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:4: generate: shape fractions must sum to 1 (they sum to 0.9)"));
 }
+
+TEST_CASE("a clump template filled from a mesh or an STL file (issue 5)", "[lua]") {
+  const std::string head(kHead);
+  const std::string cube =
+      "local c = { {0,0,0},{1,0,0},{1,1,0},{0,1,0},{0,0,1},{1,0,1},{1,1,1},{0,1,1} }\n"
+      "local tris = {}\n"
+      "for _, f in ipairs({ {1,4,3,2}, {5,6,7,8}, {1,2,6,5}, {2,3,7,6}, {3,4,8,7}, {4,1,5,8} }) do\n"
+      "  tris[#tris+1] = { c[f[1]], c[f[2]], c[f[3]] }; tris[#tris+1] = { c[f[1]], c[f[3]], c[f[4]] }\n"
+      "end\n";  // lines 3-7
+  Result r = run_script(head + cube + "local shape = w:mesh{ triangles = tris, contact = false, scale = 0.02 }\n"
+                                      "local t = w:clump_template{ name = 'cube', fill = { mesh = shape, count = 9 } }\n"
+                                      "print('filled', t.count, t.volume < 8e-6, t.volume > 4e-6)\n"
+                                      "w:clump{ template = t, pos = {0, 0, 1}, material = m }\n");
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("filled\t9\ttrue\ttrue"));
+  REQUIRE_THAT(r.out, Catch::Contains("9 spheres fill the shape; their union is"));
+  r = run_script(head + "w:clump_template{ name = 'x', fill = { file = 'none.stl' } }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ") && Catch::Contains("none.stl"));
+  r = run_script(head + "w:clump_template{ name = 'x' }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: clump_template: give spheres"));
+}

@@ -5,6 +5,7 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
+#include "engine/geometry/mesh.hpp"
 
 namespace scree {
 
@@ -112,6 +113,55 @@ UnionProperties union_properties(const std::vector<std::array<double, 4>>& sp, i
   const Mat3 sc = m.second - m.vol * u.centroid * u.centroid.transpose();
   u.inertia = sc.trace() * Mat3::Identity() - sc;
   return u;
+}
+
+std::vector<std::array<double, 4>> fill_mesh(const TriMesh& m, int max_spheres, double coverage, int resolution) {
+  if (max_spheres < 1) throw Error(strf("clump template: spheres must be >= 1 (got %d)", max_spheres));
+  if (!(coverage > 0 && coverage <= 1)) throw Error(strf("clump template: coverage must be in (0, 1] (got %g)", coverage));
+  const InsideTest in(m);  // throws for an open mesh
+  struct Cand {
+    Vec3 p;
+    double d;
+    bool covered;
+  };
+  std::vector<Cand> cand;
+  const Vec3 ext = m.hi - m.lo;
+  const int n = std::max(4, resolution);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const Vec3 p = m.lo + Vec3((i + 0.5) / n * ext.x(), (j + 0.5) / n * ext.y(), (k + 0.5) / n * ext.z());
+        if (!in.inside(p)) continue;
+        double d2 = kInf;
+        for (std::size_t t = 0; t < m.tris.size(); ++t) d2 = std::min(d2, closest_on_triangle(m, static_cast<std::int32_t>(t), p).dist2);
+        cand.push_back({p, std::sqrt(d2), false});
+      }
+  if (cand.empty()) throw Error("clump template: no point of the grid lies inside the mesh (is it too thin?)");
+  std::vector<std::array<double, 4>> out;
+  std::size_t covered = 0;
+  while (static_cast<int>(out.size()) < max_spheres && static_cast<double>(covered) < coverage * static_cast<double>(cand.size())) {
+    std::size_t best = cand.size();
+    for (std::size_t q = 0; q < cand.size(); ++q)
+      if (!cand[q].covered && (best == cand.size() || cand[q].d > cand[best].d)) best = q;
+    if (best == cand.size()) break;
+    const Cand c = cand[best];
+    if (!(c.d > 1e-9 * ext.norm())) {  // on the surface: nothing to place
+      cand[best].covered = true;
+      ++covered;
+      continue;
+    }
+    out.push_back({c.p.x(), c.p.y(), c.p.z(), c.d});
+    for (Cand& q : cand)
+      if (!q.covered && (q.p - c.p).norm() <= c.d) {
+        q.covered = true;
+        ++covered;
+      }
+    if (!cand[best].covered) {  // a candidate on the surface (d = 0) covers itself
+      cand[best].covered = true;
+      ++covered;
+    }
+  }
+  return out;
 }
 
 }  // namespace scree

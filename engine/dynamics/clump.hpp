@@ -26,6 +26,15 @@ struct UnionProperties {
 /// list or a non-positive radius (naming the sphere).
 UnionProperties union_properties(const std::vector<std::array<double, 4>>& spheres, int columns = 512);
 
+struct TriMesh;
+
+/// Spheres that fill a closed mesh (a clump template from a shape): candidate centres on a
+/// `resolution`^3 grid inside the mesh, each with its distance to the surface; the deepest
+/// uncovered candidate becomes a sphere of that radius (so every sphere lies inside the mesh),
+/// until `max_spheres` are placed or the spheres hold `coverage` of the candidates. Throws
+/// scree::Error for an open mesh or when no candidate lies inside.
+std::vector<std::array<double, 4>> fill_mesh(const TriMesh& m, int max_spheres, double coverage, int resolution = 24);
+
 /// A clump template: member spheres in the template frame and the union's properties.
 struct ClumpTemplate {
   std::string name;
