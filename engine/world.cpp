@@ -312,16 +312,19 @@ CriticalStep World::critical_step() {
   }
   // a cable on a body: the spring-mass step of the body's translation and rotation
   for (std::size_t bi = 0; bi < bodies_.size(); ++bi) {
-    double k = 0, kr2 = 0;
+    double k = 0, kr2 = 0, c_sum = 0;
     for (const Cable& c : cables_) {
       if (c.body != static_cast<std::int32_t>(bi)) continue;
       k += c.stiffness;
+      c_sum += c.damping;
       kr2 += c.stiffness * (c.hitch_local - bodies_[bi].cg_local).squaredNorm();
     }
     if (!(k > 0)) continue;
     const RigidBody& rb = bodies_[bi].rb;
-    double t = std::sqrt(rb.mass() / k);
-    if (kr2 > 0) t = std::min(t, std::sqrt(rb.moments().minCoeff() / kr2));
+    // a dashpot of ratio zeta shortens the stable step by sqrt(1 + zeta^2) - zeta
+    const double zeta = c_sum / (2 * std::sqrt(k * rb.mass()));
+    double t = std::sqrt(rb.mass() / k) * (std::sqrt(1 + zeta * zeta) - zeta);
+    if (kr2 > 0) t = std::min(t, std::sqrt(rb.moments().minCoeff() / kr2) * (std::sqrt(1 + zeta * zeta) - zeta));
     if (t < best.dt) {
       best = CriticalStep{t, -1, -1, -1, false, k};
       best.body = static_cast<std::int32_t>(bi);
@@ -846,8 +849,10 @@ void World::integrate_second_half(double dt) {
   const double neg_bad = par_max(n, [&](std::size_t i) -> double {
     Vec3 f = balls_.force[i], t = balls_.torque[i];
     if (clumps && balls_.owner[i] >= 0) {
-      f.setZero();  // its velocity was set by its clump
-      t.setZero();
+      // its velocity was set by its clump: check it, change nothing
+      if (!std::isfinite(balls_.vel[i].squaredNorm() + balls_.spin[i].squaredNorm() + balls_.pos[i].squaredNorm()))
+        return static_cast<double>(n - i);
+      return 0.0;
     }
     if (damp) {
       f += fdamp_[i];

@@ -185,6 +185,9 @@ class World {
   Handle handle_of_slot(std::int32_t slot) const { return Handle{slot, gen_of_slot_[static_cast<std::size_t>(slot)]}; }
   /// Remove a ball at the start of the next step.
   void delete_ball(Handle h);
+  /// A ball's share of mass: its own for a free ball; for a clump member the clump's (union) mass
+  /// split over its members in proportion to their sphere masses, so members sum to the clump.
+  double mass_share(std::size_t row) const;
   /// Give a ball another material; its mass and inertia follow the new density.
   void set_ball_material(Handle h, std::int32_t material);
   Balls& balls() { return balls_; }

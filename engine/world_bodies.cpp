@@ -116,7 +116,13 @@ std::size_t World::add_body(const BodySpec& s) {
   b.rb.set_spin(s.spin);
   b.walls = s.walls;
   const auto bi = static_cast<std::int32_t>(bodies_.size());
-  for (std::int32_t wi : s.walls) meshes_[static_cast<std::size_t>(wi)].body = bi;
+  for (std::int32_t wi : s.walls) {
+    MeshWall& m = meshes_[static_cast<std::size_t>(wi)];
+    m.body = bi;
+    // the mesh now turns about the body's cg: how far its vertices reach from it
+    m.reach = 0;
+    for (const Vec3& v : m.mesh->verts) m.reach = std::max(m.reach, (v - cg).norm());
+  }
   bodies_.push_back(b);
   sync_meshes();
   list_valid_ = false;
@@ -194,7 +200,7 @@ const Measure& World::measure(std::size_t k) {
     if ((p.array() < wlo.array()).any() || (p.array() > whi.array()).any()) continue;
     if (!in.inside(m.to_local(p))) continue;
     ++count;
-    mass += balls_.mass[i];
+    mass += clumps_.empty() ? balls_.mass[i] : mass_share(i);
     const double r = balls_.radius[i];
     vol += 4.0 / 3.0 * kPi * r * r * r;
   }

@@ -53,6 +53,15 @@ std::size_t World::add_clump(const ClumpSpec& s) {
   return clumps_.size() - 1;
 }
 
+double World::mass_share(std::size_t i) const {
+  const std::int32_t o = balls_.owner[i];
+  if (o < 0) return balls_.mass[i];
+  const Clump& c = clumps_[static_cast<std::size_t>(o)];
+  double sum = 0;
+  for (std::int32_t s : c.slots) sum += balls_.mass[static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(s)])];
+  return c.rb.mass() * balls_.mass[i] / sum;
+}
+
 void World::touch_clumps() {
   for (Clump& c : clumps_) place_members(c, true);
   forces_valid_ = false;

@@ -711,7 +711,10 @@ int w_generate(lua_State* L) {
         fail(strf("generate: shapes[%lld] must be { template, fraction }", static_cast<long long>(k)));
       lua_rawgeti(L, -1, 1);
       std::int32_t t = -1;
-      if (auto* tp = static_cast<LTemplate*>(luaL_testudata(L, -1, kTemplateMT))) t = static_cast<std::int32_t>(tp->idx);
+      if (auto* tp = static_cast<LTemplate*>(luaL_testudata(L, -1, kTemplateMT))) {
+        if (tp->w != lw->w) fail("generate: a shapes template belongs to another world");
+        t = static_cast<std::int32_t>(tp->idx);
+      }
       else if (lua_type(L, -1) == LUA_TSTRING)
         for (std::size_t q = 0; q < lw->w->clump_templates().size(); ++q)
           if (lw->w->clump_templates()[q].name == lua_tostring(L, -1)) t = static_cast<std::int32_t>(q);
@@ -730,6 +733,9 @@ int w_generate(lua_State* L) {
     std::vector<std::pair<double, double>> pts;
     for (lua_Integer k = 1; k <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++k) {
       lua_rawgeti(L, -1, k);
+      if (lua_type(L, -1) != LUA_TTABLE)
+        fail(strf("generate: psd[%lld] must be { size, fraction passing } (got ", static_cast<long long>(k)) + describe(L, -1) +
+             "); write psd = { {size, passing}, ... }");
       lua_rawgeti(L, -1, 1);
       lua_rawgeti(L, -2, 2);
       if (lua_type(L, -1) != LUA_TNUMBER || lua_type(L, -2) != LUA_TNUMBER)
@@ -942,19 +948,19 @@ int w_every(lua_State* L) {
   return 0;
 }
 
+std::vector<LBall*> group_balls(lua_State* L, int idx, const char* what);
+void no_members(const std::vector<LBall*>& balls, const char* what);
+
 int w_delete(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   if (auto* b = static_cast<LBall*>(luaL_testudata(L, 2, kBallMT))) {
     lw->w->delete_ball(b->h);
   } else if (lua_type(L, 2) == LUA_TTABLE) {
-    const auto n = static_cast<lua_Integer>(lua_rawlen(L, 2));
-    for (lua_Integer i = 1; i <= n; ++i) {
-      lua_rawgeti(L, 2, i);
-      auto* bb = static_cast<LBall*>(luaL_testudata(L, -1, kBallMT));
-      if (!bb) fail("delete: group element " + std::to_string(i) + " is not a ball");
-      if (lw->w->alive(bb->h)) lw->w->delete_ball(bb->h);
-      lua_pop(L, 1);
-    }
+    const auto balls = group_balls(L, 2, "delete");
+    for (LBall* bb : balls)
+      if (bb->w != lw->w) fail("delete: the group holds balls of another world");
+    no_members(balls, "delete");
+    for (LBall* bb : balls) lw->w->delete_ball(bb->h);
   } else {
     fail("delete: expected a ball or a group (got " + describe(L, 2) + ")");
   }
@@ -1272,6 +1278,9 @@ int ball_newindex(lua_State* L) {
   const std::string key = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
   const std::size_t r = b->w->row(b->h);
   Balls& bs = b->w->balls();
+  if (bs.owner[r] >= 0)
+    fail(strf("ball %lld is a member of clump %d: set the clump's pos, vel, spin or orientation instead", static_cast<long long>(bs.id[r]),
+              bs.owner[r] + 1));
   if (key == "pos" || key == "vel" || key == "spin") {
     const Vec3 v = check_vec(L, 3, "ball." + key);
     (key == "pos" ? bs.pos : key == "vel" ? bs.vel : bs.spin)[r] = v;
@@ -1565,7 +1574,9 @@ int w_body(lua_State* L) {
   lua_getfield(L, 2, "walls");
   if (!lua_isnil(L, -1)) {
     if (luaL_testudata(L, -1, kMeshMT)) {
-      s.walls.push_back(static_cast<std::int32_t>(check_mesh(L, -1, "body: walls")->idx));
+      LMesh* m = check_mesh(L, -1, "body: walls");
+      if (m->w != lw->w) fail("body: the mesh belongs to another world");
+      s.walls.push_back(static_cast<std::int32_t>(m->idx));
     } else {
       if (lua_type(L, -1) != LUA_TTABLE) fail("body: walls must be a mesh or a list of meshes (got " + describe(L, -1) + ")");
       for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++i) {
@@ -2343,9 +2354,13 @@ int w_bond(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   check_opts(L, 2, spec_of("bond"));
   lua_getfield(L, 2, "a");
-  const Handle a = check_ball(L, -1)->h;
+  LBall* ba = check_ball(L, -1);
+  if (ba->w != lw->w) fail("bond: ball a belongs to another world");
+  const Handle a = ba->h;
   lua_getfield(L, 2, "b");
-  const Handle b = check_ball(L, -1)->h;
+  LBall* bb = check_ball(L, -1);
+  if (bb->w != lw->w) fail("bond: ball b belongs to another world");
+  const Handle b = bb->h;
   lua_pop(L, 2);
   const BondSpec s = bond_spec(L, 2, "bond");
   push_bond(L, 1, lw->w, lw->w->add_bond(a, b, s));
@@ -2363,7 +2378,11 @@ int w_bond_all(lua_State* L) {
     if (lua_type(L, -1) != LUA_TTABLE) fail("bond_all: balls must be a group or a list of balls (got " + describe(L, -1) + ")");
     for (lua_Integer k = 1; k <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++k) {
       lua_rawgeti(L, -1, k);
-      group.push_back(check_ball(L, -1)->h);
+      {
+        LBall* gb = check_ball(L, -1);
+        if (gb->w != lw->w) fail("bond_all: a ball of balls belongs to another world");
+        group.push_back(gb->h);
+      }
       lua_pop(L, 1);
     }
   }
@@ -2464,13 +2483,25 @@ std::vector<LBall*> group_balls(lua_State* L, int idx, const char* what) {
 
 int group_mass(lua_State* L) {
   double m = 0;
-  for (LBall* b : group_balls(L, 1, "group:mass")) m += b->w->balls().mass[b->w->row(b->h)];
+  for (LBall* b : group_balls(L, 1, "group:mass")) m += b->w->mass_share(b->w->row(b->h));
   lua_pushnumber(L, m);
   return 1;
 }
 
+// refuse a group that holds clump members before anything changes
+void no_members(const std::vector<LBall*>& balls, const char* what) {
+  for (LBall* b : balls) {
+    const std::size_t r = b->w->row(b->h);
+    if (b->w->balls().owner[r] >= 0)
+      fail(strf("%s: ball %lld of the group is a member of clump %d (filter with w:balls{ clumped = false }); nothing was changed", what,
+                static_cast<long long>(b->w->balls().id[r]), b->w->balls().owner[r] + 1));
+  }
+}
+
 int group_delete(lua_State* L) {
-  for (LBall* b : group_balls(L, 1, "group:delete")) b->w->delete_ball(b->h);
+  const auto balls = group_balls(L, 1, "group:delete");
+  no_members(balls, "group:delete");
+  for (LBall* b : balls) b->w->delete_ball(b->h);
   return 0;
 }
 
@@ -2480,6 +2511,7 @@ int group_set_material(lua_State* L) {
   World& w = *balls.front()->w;
   const std::int32_t m = to_material(L, 2, w, "group:set_material");
   if (m == 0) fail("group:set_material: material 'rigid' is for walls");
+  no_members(balls, "group:set_material");
   for (LBall* b : balls) w.set_ball_material(b->h, m);
   return 0;
 }

@@ -61,3 +61,19 @@ TEST_CASE("bad sieve data is named", "[physics]") {
   CHECK_THROWS_WITH(SieveDistribution(P{{0.004, 0.0}}, false), Catch::Contains("at least two points"));
   CHECK_THROWS_WITH(SieveDistribution(P{{-1, 0.0}, {0.01, 1}}, false), Catch::Contains("point 1 has size -1"));
 }
+
+TEST_CASE("mass passing the smallest sieve is drawn at that size, on either basis", "[physics]") {
+  for (bool by_mass : {false, true}) {
+    World w = make_world(1e-5);
+    w.add_material(make_material("rock", 2650, 1e6, 1e6, 0.5));
+    GenerateSpec s;
+    s.lo = Vec3::Zero();
+    s.hi = Vec3(2, 2, 2);
+    s.material = 1;
+    s.count = 20000;
+    s.psd.emplace(std::vector<std::pair<double, double>>{{0.01, 0.5}, {0.02, 1.0}}, by_mass);
+    const GenerateResult r = generate_balls(w, s);
+    INFO((by_mass ? "by mass" : "by number"));
+    CHECK(r.psd_table[0][2] == Approx(0.5).margin((by_mass ? 3 : 1) * 1.95 / std::sqrt(20000.0)));
+  }
+}

@@ -393,3 +393,24 @@ TEST_CASE("a clump template filled from a mesh or an STL file (issue 5)", "[lua]
   r = run_script(head + "w:clump_template{ name = 'x' }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: clump_template: give spheres"));
 }
+
+TEST_CASE("clump members: fields, groups and measured mass (review)", "[lua]") {
+  const std::string head(kHead);
+  const std::string clumps =
+      "local t = w:clump_template{ name = 'pair', spheres = { {0,0,0,0.01}, {0.01,0,0,0.01} } }\n"
+      "local c = w:clump{ template = t, pos = {0.5, 0.5, 0.5}, material = m }\n";  // lines 3-4
+  Result r = run_script(head + clumps + "w:balls()[1].vel = {1, 0, 0}\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: ball 1 is a member of clump 1: set the clump's"));
+  r = run_script(head + clumps + "w:ball{ pos = {0.1, 0.1, 0.1}, radius = 0.01, material = m }\n"
+                                 "w:balls():delete()\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:6: group:delete: ball 1 of the group is a member of clump 1") &&
+                          Catch::Contains("nothing was changed"));
+  // the members' masses add up to the clump's (the union), not to the two spheres
+  r = run_script(head + clumps + "print(string.format('mass %.6f %.6f', w:balls():mass(), c.mass))\n");
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("mass 0.018732 0.018732"));  // 2650 x (9/4) pi R^3
+  // another world's mesh is refused
+  r = run_script(head + "local w2 = scree.world{}\nlocal s = w2:mesh{ triangles = { { {0,0,0}, {1,0,0}, {0,1,0} } } }\n"
+                        "w:body{ walls = s, mass = 1, inertia = {{1,0,0},{0,1,0},{0,0,1}} }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: body: the mesh belongs to another world"));
+}

@@ -22,7 +22,9 @@ SieveDistribution::SieveDistribution(std::vector<std::pair<double, double>> p, b
   if (pts_.back().second != 1) throw Error(strf("psd: the largest size must pass everything (fraction 1, got %g)", pts_.back().second));
   if (by_mass_) {
     // mass spread evenly over each interval in d: number density ~ (dm/dd) / d^3
+    // the mass passing the smallest size sits at that size: number weight f0 / d0^3
     cum_.assign(pts_.size(), 0);
+    cum_[0] = pts_[0].second / (pts_[0].first * pts_[0].first * pts_[0].first);
     for (std::size_t k = 0; k + 1 < pts_.size(); ++k) {
       const double a = pts_[k].first, b = pts_[k + 1].first, dm = pts_[k + 1].second - pts_[k].second;
       cum_[k + 1] = cum_[k] + dm / (b - a) * 0.5 * (1 / (a * a) - 1 / (b * b));
@@ -59,6 +61,7 @@ double SieveDistribution::sample(std::mt19937_64& rng) const {
   const double total = cum_.back();
   if (!(total > 0)) return pts_.front().first;  // all the mass below the smallest size
   const double t = u * total;
+  if (t < cum_[0]) return pts_.front().first;
   std::size_t k = 0;
   while (k + 2 < pts_.size() && cum_[k + 1] < t) ++k;
   const double a = pts_[k].first, b = pts_[k + 1].first;
