@@ -1078,6 +1078,7 @@ Energy World::energy() {
   const Vec3 g = opt_.gravity;
   e.gravity = det_sum(n, [&](std::size_t i) { return clumps && b.owner[i] >= 0 ? 0.0 : -b.mass[i] * g.dot(b.pos[i]); });
   for (const Clump& c : clumps_) {
+    if (!c.alive()) continue;
     e.kinetic += c.rb.kinetic_energy();
     e.gravity -= c.rb.mass() * g.dot(c.rb.pos());
   }
@@ -1111,6 +1112,7 @@ double World::unbalanced_ratio() const {
   double fsum = det_sum(n, [&](std::size_t i) { return clumps && balls_.owner[i] >= 0 ? 0.0 : balls_.force[i].norm(); });
   std::size_t objects = n;
   for (const Clump& c : clumps_) {
+    if (!c.alive()) continue;
     fsum += c.unbalanced.norm();
     objects -= c.slots.size() - 1;
   }

@@ -121,6 +121,7 @@ struct Clump {
   std::vector<Vec3> local;          ///< member centres relative to the centroid, template frame
   std::int64_t id = 0;
   Vec3 unbalanced = Vec3::Zero();   ///< resultant of contacts and weight in the last step (no damping), N
+  bool alive() const { return !slots.empty(); }  ///< false once deleted
 };
 
 /// Arguments of w:cable{...}.
@@ -213,6 +214,8 @@ class World {
   const std::vector<Clump>& clumps() const { return clumps_; }
   /// Call after writing a clump's state directly: moves its members.
   void touch_clumps();
+  /// Remove a clump and its members at the start of the next step (its index stays taken).
+  void delete_clump(std::size_t k);
 
   // bonds (world_bonds.cpp)
   /// Bond two balls that touch (or are within spec.gap); returns the bond id.

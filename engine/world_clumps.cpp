@@ -57,13 +57,25 @@ double World::mass_share(std::size_t i) const {
   const std::int32_t o = balls_.owner[i];
   if (o < 0) return balls_.mass[i];
   const Clump& c = clumps_[static_cast<std::size_t>(o)];
+  if (!c.alive()) return balls_.mass[i];  // a deleted clump's members, gone at the next step
   double sum = 0;
   for (std::int32_t s : c.slots) sum += balls_.mass[static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(s)])];
   return c.rb.mass() * balls_.mass[i] / sum;
 }
 
+void World::delete_clump(std::size_t k) {
+  Clump& c = clumps_.at(k);
+  if (!c.alive()) throw Error(strf("clump %lld was deleted already", static_cast<long long>(c.id)));
+  for (std::int32_t s : c.slots)
+    if (std::find(pending_delete_.begin(), pending_delete_.end(), s) == pending_delete_.end()) pending_delete_.push_back(s);
+  c.slots.clear();
+  c.local.clear();
+  c.unbalanced.setZero();
+}
+
 void World::touch_clumps() {
-  for (Clump& c : clumps_) place_members(c, true);
+  for (Clump& c : clumps_)
+    if (c.alive()) place_members(c, true);
   forces_valid_ = false;
   list_valid_ = false;
 }
@@ -84,6 +96,7 @@ void World::place_members(Clump& c, bool positions) {
 double World::move_clumps(double dt, bool first_half) {
   double max_d2 = 0;
   for (Clump& c : clumps_) {
+    if (!c.alive()) continue;
     if (first_half) c.rb.first_half(dt, opt_.gravity);
     else c.rb.second_half(dt, opt_.gravity);
     place_members(c, first_half);
@@ -101,6 +114,7 @@ double World::move_clumps(double dt, bool first_half) {
 void World::clump_loads() {
   const Vec3 g = opt_.gravity;
   for (Clump& c : clumps_) {
+    if (!c.alive()) continue;
     c.rb.clear_loads();
     const Vec3 x = c.rb.pos();
     for (std::int32_t s : c.slots) {
@@ -118,6 +132,7 @@ void World::clump_loads() {
 void World::clump_damping(double dt_hist) {
   const Vec3 g = opt_.gravity;
   for (Clump& c : clumps_) {
+    if (!c.alive()) continue;
     const auto i0 = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(c.slots[0])]);
     const double a = mats_[balls_.material[i0]].local_damping;
     if (!(a > 0)) continue;

@@ -953,7 +953,10 @@ void no_members(const std::vector<LBall*>& balls, const char* what);
 
 int w_delete(lua_State* L) {
   LWorld* lw = check_world(L, 1);
-  if (auto* b = static_cast<LBall*>(luaL_testudata(L, 2, kBallMT))) {
+  if (auto* c = static_cast<LClump*>(luaL_testudata(L, 2, kClumpMT))) {
+    if (c->w != lw->w) fail("delete: the clump belongs to another world");
+    lw->w->delete_clump(c->idx);
+  } else if (auto* b = static_cast<LBall*>(luaL_testudata(L, 2, kBallMT))) {
     lw->w->delete_ball(b->h);
   } else if (lua_type(L, 2) == LUA_TTABLE) {
     const auto balls = group_balls(L, 2, "delete");
@@ -1931,7 +1934,8 @@ int clump_index(lua_State* L) {
   else if (k == "id") lua_pushinteger(L, c.id);
   else if (k == "count") lua_pushinteger(L, static_cast<lua_Integer>(c.slots.size()));
   else if (k == "template") lua_pushstring(L, h->w->clump_templates()[static_cast<std::size_t>(c.tmpl)].name.c_str());
-  else fail("clump has no field '" + k + "' (fields: pos, vel, spin, orientation, mass, inertia, moments, force, id, count, template)");
+  else if (k == "alive") lua_pushboolean(L, c.alive());
+  else fail("clump has no field '" + k + "' (fields: pos, vel, spin, orientation, mass, inertia, moments, force, id, count, template, alive)");
   return 1;
 }
 
@@ -1940,6 +1944,7 @@ int clump_newindex(lua_State* L) {
   if (!h) fail("expected a clump");
   Clump& c = h->w->clumps()[h->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (!c.alive()) fail(strf("clump %lld was deleted", static_cast<long long>(c.id)));
   if (k == "vel") c.rb.set_vel(check_vec(L, 3, "clump.vel"));
   else if (k == "spin") c.rb.set_spin(check_vec(L, 3, "clump.spin"));
   else if (k == "pos") c.rb.set_pos(check_vec(L, 3, "clump.pos"));

@@ -375,7 +375,10 @@ const std::vector<CallSpec>& calls() {
        {}},
       {"critical_dt", "w:critical_dt() -> dt, info",
        "Critical step without the safety factor; info = { ball = id, material, other, mode = \"normal\"|\"shear\", stiffness }.", {}},
-      {"delete", "w:delete(ball | group)", "Remove balls at the start of the next step.", {}},
+      {"delete", "w:delete(ball | group | clump)",
+       "Remove balls, or a clump with its members, at the start of the next step. A group that holds clump members "
+       "is refused before anything changes (delete their clumps).",
+       {}},
       {"balls", "w:balls{ ... } -> group",
        "A group of balls: every ball, or those passing the filters. A group is a sequence of ball handles "
        "(#g, g[i], ipairs) with methods g:count(), g:mass() (kg, live balls), g:delete() (at the next step), "

@@ -414,3 +414,22 @@ TEST_CASE("clump members: fields, groups and measured mass (review)", "[lua]") {
                         "w:body{ walls = s, mass = 1, inertia = {{1,0,0},{0,1,0},{0,0,1}} }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: body: the mesh belongs to another world"));
 }
+
+TEST_CASE("deleting a clump removes its members (issue 5)", "[lua]") {
+  const std::string head(kHead);
+  const Result r = run_script(head +
+                              "w:plane{ point = {0,0,0}, normal = {0,0,1} }\n"
+                              "local t = w:clump_template{ name = 'pair', spheres = { {0,0,0,0.01}, {0.01,0,0,0.01} } }\n"
+                              "local a = w:clump{ template = t, pos = {0, 0, 0.05}, material = m }\n"
+                              "local b = w:clump{ template = t, pos = {0.1, 0, 0.05}, material = m }\n"
+                              "w:run{ steps = 100 }\n"
+                              "w:delete(a)\n"
+                              "w:run{ steps = 100 }\n"
+                              "print('left', w.ball_count, a.alive, b.alive, b.count, w:balls():mass() == b.mass)\n"
+                              "local e = w:energy()\n"
+                              "print('ke', e.kinetic > 0)\n"
+                              "a.vel = {1, 0, 0}\n");
+  REQUIRE_THAT(r.out, Catch::Contains("left\t2\tfalse\ttrue\t2\ttrue"));
+  REQUIRE_THAT(r.out, Catch::Contains("ke\ttrue"));
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:13: clump 1 was deleted"));
+}
