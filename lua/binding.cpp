@@ -1865,11 +1865,7 @@ int w_clump(lua_State* L) {
   lua_getfield(L, 2, "orientation");
   if (lua_type(L, -1) == LUA_TSTRING) {
     if (std::string(lua_tostring(L, -1)) != "random") fail("clump: orientation must be {w, x, y, z} or \"random\"");
-    // uniform over rotations (Shoemake), from the world's seeded generator
-    std::uniform_real_distribution<double> u(0, 1);
-    const double u1 = u(w.rng()), u2 = u(w.rng()), u3 = u(w.rng());
-    s.orientation = Quat(std::sqrt(u1) * std::cos(2 * kPi * u3), std::sqrt(1 - u1) * std::sin(2 * kPi * u2),
-                         std::sqrt(1 - u1) * std::cos(2 * kPi * u2), std::sqrt(u1) * std::sin(2 * kPi * u3));
+    s.orientation = random_orientation(w.rng());  // uniform over rotations, from the world's seeded generator
   } else if (!lua_isnil(L, -1)) {
     s.orientation = check_quat(L, -1, "clump: orientation");
   }

@@ -9,6 +9,13 @@
 
 namespace scree {
 
+Quat random_orientation(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  const double u1 = u(rng), u2 = u(rng), u3 = u(rng);
+  return Quat(std::sqrt(u1) * std::cos(2 * kPi * u3), std::sqrt(1 - u1) * std::sin(2 * kPi * u2), std::sqrt(1 - u1) * std::cos(2 * kPi * u2),
+              std::sqrt(u1) * std::sin(2 * kPi * u3));
+}
+
 PrincipalAxes principal_axes(const Mat3& inertia, const char* what) {
   if (!inertia.allFinite()) throw Error(strf("%s: the inertia tensor has a non-finite entry", what));
   const double scale = inertia.cwiseAbs().maxCoeff();

@@ -16,6 +16,7 @@
 // The thesis's explicit Euler update (eq. 3.1.6) is first order.
 #include <array>
 #include <cstdint>
+#include <random>
 
 #include "engine/core/types.hpp"
 
@@ -33,6 +34,9 @@ struct PrincipalAxes {
   Vec3 moments = Vec3::Zero();  ///< principal moments, ascending, kg m^2
   Quat axes = Quat::Identity(); ///< principal frame -> the frame the tensor was given in
 };
+
+/// An orientation drawn uniformly over all rotations (Shoemake's method), from `rng`.
+Quat random_orientation(std::mt19937_64& rng);
 
 /// Principal moments and axes of a symmetric positive-definite tensor. Throws scree::Error
 /// (prefixed by `what`) when it is not symmetric or not positive definite.

@@ -154,15 +154,13 @@ GenerateResult generate_balls(World& w, const GenerateSpec& spec_in) {
         if (u < acc) break;
       }
       const ClumpTemplate& t = w.clump_templates()[static_cast<std::size_t>(s.shapes[k].first)];
-      const double u1 = uni(rng), u2 = uni(rng), u3 = uni(rng);
       ClumpSpec cs;
       cs.tmpl = s.shapes[k].first;
       cs.material = s.material;
       cs.pos = q.p;
       cs.vel = s.vel;
       cs.scale = q.r / t.bound;
-      cs.orientation = Quat(std::sqrt(u1) * std::cos(2 * kPi * u3), std::sqrt(1 - u1) * std::sin(2 * kPi * u2),
-                            std::sqrt(1 - u1) * std::cos(2 * kPi * u2), std::sqrt(u1) * std::sin(2 * kPi * u3));
+      cs.orientation = random_orientation(rng);
       const std::size_t ci = w.add_clump(cs);
       out.clumps.push_back(ci);
       for (std::int32_t slot : w.clumps()[ci].slots) out.balls.push_back(w.handle_of_slot(slot));
