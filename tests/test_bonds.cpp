@@ -18,6 +18,7 @@
 #include "checks.hpp"
 #include "engine/core/error.hpp"
 #include "helpers.hpp"
+#include "host.hpp"
 
 using namespace scree;
 using scree::test::check_abs;
@@ -533,25 +534,8 @@ TEST_CASE("bad bonds are named", "[bonds]") {
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result run_lua(const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path d = fs::temp_directory_path() / ("scree_bonds_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  std::ofstream(d / "script.lua") << text;
-  Result r{0, ""};
-  FILE* p = ::popen(("cd " + d.string() + " && " + SCREE_BINARY + " run script.lua --quiet --out out 2>&1").c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using Result = scree::test::CmdResult;
+Result run_lua(const std::string& text) { return scree::test::run_script_in("bonds", text); }
 
 const char* kLuaHead =
     "local w = scree.world{ gravity = {0, 0, 0} }\n"                                                  // 1

@@ -12,17 +12,14 @@
 #include "engine/generate/generate.hpp"
 #include "engine/geometry/mesh.hpp"
 #include "helpers.hpp"
+#include "host.hpp"
 
 using namespace scree;
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / ("scree_ckpt_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir() { return test::temp_dir("ckpt"); }
 
 std::unique_ptr<World> make_scene() {
   WorldOptions o;

@@ -1,6 +1,8 @@
 // H5Run: series/frames/meta round trips read back with the plain HDF5 C API, error messages,
 // and the crash-safety promise (a SIGKILLed run leaves a readable file).
 #include <catch2/catch.hpp>
+
+#include "host.hpp"
 #include <hdf5.h>
 #include <poll.h>
 #include <signal.h>
@@ -24,19 +26,9 @@ namespace {
 namespace fs = std::filesystem;
 using scree::io::H5Run;
 
-// A fresh directory per test, removed afterwards so reruns start clean.
-struct TempDir {
-  fs::path dir;
-  explicit TempDir(const std::string& tag)
-      : dir(fs::temp_directory_path() / ("scree_h5_" + tag + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string file(const std::string& name) const { return (dir / name).string(); }
+// A fresh directory per test, removed afterwards.
+struct TempDir : scree::test::TempDir {
+  explicit TempDir(const std::string& tag) : scree::test::TempDir("h5_" + tag) {}
 };
 
 // Read-only handle for checking files; no lock so it can share a file H5Run still holds.

@@ -10,39 +10,19 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "host.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
+using Result = scree::test::CmdResult;
+using scree::test::run_cmd;
 
-fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / ("scree_lua_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir() { return scree::test::temp_dir("lua"); }
 
-Result run_cmd(const std::string& cmd) {
-  Result r{0, ""};
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-// write `text` to script.lua in a fresh folder and run it
-Result run_script(const std::string& text, const std::string& extra = "") {
-  const fs::path d = temp_dir();
-  const fs::path s = d / "script.lua";
-  std::ofstream(s) << text;
-  return run_cmd("cd " + d.string() + " && " + SCREE_BINARY + " run script.lua --quiet --out out " + extra);
-}
+// write `text` to script.lua in the test folder and run it
+Result run_script(const std::string& text, const std::string& extra = "") { return scree::test::run_script_in("lua", text, extra); }
 
 const char* kHead =
     "local w = scree.world{ gravity = {0, 0, -9.81} }\n"                                        // 1

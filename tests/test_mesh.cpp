@@ -2,6 +2,8 @@
 // features, the proximity grid against brute force, point-in-mesh against analytic shapes
 // (rays through edges and vertices included), and mass properties against hand formulae.
 #include <catch2/catch.hpp>
+
+#include "host.hpp"
 #include <unistd.h>
 
 #include <cmath>
@@ -28,18 +30,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // A fresh directory per test, removed afterwards.
-struct TempDir {
-  fs::path dir;
-  explicit TempDir(const std::string& tag)
-      : dir(fs::temp_directory_path() / ("scree_mesh_" + tag + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string file(const std::string& name) const { return (dir / name).string(); }
+struct TempDir : scree::test::TempDir {
+  explicit TempDir(const std::string& tag) : scree::test::TempDir("mesh_" + tag) {}
 };
 
 void write_text(const std::string& path, const std::string& text) {

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 
 #include "engine/core/error.hpp"
+#include "host.hpp"
 #include "engine/geometry/mesh.hpp"
 #include "render/draw.hpp"
 #include "render/image.hpp"
@@ -23,31 +24,11 @@ using namespace scree::render;
 
 namespace {
 
-fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / ("scree_render_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir() { return scree::test::temp_dir("render"); }
 
-struct Result {
-  int code;
-  std::string out;
-};
-Result run_cmd(const std::string& cmd) {
-  Result r{0, ""};
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-Result run_script(const std::string& text, const std::string& env = "") {
-  const fs::path d = temp_dir();
-  std::ofstream(d / "script.lua") << text;
-  return run_cmd("cd " + d.string() + " && " + env + " " + SCREE_BINARY + " run script.lua --quiet --out out");
-}
+using Result = scree::test::CmdResult;
+using scree::test::run_cmd;
+Result run_script(const std::string& text, const std::string& env = "") { return scree::test::run_script_in("render", text, "", env); }
 
 bool near(const Rgb& c, unsigned hex, float tol = 1.5f / 255) {
   const Rgb h{static_cast<float>((hex >> 16) & 0xff) / 255, static_cast<float>((hex >> 8) & 0xff) / 255, static_cast<float>(hex & 0xff) / 255};

@@ -1,28 +1,19 @@
 // Every scenario runs small and asserts its own outcome (the script errors when it does not hold).
 #include <catch2/catch.hpp>
 
+#include "host.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <sys/wait.h>
 
 namespace {
-struct Result {
-  int code;
-  std::string out;
-};
+using Result = scree::test::CmdResult;
 Result run_scenario(const std::string& name, const std::string& extra = "") {
-  const auto out = std::filesystem::temp_directory_path() / ("scree_scn_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(SCREE_BINARY) + " run " + SCREE_SOURCE_DIR + "/scenarios/" + name +
-                          " --quiet --set small=1 --out " + out.string() + " " + extra + " 2>&1";
-  Result r{0, ""};
-  FILE* p = ::popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  const auto out = scree::test::temp_dir("scn");
+  return scree::test::run_cmd(std::string(SCREE_BINARY) + " run " + SCREE_SOURCE_DIR + "/scenarios/" + name + " --quiet --set small=1 --out " +
+                              out.string() + " " + extra);
 }
 }  // namespace
 
