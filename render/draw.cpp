@@ -6,6 +6,7 @@
 #include <GL/glext.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -196,20 +197,23 @@ void uniforms(GLuint p, const Eigen::Matrix4f& mv, const Eigen::Matrix4f& proj) 
   glUniformMatrix4fv(glGetUniformLocation(p, "u_proj"), 1, GL_FALSE, proj.data());
 }
 
-void draw_mesh_vertices(const std::vector<float>& v) {
+// draw interleaved float vertices whose attributes 0, 1, 2 have the given component counts
+void draw_interleaved(GLenum mode, const std::vector<float>& v, const std::array<int, 3>& sizes) {
   if (v.empty()) return;
-  const GLsizei stride = 10 * sizeof(float);
-  glEnableVertexAttribArray(0);
-  glEnableVertexAttribArray(1);
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, v.data());
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, v.data() + 3);
-  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, v.data() + 6);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(v.size() / 10));
-  glDisableVertexAttribArray(0);
-  glDisableVertexAttribArray(1);
-  glDisableVertexAttribArray(2);
+  const int per = sizes[0] + sizes[1] + sizes[2];
+  const auto stride = static_cast<GLsizei>(per * static_cast<int>(sizeof(float)));
+  int offset = 0;
+  for (GLuint a = 0; a < 3; ++a) {
+    glEnableVertexAttribArray(a);
+    glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, stride, v.data() + offset);
+    offset += sizes[a];
+  }
+  glDrawArrays(mode, 0, static_cast<GLsizei>(v.size() / static_cast<std::size_t>(per)));
+  for (GLuint a = 0; a < 3; ++a) glDisableVertexAttribArray(a);
 }
+
+// position, normal, colour with alpha
+void draw_mesh_vertices(const std::vector<float>& v) { draw_interleaved(GL_TRIANGLES, v, {3, 3, 4}); }
 
 void push_vertex(std::vector<float>& v, const Vec3f& p, const Vec3f& n, const Rgb& c, float a) {
   v.insert(v.end(), {p.x(), p.y(), p.z(), n.x(), n.y(), n.z(), c.r, c.g, c.b, a});
@@ -291,17 +295,7 @@ Image draw(const Scene& s) {
     glUniform1f(glGetUniformLocation(c.sphere, "u_scale"), scale);
     glEnable(GL_VERTEX_PROGRAM_POINT_SIZE);
     glEnable(GL_POINT_SPRITE);
-    const GLsizei stride = 7 * sizeof(float);
-    glEnableVertexAttribArray(0);
-    glEnableVertexAttribArray(1);
-    glEnableVertexAttribArray(2);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, pts.data());
-    glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, stride, pts.data() + 3);
-    glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, pts.data() + 4);
-    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(pts.size() / 7));
-    glDisableVertexAttribArray(0);
-    glDisableVertexAttribArray(1);
-    glDisableVertexAttribArray(2);
+    draw_interleaved(GL_POINTS, pts, {3, 1, 3});  // centre, radius, colour
     glDisable(GL_POINT_SPRITE);
     glDisable(GL_VERTEX_PROGRAM_POINT_SIZE);
   }
