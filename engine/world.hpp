@@ -17,6 +17,7 @@
 #include "engine/core/types.hpp"
 #include "engine/dynamics/clump.hpp"
 #include "engine/dynamics/rigid_body.hpp"
+#include "engine/io/checkpoint.hpp"
 #include "engine/state/balls.hpp"
 #include "engine/state/materials.hpp"
 #include "engine/state/walls.hpp"
@@ -276,6 +277,9 @@ class World {
   bool dt_auto() const { return opt_.dt_auto; }
   double safety() const { return opt_.safety; }
   const Vec3& gravity() const { return opt_.gravity; }
+  /// Change gravity from the next step (an inclined bed: gravity turned about y). The energy
+  /// budget's gravity term then refers to the new field.
+  void set_gravity(const Vec3& g) { opt_.gravity = g; }
   std::uint64_t seed() const { return opt_.seed; }
   /// The critical step of the stiffest contact each ball can make (thesis eq. 2.2.1).
   CriticalStep critical_step();
@@ -302,9 +306,11 @@ class World {
   /// Save the complete state (balls, materials and pair table, walls, meshes, bodies, cables,
   /// measures, clumps, contact lists and histories, energy terms, the random generator) so that
   /// a restored world continues bit for bit. Callbacks (Lua functions) are not saved.
-  void checkpoint(const std::string& path) const;
-  /// A world from a checkpoint; throws scree::Error for another version or a damaged file.
-  static std::unique_ptr<World> restore(const std::string& path);
+  /// `scene`: tags naming what the state holds, compared by restore (io::SceneTags).
+  void checkpoint(const std::string& path, const io::SceneTags& scene = {}) const;
+  /// A world from a checkpoint; throws scree::Error for another version or a damaged file, and,
+  /// when `expect` is given, for a file saved with other scene tags (naming the keys that differ).
+  static std::unique_ptr<World> restore(const std::string& path, const io::SceneTags* expect = nullptr);
 
  private:
   void apply_edits();

@@ -27,15 +27,19 @@ constexpr std::uint64_t kMagic = 0x5343524545434b31ull;  // "SCREECK1"
 
 }  // namespace
 
-void World::checkpoint(const std::string& path) const {
+void World::checkpoint(const std::string& path, const io::SceneTags& scene) const {
   std::vector<unsigned char> state;
   save_state(state);
-  io::write_checkpoint(path, state, static_cast<long long>(step_), time_);
+  io::write_checkpoint(path, state, static_cast<long long>(step_), time_, scene);
   log_line(LogLevel::info, strf("checkpoint '%s': step %lld, t = %.6g s, %zu balls, %zu bytes", path.c_str(), static_cast<long long>(step_), time_,
                                 balls_.size(), state.size()));
 }
 
-std::unique_ptr<World> World::restore(const std::string& path) {
+std::unique_ptr<World> World::restore(const std::string& path, const io::SceneTags* expect) {
+  if (expect) {
+    const std::string diff = io::scene_differences(io::read_checkpoint_scene(path), *expect);
+    if (!diff.empty()) throw Error("checkpoint '" + path + "' was saved from a different scene: " + diff);
+  }
   const std::vector<unsigned char> state = io::read_checkpoint(path);
   io::ByteReader r(state, "checkpoint '" + path + "'");
   if (r.get<std::uint64_t>() != kMagic) throw Error("checkpoint '" + path + "': the state does not start like a Scree world");

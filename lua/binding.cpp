@@ -512,11 +512,35 @@ std::string checkpoint_path(const std::string& name) {
   return (std::filesystem::path(g_ctx->out_dir) / name).string();
 }
 
+// a flat table of scene tags { key = string | number | boolean, ... }, in key order
+io::SceneTags check_scene(lua_State* L, int idx, const char* what) {
+  if (lua_type(L, idx) != LUA_TTABLE) fail(std::string(what) + ": the scene must be a table { key = value, ... } (got " + describe(L, idx) + ")");
+  std::vector<std::pair<std::string, std::string>> tags;
+  idx = lua_absindex(L, idx);
+  lua_pushnil(L);
+  while (lua_next(L, idx) != 0) {
+    if (lua_type(L, -2) != LUA_TSTRING) fail(std::string(what) + ": scene keys must be strings (got " + describe(L, -2) + ")");
+    std::string key = lua_tostring(L, -2), value;
+    switch (lua_type(L, -1)) {
+      case LUA_TSTRING: value = lua_tostring(L, -1); break;
+      case LUA_TBOOLEAN: value = lua_toboolean(L, -1) ? "true" : "false"; break;
+      case LUA_TNUMBER:
+        value = lua_isinteger(L, -1) ? strf("%lld", static_cast<long long>(lua_tointeger(L, -1))) : strf("%.15g", lua_tonumber(L, -1));
+        break;
+      default: fail(std::string(what) + ": scene value '" + key + "' must be a string, number or boolean (got " + describe(L, -1) + ")");
+    }
+    tags.emplace_back(std::move(key), std::move(value));
+    lua_pop(L, 1);
+  }
+  std::sort(tags.begin(), tags.end());
+  return tags;
+}
+
 int w_checkpoint(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   if (lua_type(L, 2) != LUA_TSTRING) fail("checkpoint: give a file name, w:checkpoint(\"settled.h5\") (got " + describe(L, 2) + ")");
   const std::string path = checkpoint_path(lua_tostring(L, 2));
-  lw->w->checkpoint(path);
+  lw->w->checkpoint(path, lua_isnoneornil(L, 3) ? io::SceneTags{} : check_scene(L, 3, "checkpoint"));
   lua_pushstring(L, path.c_str());
   return 1;
 }
@@ -526,7 +550,12 @@ int l_restore(lua_State* L) {
   std::string path = lua_tostring(L, 1);
   // as given (relative to the working folder), else in the run's output folder
   if (!std::filesystem::exists(path)) path = checkpoint_path(path);
-  push_world(L, World::restore(path).release());
+  if (lua_isnoneornil(L, 2)) {
+    push_world(L, World::restore(path).release());
+  } else {
+    const io::SceneTags expect = check_scene(L, 2, "restore");
+    push_world(L, World::restore(path, &expect).release());
+  }
   return 1;
 }
 
@@ -1025,6 +1054,43 @@ int w_balls(lua_State* L) {
   return 1;
 }
 
+int w_clumps(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  bool box = false;
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+  std::int32_t tmpl = -1;
+  if (!lua_isnoneornil(L, 2)) {
+    check_opts(L, 2, spec_of("clumps"));
+    if (has(L, 2, "region")) {
+      lua_getfield(L, 2, "region");
+      if (lua_type(L, -1) != LUA_TTABLE || !has(L, -1, "min") || !has(L, -1, "max")) fail("clumps: region needs min and max corners");
+      lo = opt_vec(L, -1, "min", lo, "clumps: region");
+      hi = opt_vec(L, -1, "max", hi, "clumps: region");
+      box = true;
+      lua_pop(L, 1);
+    }
+    if (has(L, 2, "template")) {
+      const std::string name = opt_str(L, 2, "template", "");
+      for (std::size_t k = 0; k < lw->w->clump_templates().size(); ++k)
+        if (lw->w->clump_templates()[k].name == name) tmpl = static_cast<std::int32_t>(k);
+      if (tmpl < 0) fail("clumps: unknown clump template '" + name + "'");
+    }
+  }
+  lua_newtable(L);
+  lua_Integer n = 0;
+  const auto& cs = lw->w->clumps();
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    const Clump& c = cs[k];
+    if (!c.alive()) continue;
+    const Vec3& p = c.rb.pos();
+    if (box && ((p.array() < lo.array()).any() || (p.array() > hi.array()).any())) continue;
+    if (tmpl >= 0 && c.tmpl != tmpl) continue;
+    push_child(L, kClumpMT, 1, LClump{lw->w, k});
+    lua_rawseti(L, -2, ++n);
+  }
+  return 1;
+}
+
 int w_energy(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   if (!lw->w->energy().tracking) {
@@ -1229,8 +1295,10 @@ int world_newindex(lua_State* L) {
   } else if (k == "safety") {
     if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("safety must be a number > 0 (got " + describe(L, 3) + ")");
     lw->w->set_dt_auto(lua_tonumber(L, 3));
+  } else if (k == "gravity") {
+    lw->w->set_gravity(check_vec(L, 3, "gravity"));
   } else {
-    fail("world field '" + k + "' cannot be set (settable: dt, safety)");
+    fail("world field '" + k + "' cannot be set (settable: dt, safety, gravity)");
   }
   return 0;
 }
@@ -1526,6 +1594,16 @@ int w_mesh(lua_State* L) {
   return 1;
 }
 
+int w_meshes(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  lua_createtable(L, static_cast<int>(lw->w->meshes().size()), 0);
+  for (std::size_t k = 0; k < lw->w->meshes().size(); ++k) {
+    push_child(L, kMeshMT, 1, LMesh{lw->w, k});
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  return 1;
+}
+
 LMesh* check_mesh(lua_State* L, int idx, const std::string& what) {
   auto* m = static_cast<LMesh*>(luaL_testudata(L, idx, kMeshMT));
   if (!m) fail(what + " must be a mesh from w:mesh (got " + describe(L, idx) + ")");
@@ -1564,7 +1642,8 @@ int mesh_newindex(lua_State* L) {
   if (m.body >= 0) fail("mesh field '" + k + "' cannot be set: the mesh moves with body " + std::to_string(m.body + 1));
   if (k == "vel") m.vel = check_vec(L, 3, "mesh.vel");
   else if (k == "spin") m.spin = check_vec(L, 3, "mesh.spin");
-  else fail("mesh field '" + k + "' cannot be set (settable: vel, spin)");
+  else if (k == "pos") m.pivot = check_vec(L, 3, "mesh.pos") + m.rot * m.pivot_local;  // a jump: contacts re-found at the next step
+  else fail("mesh field '" + k + "' cannot be set (settable: pos, vel, spin)");
   h->w->touch_bodies();
   return 0;
 }
@@ -1931,7 +2010,17 @@ int clump_index(lua_State* L) {
   else if (k == "count") lua_pushinteger(L, static_cast<lua_Integer>(c.slots.size()));
   else if (k == "template") lua_pushstring(L, h->w->clump_templates()[static_cast<std::size_t>(c.tmpl)].name.c_str());
   else if (k == "alive") lua_pushboolean(L, c.alive());
-  else fail("clump has no field '" + k + "' (fields: pos, vel, spin, orientation, mass, inertia, moments, force, id, count, template, alive)");
+  else if ((k == "scale" || k == "material") && !c.alive()) fail(strf("clump %lld was deleted", static_cast<long long>(c.id)));
+  else if (k == "scale") {
+    // the first member's radius over the template's: the scale the clump was made with
+    const Balls& b = h->w->balls();
+    const double r0 = h->w->clump_templates()[static_cast<std::size_t>(c.tmpl)].spheres.front()[3];
+    lua_pushnumber(L, b.radius[h->w->row(h->w->handle_of_slot(c.slots.front()))] / r0);
+  } else if (k == "material") {
+    const Balls& b = h->w->balls();
+    push_child(L, kMatMT, 1, LMat{h->w, b.material[h->w->row(h->w->handle_of_slot(c.slots.front()))]});
+  } else
+    fail("clump has no field '" + k + "' (fields: pos, vel, spin, orientation, mass, inertia, moments, force, id, count, template, scale, material, alive)");
   return 1;
 }
 
@@ -2555,6 +2644,8 @@ void open_scree(lua_State* L, RunContext* ctx) {
              {"measure", guarded<w_measure>},
              {"clump_template", guarded<w_clump_template>},
              {"clump", guarded<w_clump>},
+             {"clumps", guarded<w_clumps>},
+             {"meshes", guarded<w_meshes>},
              {"rock_shapes", guarded<w_rock_shapes>},
              {"checkpoint", guarded<w_checkpoint>},
              {"bond", guarded<w_bond>},
@@ -2641,6 +2732,13 @@ void open_scree(lua_State* L, RunContext* ctx) {
   lua_setfield(L, -2, "args");
   lua_pushstring(L, ctx ? ctx->out_dir.c_str() : "out");
   lua_setfield(L, -2, "out");
+  {
+    // the running binary, so that a driver script can start further runs (os.execute)
+    std::error_code ec;
+    const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+    lua_pushstring(L, ec ? "scree" : exe.c_str());
+    lua_setfield(L, -2, "exe");
+  }
   lua_pushinteger(L, omp_get_max_threads());
   lua_setfield(L, -2, "threads");
   lua_setglobal(L, "scree");

@@ -91,6 +91,18 @@ int run(int argc, char** argv) {
   lua_State* L = luaL_newstate();
   luaL_openlibs(L);
   scree::lua::open_scree(L, &ctx);
+  {
+    // require() finds modules beside the script and in its lib/ folder before Lua's defaults
+    std::string dir = std::filesystem::path(ctx.script_path).parent_path().string();
+    if (dir.empty()) dir = ".";
+    lua_getglobal(L, "package");
+    lua_getfield(L, -1, "path");
+    const std::string path = dir + "/?.lua;" + dir + "/lib/?.lua;" + (lua_tostring(L, -1) ? lua_tostring(L, -1) : "");
+    lua_pop(L, 1);
+    lua_pushstring(L, path.c_str());
+    lua_setfield(L, -2, "path");
+    lua_pop(L, 1);
+  }
   int rc = 0;
   lua_pushcfunction(L, msghandler);
   const int base = lua_gettop(L);

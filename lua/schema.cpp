@@ -133,8 +133,8 @@ const std::vector<CallSpec>& calls() {
        "degenerate triangles dropped (counted in mesh.dropped), non-manifold edges reported. A ball touches each "
        "connected surface patch once (face, edge or vertex), with the pair's contact model. The mesh frame is the "
        "file's; pos and orientation place it (x_world = pos + R x_mesh). Mesh fields: id, triangles, vertices, "
-       "dropped, open_edges, nonmanifold_edges, closed, pos, orientation, vel, spin (writable unless the mesh "
-       "belongs to a body), force, torque (on the mesh, about its pivot), lo, hi (mesh-frame bounding box).",
+       "dropped, open_edges, nonmanifold_edges, closed, pos, orientation, vel, spin (pos, vel and spin writable unless "
+       "the mesh belongs to a body; writing pos moves it in one jump), force, torque (on the mesh, about its pivot), lo, hi (mesh-frame bounding box).",
        {
            {"file", T::string, false, 0, 0, false, false, "STL file (relative names: next to the script first)"},
            {"triangles", T::table, false, 0, 0, false, false, "{ {a, b, c}, ... }: corners counter-clockwise seen from outside, m"},
@@ -219,21 +219,34 @@ const std::vector<CallSpec>& calls() {
            {"spin", T::vec3, false, 0, 0, false, false, "initial angular velocity, world frame, rad/s"},
            {"scale", T::number, false, 0, kI, true, false, "the template's lengths times this (default 1)"},
        }},
+      {"meshes", "w:meshes() -> { mesh, ... }",
+       "Every mesh wall in creation order (virtual ones too): the handles of a restored world's meshes.", {}},
+      {"clumps", "w:clumps{ ... } -> { clump, ... }",
+       "The live clumps (deleted ones left out, also those w:delete took this step): all, or "
+       "those passing the filters, in creation order. Copy a settled clump with w:clump{ template = c.template, "
+       "pos = c.pos, orientation = c.orientation, scale = c.scale, material = c.material }.",
+       {
+           {"region", T::table, false, 0, 0, false, false, "{ min = vec3, max = vec3 }: centroids inside the box"},
+           {"template", T::string, false, 0, 0, false, false, "clumps of this template (by name)"},
+       }},
       {"rock_shapes", "w:rock_shapes() -> { elongated, pyramid, flat, round }",
        "Define the four crushed-rock shapes of thesis §5.1 as clump templates (named elongated, pyramid, flat and "
        "round), each with a bounding diameter of 1 m so that a size from w:generate or a clump's scale is its "
        "bounding diameter.",
        {}},
-      {"checkpoint", "w:checkpoint(file) -> path",
+      {"checkpoint", "w:checkpoint(file [, scene]) -> path",
        "Save the complete state: balls, materials and the pair table, planes, meshes, bodies, cables, measures, "
        "clumps, bonds, the neighbour list with every contact history, the energy terms and the random generator, so that "
        "scree.restore(file) continues bit for bit. Callbacks (w:every) are not saved: register them again. A "
        "relative name goes into the run's output folder. Written to file.tmp and renamed, so an existing file "
-       "is replaced only by a complete one.",
+       "is replaced only by a complete one. scene = { key = string | number | boolean, ... } tags what the "
+       "state holds (bed shape, size, material, seed, ...) for scree.restore to check.",
        {}},
-      {"restore", "scree.restore(file) -> world",
+      {"restore", "scree.restore(file [, scene]) -> world",
        "A world from a checkpoint (a relative name: as given, else in the output folder). A file of another "
-       "checkpoint format, a truncated or damaged one is an error naming it, and nothing is overwritten.",
+       "checkpoint format, a truncated or damaged one is an error naming it, and nothing is overwritten. With "
+       "scene, the file's scene tags must equal it: a checkpoint saved from a different scene is an error "
+       "naming each key that differs (\"bed = rect in the file, parabolic here\").",
        {}},
       {"bond", "w:bond{ a = ball, b = ball, kind = \"parallel\"|\"contact\", kn = , ks = , strength = { normal = , shear = }, radius = } -> bond",
        "Bond two touching balls (thesis §2.5.2, PFC style). The bond starts unloaded and acts alongside the contact "

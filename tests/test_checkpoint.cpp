@@ -188,3 +188,30 @@ TEST_CASE("bad checkpoint files are refused and nothing is overwritten", "[io]")
   // the good file is still good
   CHECK(World::restore(good.string())->balls().size() == w->balls().size());
 }
+
+TEST_CASE("a checkpoint saved from a different scene is refused, naming what differs", "[io]") {
+  const io::SceneTags here{{"bed", "parabolic"}, {"inclination", "1.44"}, {"size", "small"}};
+  CHECK(io::scene_differences(here, here).empty());
+  const io::SceneTags other{{"bed", "rect"}, {"inclination", "1.44"}, {"seed", "9"}};
+  const std::string d = io::scene_differences(other, here);
+  CHECK_THAT(d, Catch::Contains("bed = rect in the file, parabolic here"));
+  CHECK_THAT(d, Catch::Contains("size = (none) in the file, small here"));
+  CHECK_THAT(d, Catch::Contains("seed = 9 in the file, (none) here"));
+  CHECK_THAT(d, !Catch::Contains("inclination"));
+
+  const fs::path f = temp_dir() / "scene.h5";
+  auto w = make_scene();
+  w->checkpoint(f.string(), other);
+  CHECK(io::read_checkpoint_scene(f.string()) == other);
+  CHECK_NOTHROW(World::restore(f.string(), &other));
+  CHECK_NOTHROW(World::restore(f.string()));  // no expectation: any scene
+  try {
+    World::restore(f.string(), &here);
+    FAIL("a checkpoint of another scene was accepted");
+  } catch (const Error& e) {
+    CHECK_THAT(e.what(), Catch::Contains("was saved from a different scene: bed = rect in the file, parabolic here"));
+    CHECK_THAT(e.what(), Catch::Contains(f.string()));
+  }
+  CHECK_THROWS_WITH(w->checkpoint(f.string(), io::SceneTags{{"a\tb", "x"}}), Catch::Contains("may not hold tabs or line breaks"));
+  CHECK(io::read_checkpoint_scene(f.string()) == other);  // the failed save left the good file
+}

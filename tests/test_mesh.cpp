@@ -323,7 +323,12 @@ TEST_CASE("topology flags open, non-manifold and inconsistently oriented meshes"
     REQUIRE(m.open_edges == 4);
     REQUIRE(m.nonmanifold_edges == 0);
     REQUIRE(!m.closed());
-    REQUIRE_THAT(error_of([&] { InsideTest t(m); }), Contains("open mesh: 4 open edges"));
+    REQUIRE_THAT(error_of([&] { InsideTest t(m); }), Contains("open mesh: 4 open edges ("));
+    // the open edges are named: the rim of the missing top face, corners at z = 1
+    const std::string rim = open_edge_list(m, 4);
+    for (const char* e : {"(0, 0, 1)", "(1, 0, 1)", "(0, 1, 1)", "(1, 1, 1)"}) CHECK_THAT(rim, Contains(e));
+    CHECK_THAT(rim, !Contains(", 0)"));
+    CHECK_THAT(open_edge_list(m, 1), Contains("and 3 more"));
     REQUIRE_THAT(error_of([&] { mass_properties(m); }), Contains("4 open edges"));
   }
   SECTION("a fin on a cube edge: three triangles on one edge") {
@@ -333,7 +338,7 @@ TEST_CASE("topology flags open, non-manifold and inconsistently oriented meshes"
     REQUIRE(m.nonmanifold_edges >= 1);
     REQUIRE(m.open_edges == 2);
     REQUIRE(!m.closed());
-    REQUIRE_THAT(error_of([&] { InsideTest t(m); }), Contains("open mesh: 2 open edges, 1 non-manifold"));
+    REQUIRE_THAT(error_of([&] { InsideTest t(m); }), Contains("open mesh: 2 open edges ((1, 0, 0)-(0.5, -1, -1), (0, 0, 0)-(0.5, -1, -1)), 1 non-manifold"));
   }
   SECTION("one flipped triangle: its three edges are inconsistent") {
     TriangleSoup s = cube;

@@ -587,11 +587,24 @@ int orient_yz_sos(const Vec3& a, const Vec3& b, const Vec3& q) {
 
 }  // namespace
 
+std::string open_edge_list(const TriMesh& m, std::size_t most) {
+  std::string s;
+  std::size_t listed = 0;
+  for (std::size_t e = 0; e < m.edges.size() && listed < most; ++e) {
+    if (m.edge_tris[e] != 1) continue;
+    const Vec3 &a = m.verts[static_cast<std::size_t>(m.edges[e][0])], &b = m.verts[static_cast<std::size_t>(m.edges[e][1])];
+    s += strf("%s(%.4g, %.4g, %.4g)-(%.4g, %.4g, %.4g)", listed ? ", " : "", a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
+    ++listed;
+  }
+  if (m.open_edges > listed) s += strf(", and %zu more", m.open_edges - listed);
+  return s;
+}
+
 InsideTest::InsideTest(const TriMesh& m) {
   if (m.open_edges > 0)
     throw Error(m.nonmanifold_edges > 0
-                    ? strf("open mesh: %zu open edges, %zu non-manifold edges", m.open_edges, m.nonmanifold_edges)
-                    : strf("open mesh: %zu open edges", m.open_edges));
+                    ? strf("open mesh: %zu open edges (%s), %zu non-manifold edges", m.open_edges, open_edge_list(m, 4).c_str(), m.nonmanifold_edges)
+                    : strf("open mesh: %zu open edges (%s)", m.open_edges, open_edge_list(m, 4).c_str()));
   if (m.nonmanifold_edges > 0)
     throw Error(strf("non-manifold mesh: %zu edges are shared by more than two triangles", m.nonmanifold_edges));
   if (m.tris.empty()) throw Error("inside test: mesh has no triangles");

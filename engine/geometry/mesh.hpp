@@ -30,6 +30,9 @@ struct TriMesh {
   bool closed() const { return open_edges == 0 && nonmanifold_edges == 0; }
 };
 
+/// The first `most` open edges as "(x, y, z)-(x, y, z)" corner pairs, then "and N more".
+std::string open_edge_list(const TriMesh& m, std::size_t most);
+
 /// Triangles as three corners each (as an STL file lists them).
 using TriangleSoup = std::vector<std::array<Vec3, 3>>;
 
@@ -93,7 +96,8 @@ class TriangleGrid {
 class InsideTest {
  public:
   InsideTest() = default;
-  /// Throws scree::Error if the mesh is not closed ("open mesh: N open edges").
+  /// Throws scree::Error if the mesh is not closed ("open mesh: N open edges (the first four as
+  /// corner pairs, mesh frame)").
   /// The test keeps its own copy of what it needs: `m` may go away afterwards.
   explicit InsideTest(const TriMesh& m);
   bool inside(const Vec3& p) const;

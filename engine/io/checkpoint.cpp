@@ -76,7 +76,53 @@ std::string read_str(hid_t obj, const char* name) {
 
 }  // namespace
 
-void write_checkpoint(const std::string& path, const std::vector<unsigned char>& state, long long step, double time) {
+namespace {
+
+std::string encode_scene(const SceneTags& scene) {
+  std::string s;
+  for (const auto& [k, v] : scene) {
+    if (k.find_first_of("\t\n") != std::string::npos || v.find_first_of("\t\n") != std::string::npos)
+      throw Error("scene tag '" + k + "': keys and values may not hold tabs or line breaks");
+    s += k + "\t" + v + "\n";
+  }
+  return s;
+}
+
+SceneTags decode_scene(const std::string& s) {
+  SceneTags out;
+  std::size_t at = 0;
+  while (at < s.size()) {
+    const std::size_t nl = s.find('\n', at), tab = s.find('\t', at);
+    if (nl == std::string::npos || tab == std::string::npos || tab > nl) break;
+    out.emplace_back(s.substr(at, tab - at), s.substr(tab + 1, nl - tab - 1));
+    at = nl + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string scene_differences(const SceneTags& file, const SceneTags& expected) {
+  auto find = [](const SceneTags& t, const std::string& k) -> const std::string* {
+    for (const auto& kv : t)
+      if (kv.first == k) return &kv.second;
+    return nullptr;
+  };
+  std::string out;
+  auto add = [&](const std::string& k, const std::string* a, const std::string* b) {
+    out += (out.empty() ? "" : "; ") + k + " = " + (a ? *a : "(none)") + " in the file, " + (b ? *b : "(none)") + " here";
+  };
+  for (const auto& [k, v] : expected) {
+    const std::string* f = find(file, k);
+    if (!f || *f != v) add(k, f, &v);
+  }
+  for (const auto& [k, v] : file)
+    if (!find(expected, k)) add(k, &v, nullptr);
+  return out;
+}
+
+void write_checkpoint(const std::string& path, const std::vector<unsigned char>& state, long long step, double time,
+                      const SceneTags& scene) {
   const std::string tmp = path + ".tmp";
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   try {
@@ -94,6 +140,7 @@ void write_checkpoint(const std::string& path, const std::vector<unsigned char>&
     attr_f64(g.id, "time", time);
     attr_u64(g.id, "bytes", state.size());
     attr_u64(g.id, "checksum", fnv1a(state));
+    if (!scene.empty()) attr_str(g.id, "scene", encode_scene(scene));
     if (H5Fflush(f.id, H5F_SCOPE_GLOBAL) < 0) throw Error("cannot flush the file");
   } catch (const Error& e) {
     std::remove(tmp.c_str());
@@ -107,7 +154,11 @@ void write_checkpoint(const std::string& path, const std::vector<unsigned char>&
   }
 }
 
-std::vector<unsigned char> read_checkpoint(const std::string& path) {
+namespace {
+
+// opens path's /checkpoint group and hands it to fn; errors name the file
+template <class Fn>
+auto with_checkpoint_group(const std::string& path, Fn fn) {
   const std::string what = "checkpoint '" + path + "'";
   if (!std::filesystem::exists(path)) throw Error(what + ": no such file");
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -116,24 +167,36 @@ std::vector<unsigned char> read_checkpoint(const std::string& path) {
   if (f.id < 0) throw Error(what + ": cannot open (truncated or not a checkpoint)");
   if (H5Lexists(f.id, "checkpoint", H5P_DEFAULT) <= 0) throw Error(what + ": an HDF5 file, but not a Scree checkpoint (no /checkpoint)");
   H g{H5Gopen2(f.id, "checkpoint", H5P_DEFAULT), H5Gclose};
-  if (read_str(g.id, "format") != "scree-checkpoint") throw Error(what + ": not a Scree checkpoint (format attribute)");
-  long long version = -1;
-  read_i64(g.id, "version", version);
-  if (version != kCheckpointVersion)
-    throw Error(strf("%s: written by Scree %s in checkpoint format %lld; this Scree (%s) reads format %lld only", what.c_str(),
-                     read_str(g.id, "scree_version").c_str(), version, SCREE_VERSION, static_cast<long long>(kCheckpointVersion)));
-  unsigned long long bytes = 0, sum = 0;
-  if (!read_u64(g.id, "bytes", bytes) || !read_u64(g.id, "checksum", sum)) throw Error(what + ": its size or checksum attribute is missing");
-  H d{H5Dopen2(g.id, "state", H5P_DEFAULT), H5Dclose};
-  if (d.id < 0) throw Error(what + ": no state dataset");
-  H sp{H5Dget_space(d.id), H5Sclose};
-  hsize_t n = 0;
-  H5Sget_simple_extent_dims(sp.id, &n, nullptr);
-  if (n != bytes) throw Error(strf("%s: the state holds %llu bytes, its header says %llu (truncated)", what.c_str(), static_cast<unsigned long long>(n), bytes));
-  std::vector<unsigned char> state(n);
-  if (H5Dread(d.id, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, state.data()) < 0) throw Error(what + ": cannot read the state (truncated)");
-  if (fnv1a(state) != sum) throw Error(what + ": the checksum does not match (the file is damaged)");
-  return state;
+  return fn(g.id, what);
+}
+
+}  // namespace
+
+SceneTags read_checkpoint_scene(const std::string& path) {
+  return with_checkpoint_group(path, [](hid_t g, const std::string&) { return decode_scene(read_str(g, "scene")); });
+}
+
+std::vector<unsigned char> read_checkpoint(const std::string& path) {
+  return with_checkpoint_group(path, [](hid_t g, const std::string& what) {
+    if (read_str(g, "format") != "scree-checkpoint") throw Error(what + ": not a Scree checkpoint (format attribute)");
+    long long version = -1;
+    read_i64(g, "version", version);
+    if (version != kCheckpointVersion)
+      throw Error(strf("%s: written by Scree %s in checkpoint format %lld; this Scree (%s) reads format %lld only", what.c_str(),
+                       read_str(g, "scree_version").c_str(), version, SCREE_VERSION, static_cast<long long>(kCheckpointVersion)));
+    unsigned long long bytes = 0, sum = 0;
+    if (!read_u64(g, "bytes", bytes) || !read_u64(g, "checksum", sum)) throw Error(what + ": its size or checksum attribute is missing");
+    H d{H5Dopen2(g, "state", H5P_DEFAULT), H5Dclose};
+    if (d.id < 0) throw Error(what + ": no state dataset");
+    H sp{H5Dget_space(d.id), H5Sclose};
+    hsize_t n = 0;
+    H5Sget_simple_extent_dims(sp.id, &n, nullptr);
+    if (n != bytes) throw Error(strf("%s: the state holds %llu bytes, its header says %llu (truncated)", what.c_str(), static_cast<unsigned long long>(n), bytes));
+    std::vector<unsigned char> state(n);
+    if (H5Dread(d.id, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, state.data()) < 0) throw Error(what + ": cannot read the state (truncated)");
+    if (fnv1a(state) != sum) throw Error(what + ": the checksum does not match (the file is damaged)");
+    return state;
+  });
 }
 
 }  // namespace scree::io

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "engine/core/error.hpp"
@@ -96,8 +97,19 @@ class ByteReader {
   std::size_t pos_ = 0;
 };
 
+/// What a script says a checkpoint holds ("bed" = "parabolic", "size" = "small", ...): stored
+/// beside the state (attribute /checkpoint/scene) and compared when a script restores it, so that
+/// a file saved from another scene is refused with the keys that differ. Kept in key order.
+using SceneTags = std::vector<std::pair<std::string, std::string>>;
+
 /// Write `state` to `path` (via path.tmp and a rename). Throws scree::Error naming the file.
-void write_checkpoint(const std::string& path, const std::vector<unsigned char>& state, long long step, double time);
+void write_checkpoint(const std::string& path, const std::vector<unsigned char>& state, long long step, double time,
+                      const SceneTags& scene = {});
+/// The scene tags a checkpoint was saved with (empty when it has none). Throws like read_checkpoint.
+SceneTags read_checkpoint_scene(const std::string& path);
+/// The keys whose values differ between a file's tags and the expected ones, as
+/// "key = A in the file, B here" (a key missing on one side reads "(none)"); empty when they agree.
+std::string scene_differences(const SceneTags& file, const SceneTags& expected);
 /// Read and verify a checkpoint: format, version (refused when not kCheckpointVersion), size and
 /// checksum. Throws scree::Error naming the file and what is wrong.
 std::vector<unsigned char> read_checkpoint(const std::string& path);
