@@ -8,10 +8,8 @@
 --                                          [--set distance=0.4] [--set planar=1] [--set cable_damping=0]
 --                                          [--threads 2]
 --
--- Bucket frame (the mesh frame): origin at the centre of the lip, x forward (the drag direction),
--- y across, z up. Appendix A gives the CAD model's values with x across, y up and z forward; here
--- they are the same numbers with the axes renamed: cg = (-0.042, 0, 0.062) m,
--- I = {{0.161, 0, -0.014}, {0, 0.158, 0}, {-0.014, 0, 0.23}} kg m^2 about the cg.
+-- The bucket, its frame and appendix A's values are in scenarios/lib/bucket.lua. scenarios/dragline.lua
+-- is the full study (clumps, inclination, soil cells, symmetry plane).
 local small = scree.args.small == 1
 local speed = scree.args.speed or 0.2
 local kn = scree.args.kn or 1e6              -- softened from the thesis's 1e7 (table 4.1 trade) to run in minutes
@@ -19,11 +17,9 @@ local distance = scree.args.distance or (small and 0.15 or 0.4)
 local planar = scree.args.planar ~= 0        -- symmetry: no sideways motion, roll or yaw (default on)
 local cable_damping = scree.args.cable_damping or 0   -- 0: the thesis's pure springs (§3.2); 0.5 calms the stick-slip
 
--- bed and bucket sizes, m
-local L, W, H, A = 0.285, 0.25, 0.165, 0.06  -- floor length, width, side height, set-back of the sides' top front corner
-local TOOTH, DROP = 0.05, 0.02               -- the lip plate reaches TOOTH ahead of the lip and DROP below it
+local bucket = require("bucket")              -- scenarios/lib/bucket.lua: the bucket's mesh, volume and body
+local L = bucket.L
 local DEPTH = small and 0.025 or 0.03         -- the lip starts this far below the bed surface
-local HITCH_Y, HITCH_Z = 0.155, 0.05         -- hitch points 0.31 m apart, ahead of the side walls
 local bed = small and { x = 0.55, y = 0.36, z = 0.06 } or { x = 0.6 + distance, y = 0.45, z = 0.09 }
 local rmin, rmax = 0.009, 0.012
 if small then rmin, rmax = 0.011, 0.014 end
@@ -47,67 +43,21 @@ for _, b in ipairs(cut) do w:delete(b) end
 w:run{ steps = 200 }
 print(string.format("bed: %d balls after %d settling steps, %d cut above z = %.3f m; dt = %.3g s", w.ball_count, steps, #cut, bed.z, w.dt))
 
--- 2. the bucket, built from triangles in its own frame, every normal facing the inside
-local tris = {}
-local function quad(a, b, c, d) tris[#tris + 1] = { a, b, c }; tris[#tris + 1] = { a, c, d } end
-local y = W / 2
-quad({ 0, -y, 0 }, { 0, y, 0 }, { -L, y, 0 }, { -L, -y, 0 })                          -- floor
-quad({ -L, -y, 0 }, { -L, y, 0 }, { -L, y, H }, { -L, -y, H })                         -- back
-tris[#tris + 1] = { { 0, -y, 0 }, { -L, -y, 0 }, { -L, -y, H } }                     -- sides
-tris[#tris + 1] = { { 0, -y, 0 }, { -L, -y, H }, { -A, -y, H } }
-tris[#tris + 1] = { { 0, y, 0 }, { -L, y, H }, { -L, y, 0 } }
-tris[#tris + 1] = { { 0, y, 0 }, { -A, y, H }, { -L, y, H } }
-quad({ 0, -y, 0 }, { TOOTH, -y, -DROP }, { TOOTH, y, -DROP }, { 0, y, 0 })              -- lip and teeth
-
--- the volume a measure counts in: the prism the floor, back and sides enclose (closed, outward)
-local function prism(poly, y0, y1)
-  local t, area = {}, 0
-  for i = 1, #poly do
-    local p, q = poly[i], poly[i % #poly + 1]
-    area = area + p[1] * q[2] - q[1] * p[2]
-  end
-  if area < 0 then local r = {}; for i = #poly, 1, -1 do r[#r + 1] = poly[i] end; poly = r end
-  for i = 2, #poly - 1 do                                              -- caps
-    t[#t + 1] = { { poly[1][1], y0, poly[1][2] }, { poly[i][1], y0, poly[i][2] }, { poly[i + 1][1], y0, poly[i + 1][2] } }
-    t[#t + 1] = { { poly[1][1], y1, poly[1][2] }, { poly[i + 1][1], y1, poly[i + 1][2] }, { poly[i][1], y1, poly[i][2] } }
-  end
-  for i = 1, #poly do                                                  -- sides
-    local p, q = poly[i], poly[i % #poly + 1]
-    t[#t + 1] = { { p[1], y0, p[2] }, { q[1], y1, q[2] }, { q[1], y0, q[2] } }
-    t[#t + 1] = { { p[1], y0, p[2] }, { p[1], y1, p[2] }, { q[1], y1, q[2] } }
-  end
-  return t
-end
-
--- place the bucket at the back of the bed with its lip DEPTH below the surface, and clear the
--- grains from its inside and around its walls and teeth (PFC's way of seating a wall in a bed)
+-- 2. the bucket (scenarios/lib/bucket.lua), placed at the back of the bed with its lip DEPTH below
+-- the surface, the grains cleared from its inside and around its walls and teeth
 local top = 0
 for _, b in ipairs(w:balls()) do top = math.max(top, b.pos.z + b.radius) end
 local lip = { L + 0.02, 0, top - DEPTH }
-local carved = {}
-for _, b in ipairs(w:balls()) do
-  local p, r = b.pos, b.radius
-  local dx, dz = p.x - lip[1], p.z - lip[3]
-  local across = math.abs(p.y) < W / 2 + r
-  local body = dx > -L - r and dx < r and dz > -r and dz < H + r
-  local teeth = dx > -r and dx < TOOTH + r and dz > -DROP - r and dz < r
-  if across and (body or teeth) then carved[#carved + 1] = b end
-end
-for _, b in ipairs(carved) do w:delete(b) end
-local shell = w:mesh{ triangles = tris, material = steel, pos = lip }
-local volume = w:mesh{ triangles = prism({ { 0, 0 }, { -L, 0 }, { -L, H }, { -A, H } }, -y, y), pos = lip, contact = false }
-local bucket = w:body{ walls = { shell, volume }, mass = 7.891, cg = { -0.042, 0, 0.062 },
-                       inertia = { { 0.161, 0, -0.014 }, { 0, 0.158, 0 }, { -0.014, 0, 0.23 } },
-                       lock = planar and { "y", "roll", "yaw" } or nil }
-local inside = w:measure{ mesh = volume }
+local carved = bucket.carve(w, lip, false)
+local B = bucket.build(w, { lip = lip, material = steel, lock = planar and { "y", "roll", "yaw" } or nil })
+local shell, bucket_body, inside = B.shell, B.body, B.inside
 print(string.format("bucket: %d triangles, measure volume %.2f L, cg at (%.3f, %.3f, %.3f) m; %d grains cleared", shell.triangles,
-                    inside.volume * 1e3, bucket.pos.x, bucket.pos.y, bucket.pos.z, #carved))
+                    inside.volume * 1e3, bucket_body.pos.x, bucket_body.pos.y, bucket_body.pos.z, carved))
 
 -- 3. the cables: from the hitch points to a drag origin 2 m ahead, at the hitch height
 local cables = {}
-for k, s in ipairs({ -HITCH_Y, HITCH_Y }) do
-  local hitch = { -0.01, s, HITCH_Z }
-  cables[k] = w:cable{ body = bucket, hitch = hitch, anchor = { lip[1] + 2.0, s, lip[3] + HITCH_Z }, stiffness = 2e5, speed = 0,
+for k, hitch in ipairs(B.hitches) do
+  cables[k] = w:cable{ body = bucket_body, hitch = hitch, anchor = { lip[1] + 2.0, hitch[2], lip[3] + hitch[3] }, stiffness = 2e5, speed = 0,
                        damping = cable_damping }
 end
 
@@ -124,7 +74,7 @@ side("bucket_start.png", "bucket drag, cut at y = 0")
 -- let the bucket settle into the surface with slack cables, then reel in
 w:run{ time = small and 0.05 or 0.15 }
 local log = w:series("bucket")
-local x0, fmax, entered = bucket.pos.x, 0, 0
+local x0, fmax, entered = bucket_body.pos.x, 0, 0
 local taut_positive = true
 local function record(w)
   local q = inside
@@ -132,7 +82,7 @@ local function record(w)
   if (cables[1].taut and f1 <= 0) or (cables[2].taut and f2 <= 0) then taut_positive = false end
   fmax = math.max(fmax, f1 + f2)
   entered = q.mass
-  log:row{ t = w.time, x = bucket.pos.x, z = bucket.pos.z, pitch = math.deg(bucket.pitch), force1 = f1, force2 = f2,
+  log:row{ t = w.time, x = bucket_body.pos.x, z = bucket_body.pos.z, pitch = math.deg(bucket_body.pitch), force1 = f1, force2 = f2,
            work = cables[1].work + cables[2].work, mass = q.mass, count = q.count }
 end
 -- reel in, ramping the speed up over RAMP s so the cables do not snap taut
@@ -152,7 +102,7 @@ record(w)
 w:frame()
 
 side("bucket_end.png", "bucket drag, cut at y = 0")
-w:snapshot{ file = "bucket_follow.png", width = W, height = H, camera = { follow = bucket, view = "iso" }, cut = halve,
+w:snapshot{ file = "bucket_follow.png", width = W, height = H, camera = { follow = bucket_body, view = "iso" }, cut = halve,
             color = { field = "inside", measure = inside }, caption = "inside the bucket, cut at y = 0" }
 -- the logged series against the cg x-coordinate, as the thesis plots them
 local function plot(y, file, ylabel)
@@ -164,9 +114,9 @@ plot("z", "bucket_cgz.png", "cg z [m]")
 plot("work", "bucket_work.png", "work done by the cables [J]")
 plot("mass", "bucket_mass.png", "mass inside the bucket [kg]")
 
-local moved = bucket.pos.x - x0
+local moved = bucket_body.pos.x - x0
 print(string.format("dragged %.3f m in %.2f s: peak drag %.1f N, pitch %.1f deg, cg z %.3f m, work %.2f J, mass inside %.3f kg (%d balls)",
-                    moved, distance / speed + RAMP / 2, fmax, math.deg(bucket.pitch), bucket.pos.z, cables[1].work + cables[2].work,
+                    moved, distance / speed + RAMP / 2, fmax, math.deg(bucket_body.pitch), bucket_body.pos.z, cables[1].work + cables[2].work,
                     inside.mass, inside.count))
 local t = w:timers()
 print(string.format("mesh contacts %.2f s, measures %.2g s each", t.mesh_contacts, inside.seconds))

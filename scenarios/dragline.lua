@@ -1,0 +1,484 @@
+-- The thesis's dragline study end to end (chapters 3, 4 and 8): a 1:18 scale bucket dragged by
+-- two cables through a bed of crushed rock (clumps of the four rock shapes), with the speed-ups
+-- of chapter 4 as switches. Logs, against the bucket's cg x-coordinate, the force in each cable,
+-- pitch and roll, cg z, the work done by the cables and the mass inside the bucket, writes plots
+-- and snapshots beside the run file and a short report (dragline_report.txt) that classifies the
+-- run as engaged, partly engaged or not engaged (thesis §7.1).
+--
+--   scree run scenarios/dragline.lua [--set name=value ...] [--out folder] [--threads 2]
+--
+--   size         tiny | small | full   (default small: rock 1.6x coarser, see docs/dragline.md)
+--   inclination  drag bed inclination, degrees (default 1.44; the thesis: 1.44, 15, 25)
+--   speed        cable reel-in speed, m/s (default 0.2; the thesis: 0.1, 0.16, 0.2)
+--   damping      local15 | local05 | viscous (thesis table 5.1; default local15)
+--   bed          parabolic | rect (§4.1.1.1; default parabolic)
+--   cells        1 | 0  soil cells (§4.1.1.5; default 1)
+--   symmetry     1 | 0  symmetry plane at y = 0 (§4.1.1.6; default 1)
+--   removal      1 | 0  obsolete-particle removal behind the bucket (§4.1.1.4; default 0)
+--   time         simulated drag time, s (default per size)
+--   stiffness    factor on table 5.1's kn = ks (default 0.1 for tiny and small, 1 for full; §4.2.2's trade)
+--   planar       1 | 0  lock the bucket to planar motion (default: on with the symmetry plane)
+--   window       soil-cell window length in bucket lengths (default 4: 1 behind, 1 bucket, 2 ahead)
+--   seed, cable_damping, volume (an STL of the bucket volume for the mass measure), pictures (0: none),
+--   cache (folder of the tile and bed checkpoints, default the output folder), tile_checkpoint, bed_checkpoint
+--   (reuse these files: one saved from a different scene is an error naming what differs),
+--   origin_distance, origin_height (the drag origin ahead of the hitches and above the bed surface, m)
+--
+-- Frames: the bed frame has x along the bed in the drag direction (up the slope), y across, z
+-- normal to the bed's floor; gravity is turned by the inclination about y, so the bed, bucket
+-- and pictures stay axis-aligned. The bucket frame is scenarios/lib/bucket.lua's.
+local bucket = require("bucket")
+
+local A = scree.args
+local function arg(name, default) if A[name] == nil then return default end return A[name] end
+local function bad(name, msg) error(string.format("--set %s=%s: %s", name, tostring(A[name]), msg), 2) end
+local function pick(name, default, choices)
+  local v = arg(name, default)
+  for _, c in ipairs(choices) do if v == c then return v end end
+  bad(name, "expected one of " .. table.concat(choices, ", "))
+end
+local function flag(name, default)
+  local v = arg(name, default)
+  if v ~= 0 and v ~= 1 and v ~= true and v ~= false then bad(name, "expected 1 or 0") end
+  return v == 1 or v == true
+end
+
+-- ------------------------------------------------------------------ the case
+local size = pick("size", "small", { "tiny", "small", "full" })
+local PRESETS = {
+  --        coarse: rock sizes times this; clear: side clearance in bucket widths; depth: bed depth, m
+  -- stiff: stiffness times this (the thesis's §4.2.2 trade: a softer rock, a longer time step);
+  -- solve: the unbalanced-force ratio a settle aims at, settle: the most simulated time it may take, s
+  tiny  = { coarse = 1.6, clear = 0.3, depth = 0.12, time = 0.5, stiff = 0.1, solve = 2e-2, settle = 0.25 },
+  small = { coarse = 1.6, clear = 1.0, depth = 0.15, time = 1.2, stiff = 0.1, solve = 1e-2, settle = 0.4 },
+  full  = { coarse = 1.0, clear = 1.0, depth = 0.18, time = 2.0, stiff = 1.0, solve = 5e-3, settle = 0.8 },
+}
+local P = PRESETS[size]
+local scheme = pick("damping", "local15", { "local15", "local05", "viscous" })
+local bedshape = pick("bed", "parabolic", { "parabolic", "rect" })
+local cells = flag("cells", 1)
+local symmetry = flag("symmetry", 1)
+local removal = flag("removal", 0)
+local planar = flag("planar", symmetry and 1 or 0)
+local pictures = flag("pictures", 1)
+local seed = arg("seed", 7)
+local drag_time = arg("time", P.time)
+local window = arg("window", 4)
+if type(drag_time) ~= "number" or drag_time <= 0 then bad("time", "the drag time must be a number > 0 s") end
+if type(window) ~= "number" then bad("window", "expected a number of bucket lengths") end
+if cells and window < 3 then
+  bad("window", string.format("the soil-cell window (%.3g bucket lengths = %.3f m) must hold the bucket with one length behind and at least one ahead (>= 3)",
+                              window, window * bucket.L))
+end
+
+-- thesis table 5.1: the calibrated rock for each damping scheme
+local SCHEMES = {
+  local05 = { density = 1523, kn = 1e7, friction = 0.48, local_damping = 0.05 },
+  local15 = { density = 1523, kn = 1e7, friction = 0.48, local_damping = 0.15 },
+  viscous = { density = 1518, kn = 1.75e7, friction = 0.53, viscous = 0.8 },
+}
+local S = SCHEMES[scheme]
+local stiff = arg("stiffness", P.stiff)           -- --set stiffness=1: table 5.1's kn at any size
+if type(stiff) ~= "number" or stiff <= 0 or stiff > 1 then bad("stiffness", "the stiffness factor must be in (0, 1]") end
+S.kn = S.kn * stiff
+
+local inclination = arg("inclination", 1.44)
+local speed = arg("speed", 0.2)
+if type(inclination) ~= "number" then bad("inclination", "expected degrees") end
+-- a cohesionless bed stands at most at its angle of repose; for these rocks about atan(friction)
+local repose = math.deg(math.atan(S.friction))
+if inclination < 0 or inclination >= repose then
+  bad("inclination", string.format("the bed cannot hold at %.3g degrees: it must be in [0, %.1f) degrees, below the rock's angle of repose atan(friction %.2f) of the %s scheme",
+                                   inclination, repose, S.friction, scheme))
+end
+if type(speed) ~= "number" or speed <= 0 or speed > 1 then
+  bad("speed", "the drag speed must be in (0, 1] m/s (the thesis's range is 0.1-0.2 m/s; faster drags leave the quasi-static regime the rock was calibrated for)")
+end
+
+-- ------------------------------------------------------------------ the geometry (bed frame)
+local L, W = bucket.L, bucket.W
+local T = L                                     -- a soil cell (tile) is one bucket length long
+local half = symmetry
+local BW = W + 2 * P.clear * W                   -- bed width: the bucket plus the clearance each side (§6.2)
+local y0, y1 = half and 0 or -BW / 2, BW / 2
+local H = P.depth
+local LIP0 = 2 * L                              -- the lip starts two bucket lengths from the back wall
+local travel = speed * drag_time                -- the most the cables can reel in
+local tiles = 4 + math.ceil(travel / T)         -- the bed: one length behind, the bucket, the travel, two ahead
+local BL = tiles * T
+if cells then tiles = math.max(3, math.ceil(window)) end
+local DEPTH = 0.03                              -- the lip starts this far below the surface
+local function floor_z(x)                       -- the bed's floor: parabolic (§4.1.1.1) or flat
+  if bedshape == "rect" then return 0 end
+  local s = math.min(1, math.max(0, x / BL))
+  return H * 0.75 * (1 - 4 * s * (1 - s))        -- depth H at the middle, H/4 at the ends: 25 % fewer grains
+end
+if bedshape == "parabolic" and floor_z(LIP0) > H - DEPTH - bucket.DROP - 0.02 then
+  error(string.format("the parabolic bed (size %s, depth %.3f m) is too shallow under the bucket's start: floor at %.3f m; use bed=rect or a longer bed",
+                      size, H, floor_z(LIP0)))
+end
+
+local tag = string.format("%s_%s_%s_%s", size, bedshape, scheme, half and "half" or "full")
+local scene = { scene = "dragline", size = size, bed = bedshape, damping = scheme, symmetry = half, seed = seed, coarse = P.coarse, kn = S.kn,
+                width = BW, depth = H, tile = T, version = 1 }
+
+-- ------------------------------------------------------------------ materials and rock
+-- beds settle with local damping 0.7 (PFC's way to reach equilibrium quickly); the drag runs with the scheme's
+local SETTLE_DAMPING = 0.7
+-- and contact dashpots (critical-damping ratio 0.7) against bouncing; set_damping(w, false) puts the scheme's back
+local function set_damping(w, settling)
+  w:clumps()[1].material.local_damping = settling and SETTLE_DAMPING or (S.local_damping or 0)
+  for _, other in ipairs({ "rock", "steel", "mirror" }) do
+    local zeta = settling and 0.7 or (other == "rock" and S.viscous or nil)
+    w:contact{ between = { "rock", other }, model = "linear", damping = zeta and { viscous = zeta } or nil }
+  end
+end
+local function materials(w)
+  local rock = w:material{ name = "rock", density = S.density, kn = S.kn, ks = S.kn, friction = S.friction,
+                           local_damping = SETTLE_DAMPING }
+  local steel = w:material{ name = "steel", density = 7850, kn = S.kn, ks = S.kn, friction = 0.3 }
+  local mirror = w:material{ name = "mirror", density = 7850, kn = S.kn, ks = S.kn, friction = 0 }
+  return rock, steel, mirror
+end
+-- sieve data for the rock (bounding diameters, by number, thesis §5.3) and the shape mix (§5.2);
+-- Scree's stand-in for the thesis's figures 5.2 and 5.4, see docs/dragline.md
+local PSD = { { 0.0132, 0 }, { 0.019, 0.35 }, { 0.0265, 0.85 }, { 0.0375, 1 } }
+local SHAPES = { { "elongated", 0.3 }, { "pyramid", 0.25 }, { "flat", 0.2 }, { "round", 0.25 } }
+local function psd() local p = {}; for i, s in ipairs(PSD) do p[i] = { s[1] * P.coarse, s[2] } end; return p end
+
+local function side_walls(w, steel, mirror, x0, x1)
+  w:plane{ point = { x0, 0, 0 }, normal = { 1, 0, 0 }, material = steel }
+  w:plane{ point = { 0, y1, 0 }, normal = { 0, -1, 0 }, material = steel }
+  if half then w:plane{ point = { 0, 0, 0 }, normal = { 0, 1, 0 }, material = mirror }   -- the symmetry plane
+  else w:plane{ point = { 0, y0, 0 }, normal = { 0, 1, 0 }, material = steel } end
+end
+local function quad_x(x)                        -- a wall across the bed at x (front of a tile or the window)
+  return { { { x, y0, -0.05 }, { x, y1, -0.05 }, { x, y1, 2 * H } }, { { x, y0, -0.05 }, { x, y1, 2 * H }, { x, y0, 2 * H } } }
+end
+
+-- 1. the pre-settled tile: rock poured into a box one bucket length long, settled, cut at depth H
+local cache = arg("cache", scree.out)           -- where tile and bed checkpoints are kept (a study shares one)
+os.execute(string.format("mkdir -p %q", cache))
+local tile_file = "tile_" .. tag .. ".h5"
+local tile_path = cache .. "/" .. tile_file
+local function make_tile()
+  local w = scree.world{ gravity = { 0, 0, -9.81 }, dt = "auto", safety = 0.8, seed = seed }
+  local rock, steel, mirror = materials(w)
+  side_walls(w, steel, mirror, 0)
+  w:plane{ point = { 0, 0, 0 }, normal = { 0, 0, 1 }, material = steel }
+  w:mesh{ triangles = quad_x(T), material = steel }
+  -- count from the mean union volume of the mix and the mean cube of the drawn diameter
+  local t = w:rock_shapes()
+  local d3, pts = 0, psd()
+  for i = 2, #pts do
+    local a, b, f = pts[i - 1][1], pts[i][1], pts[i][2] - pts[i - 1][2]
+    d3 = d3 + f * (b ^ 4 - a ^ 4) / (4 * (b - a))
+  end
+  local v = 0
+  for _, s in ipairs(SHAPES) do v = v + s[2] * t[s[1]].volume end
+  local area = T * (y1 - y0)
+  -- pour in rounds until the settled rock stands above H: each round a loose cloud above the
+  -- surface, its fall and a settle
+  local dmax = PSD[#PSD][1] * P.coarse
+  local surface, n, steps = 0, 0, 0
+  for round = 1, 6 do
+    local k = math.ceil(1.1 * (H + dmax - surface) * area * 0.33 / (v * d3))   -- clumps of these shapes fill about a third
+    local cloud = k * (math.pi / 6) * d3 / (0.35 * area)
+    w:generate{ region = { min = { 0, y0, surface + 0.002 }, max = { T, y1, surface + 0.002 + cloud } }, material = rock, psd = pts,
+                shapes = SHAPES, count = k }
+    n = n + k
+    set_damping(w, true)
+    w:run{ time = math.sqrt(2 * cloud / 9.81) }
+    steps = steps + w:solve{ ratio = P.solve, max_steps = math.ceil(P.settle / w.dt) }
+    local zs = {}
+    for _, c in ipairs(w:clumps()) do zs[#zs + 1] = c.pos.z end
+    table.sort(zs)
+    surface = zs[math.max(1, math.floor(0.95 * #zs))]
+    if surface > H + 0.25 * dmax then break end
+  end
+  local cut = 0
+  for _, c in ipairs(w:clumps()) do if c.pos.z > H then w:delete(c); cut = cut + 1 end end
+  w:run{ steps = 200 }
+  w:solve{ ratio = P.solve, max_steps = math.ceil(0.25 * P.settle / w.dt) }
+  print(string.format("tile: %d clumps (%d balls) poured, %d settling steps, %d cut above z = %.3f m", n, w.ball_count, steps, cut, H))
+  w:checkpoint(tile_path, scene)
+end
+local function exists(path) local f = io.open(path, "rb"); if f then f:close() end; return f ~= nil end
+-- --set tile=FILE / bed=FILE reuse given checkpoints; one saved from a different scene is an error naming what differs
+tile_path = arg("tile_checkpoint", tile_path)
+if not exists(tile_path) then make_tile() end
+local tile = {}
+do
+  local tw = scree.restore(tile_path, scene)
+  for _, c in ipairs(tw:clumps()) do
+    tile[#tile + 1] = { template = c.template, pos = c.pos, orientation = c.orientation, scale = c.scale, mass = c.mass, count = c.count }
+  end
+end
+
+-- 2. the bed: tiles laid end to end (the whole bed, or the soil-cell window), settled under the
+-- inclined gravity, saved and reused
+local theta = math.rad(inclination)
+local gravity = { -9.81 * math.sin(theta), 0, -9.81 * math.cos(theta) }
+local bed_scene = {}
+for k, v in pairs(scene) do bed_scene[k] = v end
+bed_scene.inclination, bed_scene.cells, bed_scene.window, bed_scene.length = inclination, cells, cells and window or 0, BL
+local bed_path = arg("bed_checkpoint", string.format("%s/bed_%s_%s_%.4g.h5", cache, tag, cells and ("cells" .. window) or "whole", inclination))
+local function lay_tile(w, x)
+  local m, n = 0, 0
+  for _, c in ipairs(tile) do
+    local p = { c.pos.x + x, c.pos.y, c.pos.z }
+    if p[3] - c.scale / 2 > floor_z(p[1]) then
+      w:clump{ template = c.template, pos = p, orientation = c.orientation, scale = c.scale, material = "rock" }
+      m, n = m + c.mass, n + c.count
+    end
+  end
+  return m, n
+end
+local function make_bed()
+  local w = scree.world{ gravity = gravity, dt = "auto", safety = 0.8, seed = seed }
+  local rock, steel, mirror = materials(w)
+  w:rock_shapes()
+  side_walls(w, steel, mirror, 0)
+  if bedshape == "rect" then w:plane{ point = { 0, 0, 0 }, normal = { 0, 0, 1 }, material = steel }
+  else
+    local tris, n = {}, 48
+    for i = 0, n - 1 do
+      local xa, xb = BL * i / n, BL * (i + 1) / n
+      local za, zb = floor_z(xa), floor_z(xb)
+      tris[#tris + 1] = { { xa, y0, za }, { xb, y0, zb }, { xb, y1, zb } }
+      tris[#tris + 1] = { { xa, y0, za }, { xb, y1, zb }, { xa, y1, za } }
+    end
+    w:mesh{ triangles = tris, material = steel }
+  end
+  for k = 0, tiles - 1 do lay_tile(w, k * T) end
+  set_damping(w, true)
+  w:mesh{ triangles = quad_x(0), material = steel, pos = { tiles * T, 0, 0 } }   -- the front wall (moves with the soil cells)
+  w:run{ steps = 1 }
+  local steps = w:solve{ ratio = P.solve, max_steps = math.ceil(P.settle / w.dt) }
+  print(string.format("bed: %d tiles, %d clumps (%d balls), %d settling steps at %.3g degrees", tiles, #w:clumps(), w.ball_count, steps, inclination))
+  w:checkpoint(bed_path, bed_scene)
+  return w
+end
+local w
+if exists(bed_path) then
+  w = scree.restore(bed_path, bed_scene)
+  print("bed: reused " .. bed_path)
+else
+  w = make_bed()
+end
+set_damping(w, false)
+local meshes = w:meshes()
+local front_wall = meshes[#meshes]                -- the bed's last mesh is its front wall
+local front = front_wall.pos.x
+
+-- 3. the bucket, seated with its lip DEPTH below the surface, settled with slack cables
+-- the surface where the bucket starts: the height the top grains reach over its footprint
+local tops = {}
+for _, c in ipairs(w:clumps{ region = { min = { LIP0 - L, -1, -1 }, max = { LIP0 + bucket.TOOTH, 1, 1 } } }) do tops[#tops + 1] = c.pos.z + c.scale / 4 end
+table.sort(tops)
+local surface = #tops > 0 and tops[math.max(1, math.floor(0.9 * #tops))] or H
+local lip = { LIP0, 0, surface - DEPTH }
+local carved_balls, carved_clumps = bucket.carve(w, lip, half)
+local B = bucket.build(w, { lip = lip, material = "steel", half = half, volume = arg("volume", nil),
+                            lock = planar and { "y", "roll", "yaw" } or nil })
+local body, inside = B.body, B.inside
+local double = half and 2 or 1                    -- reported loads and mass are the whole bucket's
+print(string.format("bucket: measure volume %.2f L (whole bucket), cg (%.3f, %.3f, %.3f) m; %d clumps cleared",
+                    double * inside.volume * 1e3, body.pos.x, body.pos.y, body.pos.z, carved_clumps))
+
+-- 4. the cables: from the hitch points to a fixed drag origin ahead of the bucket, above the bed
+local ORIGIN = { x = arg("origin_distance", 1.5), z = arg("origin_height", 0.25) }
+local cables = {}
+for k, h in ipairs(B.hitches) do
+  local hx = lip[1] + h[1]
+  cables[k] = w:cable{ body = body, hitch = h, anchor = { hx + ORIGIN.x, h[2], H + ORIGIN.z }, stiffness = 2e5 / double,
+                       speed = 0, damping = arg("cable_damping", 0) }
+end
+w:run{ time = size == "tiny" and 0.03 or 0.08 }
+
+-- mass bookkeeping: what the bed holds now, and every clump inserted or deleted from here on
+local function present()
+  local m = 0
+  for _, c in ipairs(w:clumps()) do m = m + c.mass end
+  return m
+end
+local book = { start = present(), start_balls = w.ball_count, inserted = 0, deleted = 0, inserted_balls = 0, deleted_balls = 0,
+               cells_added = 0, cells_removed = 0, removals = 0 }
+local function delete_behind(x)
+  local m, n = 0, 0
+  for _, c in ipairs(w:clumps{ region = { min = { -1, -1, -1 }, max = { x, 1, 1 } } }) do
+    m, n = m + c.mass, n + c.count
+    w:delete(c)
+  end
+  book.deleted, book.deleted_balls = book.deleted + m, book.deleted_balls + n
+  return n
+end
+local lip_x = function() return B.shell.pos.x end
+local back = 0
+local function soil_cells()
+  while lip_x() + (window - 2) * L > front do           -- keep two bucket lengths (window - 2) ahead of the lip
+    front_wall.pos = { front + T, 0, 0 }
+    local m, n = lay_tile(w, front)
+    front = front + T
+    book.inserted, book.inserted_balls, book.cells_added = book.inserted + m, book.inserted_balls + n, book.cells_added + 1
+  end
+  while lip_x() - 2 * L > back + T do                  -- one bucket length behind the bucket's back
+    back = back + T
+    delete_behind(back)
+    book.cells_removed = book.cells_removed + 1
+  end
+end
+
+-- 5. logging: against the cg x-coordinate, as thesis figures 7.2-7.9 and 8.1-8.7
+local log = w:series("bucket")
+local rows = {}
+local x0, z0 = body.pos.x, body.pos.z
+local taut_positive, slack_zero = true, true
+local function record(w)
+  local f1 = cables[1].tension
+  local f2 = half and f1 or cables[2].tension
+  for _, c in ipairs(cables) do
+    if c.taut and c.tension <= 0 then taut_positive = false end
+    if not c.taut and c.tension ~= 0 then slack_zero = false end
+  end
+  local work = 0
+  for _, c in ipairs(cables) do work = work + double * c.work end
+  local r = { t = w.time, x = body.pos.x, z = body.pos.z, pitch = math.deg(body.pitch), roll = math.deg(body.roll), force1 = f1, force2 = f2,
+              drag = f1 + f2, work = work, mass = double * inside.mass,
+              count = double * inside.count, balls = w.ball_count, front = front_wall.force.x, inserted = book.inserted, deleted = book.deleted }
+  rows[#rows + 1] = r
+  log:row(r)
+end
+
+-- 6. pictures beside the run file: a side view cut at the symmetry plane y = 0 (the near half
+-- hidden) coloured by speed, a view that follows the bucket with the grains inside highlighted
+local PW, PH = 1280, 720
+if size == "tiny" then PW, PH = 320, 180 end
+local halve = { point = { 0, 0, 0 }, normal = { 0, -1, 0 } }
+local function side(name)
+  if pictures then
+    w:snapshot{ file = name, width = PW, height = PH, camera = "side", color = "speed", range = { 0, 1.5 * speed }, cut = halve,
+                caption = string.format("dragline %s, %.3g deg, %.3g m/s, cut at y = 0", scheme, inclination, speed) }
+  end
+end
+side("dragline_start.png")
+
+-- 7. drag: reel in, ramping the speed up over RAMP s so the cables do not snap taut
+local RAMP, t0 = 0.05, w.time
+w:every(20, function(w)
+  local f = math.min(1, (w.time - t0) / RAMP)
+  for _, c in ipairs(cables) do c.speed = f * speed end
+end)
+w:every({ time = 0.005 }, record)
+if cells then w:every({ time = 0.01 }, soil_cells) end
+local REMOVAL_INTERVAL = 0.1
+if removal then
+  w:every({ time = REMOVAL_INTERVAL }, function(w)
+    local n = delete_behind(lip_x() - 2 * L)
+    if n > 0 then book.removals = book.removals + 1 end
+  end)
+end
+if pictures and size ~= "tiny" then
+  w:every({ time = drag_time / 12 }, function(w) side("dragline_fill_%04d.png") end)
+end
+-- stop before the lip reaches the front of the bed (a whole bed only; the soil cells keep ahead)
+local stopped = nil
+if not cells then
+  w:every({ time = 0.01 }, function(w)
+    if not stopped and lip_x() > BL - 1.5 * L then stopped = w.time end
+  end)
+end
+record(w)
+w:frame()
+local wall0 = scree.clock()
+local t_end = w.time + drag_time
+while w.time < t_end - 1e-9 and not stopped do
+  w:run{ time = math.min(0.05, t_end - w.time) }
+end
+local wall = scree.clock() - wall0
+local simulated = w.time - t0
+record(w)
+w:frame()
+
+
+-- 8. the pictures, plots and the report
+side("dragline_end.png")
+if pictures then
+  w:snapshot{ file = "dragline_follow.png", width = PW, height = PH, camera = { follow = body, view = "iso" }, cut = halve,
+              color = { field = "inside", measure = inside }, caption = "inside the bucket, cut at y = 0" }
+  local function plot(y, file, ylabel)
+    w:plot{ series = "bucket", x = "x", y = y, file = file, xlabel = "cg x [m]", ylabel = ylabel }
+  end
+  plot({ "force1", "force2" }, "dragline_forces.png", "cable force [N]")
+  plot({ "pitch", "roll" }, "dragline_orientation.png", "angle [deg]")
+  plot("z", "dragline_cgz.png", "cg z [m]")
+  plot("work", "dragline_work.png", "work done by the cables [J]")
+  plot("mass", "dragline_mass.png", "mass inside the bucket [kg]")
+end
+
+-- the series as CSV too, for the study and speed-up drivers (scenarios/dragline_study.lua)
+local COLS = { "t", "x", "z", "pitch", "roll", "force1", "force2", "drag", "work", "mass", "count", "balls", "front", "inserted", "deleted" }
+do
+  local f = assert(io.open(scree.out .. "/dragline.csv", "w"))
+  f:write(table.concat(COLS, ","), "\n")
+  for _, r in ipairs(rows) do
+    local v = {}
+    for i, c in ipairs(COLS) do v[i] = string.format("%.10g", r[c]) end
+    f:write(table.concat(v, ","), "\n")
+  end
+  f:close()
+end
+
+-- classification (thesis §7.1): engaged when the drag force rises, the cg falls (the teeth dig in)
+-- and the bucket fills; partly engaged when the force rises or some rock enters but the bucket does
+-- not dig; not engaged when it slides over the surface
+local n = #rows
+local peak, zmin, first, last = 0, math.huge, {}, {}
+for _, r in ipairs(rows) do peak = math.max(peak, r.drag); zmin = math.min(zmin, r.z) end
+local function mean(lo, hi, key) local s, k = 0, 0; for i = lo, hi do s = s + rows[i][key]; k = k + 1 end; return s / math.max(k, 1) end
+local q = math.max(1, n // 4)
+local drag_early, drag_late = mean(1 + q // 2, q + q // 2, "drag"), mean(n - q + 1, n, "drag")
+local pitch_early, pitch_late = mean(1, q, "pitch"), mean(n - q + 1, n, "pitch")
+local fill = rows[n].mass
+local capacity = double * inside.volume * S.density * 0.6  -- the bucket's volume at the bed's packing (~0.6)
+local dug = z0 - zmin
+local rising = drag_late > 1.2 * drag_early
+local class
+if rising and dug > 0.005 and fill > 0.25 * capacity then class = "engaged"
+elseif rising or fill > 0.05 * capacity then class = "partly engaged"
+else class = "not engaged" end
+local moved = body.pos.x - x0
+local report = {
+  string.format("dragline: size %s, bed %s, inclination %.3g deg, speed %.3g m/s, damping %s", size, bedshape, inclination, speed, scheme),
+  string.format("speed-ups: soil cells %s, symmetry plane %s, obsolete-ball removal %s, planar lock %s",
+                cells and ("on (window " .. window .. " bucket lengths)") or "off", half and "on" or "off", removal and "on" or "off", planar and "on" or "off"),
+  string.format("classification: %s (thesis §7.1: drag rising %s [%.0f N -> %.0f N], cg fell %.1f mm, fill %.2f kg = %.0f %% of the bucket's %.1f kg)",
+                class, rising and "yes" or "no", drag_early, drag_late, 1e3 * dug, fill, 100 * fill / capacity, capacity),
+  string.format("fill mass %.3f kg (%d grains), peak drag force %.1f N, work %.2f J", fill, rows[n].count, peak, rows[n].work),
+  string.format("pitch %.1f deg early -> %.1f deg late; cg moved %.3f m forward, cg z %.3f -> min %.3f -> %.3f m",
+                pitch_early, pitch_late, moved, z0, zmin, body.pos.z),
+  string.format("cost: %.3g s simulated in %.1f s wall (%.1f s wall per simulated second), dt %.3g s, %d balls at the end",
+                simulated, wall, wall / simulated, w.dt, w.ball_count),
+  string.format("mass bookkeeping: start %.4f kg, inserted %.4f kg (%d cells, %d balls), deleted %.4f kg (%d cells, %d removals, %d balls), present %.4f kg",
+                book.start, book.inserted, book.cells_added, book.inserted_balls, book.deleted, book.cells_removed, book.removals,
+                book.deleted_balls, present()),
+}
+if stopped then report[#report + 1] = string.format("stopped at t = %.3f s: the lip reached the front of the bed", stopped) end
+do
+  local f = assert(io.open(scree.out .. "/dragline_report.txt", "w"))
+  for _, line in ipairs(report) do print(line); f:write(line, "\n") end
+  f:write(string.format("wall_per_second %.6g\nsimulated %.6g\nwall %.6g\npeak %.6g\nfill %.6g\nclass %s\n", wall / simulated, simulated, wall,
+                        peak, fill, class))
+  f:close()
+end
+
+-- what a run of any size must show (the test suite runs it tiny)
+local balance = book.start + book.inserted - book.deleted - present()
+assert(math.abs(balance) < 1e-9 * (book.start + book.inserted), string.format("mass bookkeeping is off by %.3g kg", balance))
+assert(w.ball_count == book.start_balls + book.inserted_balls - book.deleted_balls,
+       string.format("ball bookkeeping: %d balls, expected %d", w.ball_count, book.start_balls + book.inserted_balls - book.deleted_balls))
+assert(moved > 0.25 * speed * simulated, string.format("the bucket moved %.3f m in %.3g s at %.3g m/s", moved, simulated, speed))
+assert(taut_positive, "a taut cable reported a non-positive force")
+assert(slack_zero, "a slack cable reported a force")
+assert(peak > 0, "the cables never pulled")
+print("dragline: OK")

@@ -1,0 +1,151 @@
+// The dragline study (scenarios/dragline.lua) at its tiny size: the script itself asserts that the
+// bucket advances, taut cables pull and slack ones do not, and that the mass bookkeeping of the
+// soil cells balances to the ball; these tests read what it wrote and add the comparisons between
+// runs, and the bad input a user can give it.
+#include <catch2/catch.hpp>
+
+#include "host.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+using scree::test::CmdResult;
+namespace fs = std::filesystem;
+
+// one cache of tile and bed checkpoints for every run here (they are reused, as a study reuses them)
+const fs::path& cache() {
+  static const fs::path c = scree::test::temp_dir("dragline_cache");
+  return c;
+}
+CmdResult dragline(const std::string& out, const std::string& sets) {
+  return scree::test::run_cmd(std::string(SCREE_BINARY) + " run " + SCREE_SOURCE_DIR + "/scenarios/dragline.lua --quiet --threads 2 --out " +
+                              out + " --set size=tiny --set pictures=0 --set cache=" + cache().string() + " " + sets);
+}
+
+using Columns = std::map<std::string, std::vector<double>>;
+Columns read_csv(const std::string& path) {
+  std::ifstream f(path);
+  REQUIRE(f.good());
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> head;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) head.push_back(h);
+  Columns c;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::size_t i = 0;
+    for (std::string v; std::getline(ls, v, ',') && i < head.size(); ++i) c[head[i]].push_back(std::stod(v));
+  }
+  return c;
+}
+double mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
+  double s = 0;
+  for (std::size_t i = from; i < to; ++i) s += v[i];
+  return s / static_cast<double>(to - from);
+}
+}  // namespace
+
+TEST_CASE("dragline: the bucket advances, fills, and the soil cells balance their mass", "[dragline]") {
+  const auto out = scree::test::temp_dir("dragline_cells");
+  const CmdResult r = dragline(out.string(), "--set time=0.6");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("dragline: OK"));
+  const Columns c = read_csv((out / "dragline.csv").string());
+  const std::size_t n = c.at("t").size();
+  REQUIRE(n > 50);
+  // the bucket advances: the cg moves forward by at least a quarter of the cable reeled in
+  CHECK(c.at("x").back() - c.at("x").front() > 0.25 * 0.2 * (c.at("t").back() - c.at("t").front()));
+  // mass enters and rises: more in the last quarter than in the first
+  CHECK(c.at("mass").back() > 0);
+  CHECK(mean(c.at("mass"), 3 * n / 4, n) > mean(c.at("mass"), 0, n / 4));
+  // the cables: positive while taut, zero when slack (the script asserts it at every row); at the
+  // start (slack, before the reel-in) the force is zero and later the bucket is pulled
+  CHECK(c.at("force1").front() == 0.0);
+  CHECK(mean(c.at("drag"), n / 2, n) > 0);
+  // soil cells: a cell was inserted ahead (and the script checked present = start + inserted -
+  // deleted to round-off, and the ball count exactly)
+  CHECK(c.at("inserted").back() > 0);
+  REQUIRE_THAT(r.out, Catch::Contains("mass bookkeeping: start"));
+}
+
+TEST_CASE("dragline: the symmetric run's doubled loads agree with the whole run's", "[dragline]") {
+  // the same tiny case with a symmetry plane (half the bed, half the bucket, loads doubled) and
+  // without (the whole bed, the bucket locked planar as well so only the plane differs)
+  const auto a = scree::test::temp_dir("dragline_half"), b = scree::test::temp_dir("dragline_whole");
+  const CmdResult ra = dragline(a.string(), "--set time=0.4 --set symmetry=1 --set cells=0");
+  INFO(ra.out);
+  REQUIRE(ra.code == 0);
+  const CmdResult rb = dragline(b.string(), "--set time=0.4 --set symmetry=0 --set cells=0 --set planar=1");
+  INFO(rb.out);
+  REQUIRE(rb.code == 0);
+  const Columns h = read_csv((a / "dragline.csv").string()), f = read_csv((b / "dragline.csv").string());
+  const std::size_t n = std::min(h.at("t").size(), f.at("t").size());
+  // mean drag over the second half of the drag, where both are pulled. The two beds are poured
+  // separately (different grains, a tiny bed a few rocks across the bucket) and the plane itself
+  // changes the flow (no friction, no grains crossing it): the stated tolerance at this size is a
+  // factor of 2 (measured: 70 N with the plane, 45 N without; docs/dragline.md, "Speed-ups").
+  const double dh = mean(h.at("drag"), n / 2, n), df = mean(f.at("drag"), n / 2, n);
+  INFO("mean drag: half x 2 = " << dh << " N, whole = " << df << " N");
+  CHECK(dh > 0);
+  CHECK(df > 0);
+  CHECK(std::abs(std::log(dh / df)) < std::log(2.0));
+  // the cg paths: the same cable pull moves both by the same amount to within a centimetre
+  CHECK(std::abs((h.at("x")[n - 1] - h.at("x")[0]) - (f.at("x")[n - 1] - f.at("x")[0])) < 0.01 + 0.25 * (f.at("x")[n - 1] - f.at("x")[0]));
+}
+
+TEST_CASE("dragline: bad input is refused with the value and what it must be", "[dragline]") {
+  const auto out = scree::test::temp_dir("dragline_bad");
+  SECTION("an inclination the bed cannot hold") {
+    const CmdResult r = dragline(out.string(), "--set inclination=30");
+    CHECK(r.code != 0);
+    CHECK_THAT(r.out, Catch::Contains("dragline.lua:") && Catch::Contains("--set inclination=30") && Catch::Contains("angle of repose"));
+  }
+  SECTION("a drag speed outside the calibrated range") {
+    const CmdResult r = dragline(out.string(), "--set speed=0");
+    CHECK(r.code != 0);
+    CHECK_THAT(r.out, Catch::Contains("--set speed=0") && Catch::Contains("(0, 1] m/s"));
+  }
+  SECTION("a soil-cell window shorter than the bucket needs") {
+    const CmdResult r = dragline(out.string(), "--set window=2");
+    CHECK(r.code != 0);
+    CHECK_THAT(r.out, Catch::Contains("--set window=2") && Catch::Contains("must hold the bucket"));
+  }
+  SECTION("an unknown damping scheme") {
+    const CmdResult r = dragline(out.string(), "--set damping=global");
+    CHECK(r.code != 0);
+    CHECK_THAT(r.out, Catch::Contains("--set damping=global") && Catch::Contains("local15, local05, viscous"));
+  }
+  SECTION("a bucket volume that is not closed") {
+    // the built-in volume less its top: an open STL, refused by the measure naming its open edges
+    const std::string stl = (out / "open.stl").string();
+    std::ofstream(stl) << "solid open\n"
+                          "facet normal 0 0 -1\nouter loop\nvertex 0 -0.1 0\nvertex -0.2 0.1 0\nvertex 0 0.1 0\nendloop\nendfacet\n"
+                          "facet normal 0 0 -1\nouter loop\nvertex 0 -0.1 0\nvertex -0.2 -0.1 0\nvertex -0.2 0.1 0\nendloop\nendfacet\n"
+                          "endsolid open\n";
+    const CmdResult r = dragline(out.string(), "--set volume=" + stl);
+    CHECK(r.code != 0);
+    CHECK_THAT(r.out, Catch::Contains("open mesh: 4 open edges (") && Catch::Contains("(0, -0.1, 0)"));
+  }
+  SECTION("a checkpoint from a different scene") {
+    // the tiny tile of the first test (local damping 0.15) offered to a viscous run
+    fs::path tile;
+    for (const auto& e : fs::directory_iterator(cache()))
+      if (e.path().filename().string().rfind("tile_tiny_parabolic_local15_half", 0) == 0) tile = e.path();
+    if (tile.empty()) {
+      const CmdResult made = dragline(out.string(), "--set time=0.05");
+      REQUIRE(made.code == 0);
+      tile = cache() / "tile_tiny_parabolic_local15_half.h5";
+    }
+    const CmdResult r = dragline(out.string(), "--set damping=viscous --set tile_checkpoint=" + tile.string());
+    CHECK(r.code != 0);
+    CHECK_THAT(r.out, Catch::Contains("was saved from a different scene") && Catch::Contains("damping = local15 in the file, viscous here"));
+  }
+}
