@@ -472,7 +472,9 @@ do
   f:close()
 end
 
--- what a run of any size must show (the test suite runs it tiny)
+-- what a run of any size must show (the test suite runs it tiny); one more step first, so that
+-- deletions asked for in the last step (removal, soil cells) have taken effect
+w:run{ steps = 1 }
 local balance = book.start + book.inserted - book.deleted - present()
 assert(math.abs(balance) < 1e-9 * (book.start + book.inserted), string.format("mass bookkeeping is off by %.3g kg", balance))
 assert(w.ball_count == book.start_balls + book.inserted_balls - book.deleted_balls,
