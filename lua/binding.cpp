@@ -999,6 +999,24 @@ int w_delete(lua_State* L) {
   return 0;
 }
 
+// the filters w:balls and w:clumps share: region = { min, max } (true when given) and a template by name
+bool opt_region(lua_State* L, int idx, const std::string& what, Vec3& lo, Vec3& hi) {
+  if (!has(L, idx, "region")) return false;
+  lua_getfield(L, idx, "region");
+  if (lua_type(L, -1) != LUA_TTABLE || !has(L, -1, "min") || !has(L, -1, "max")) fail(what + ": region needs min and max corners");
+  lo = opt_vec(L, -1, "min", lo, what + ": region");
+  hi = opt_vec(L, -1, "max", hi, what + ": region");
+  lua_pop(L, 1);
+  return true;
+}
+std::int32_t opt_template(lua_State* L, int idx, const World& w, const std::string& what) {
+  if (!has(L, idx, "template")) return -1;
+  const std::string name = opt_str(L, idx, "template", "");
+  for (std::size_t k = 0; k < w.clump_templates().size(); ++k)
+    if (w.clump_templates()[k].name == name) return static_cast<std::int32_t>(k);
+  fail(what + ": unknown clump template '" + name + "'");
+}
+
 int w_balls(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   const Balls& b = lw->w->balls();
@@ -1011,14 +1029,7 @@ int w_balls(lua_State* L) {
   std::int32_t tmpl = -1;  // members of clumps of this template
   if (!lua_isnoneornil(L, 2)) {
     check_opts(L, 2, spec_of("balls"));
-    if (has(L, 2, "region")) {
-      lua_getfield(L, 2, "region");
-      if (lua_type(L, -1) != LUA_TTABLE || !has(L, -1, "min") || !has(L, -1, "max")) fail("balls: region needs min and max corners");
-      lo = opt_vec(L, -1, "min", lo, "balls: region");
-      hi = opt_vec(L, -1, "max", hi, "balls: region");
-      box = true;
-      lua_pop(L, 1);
-    }
+    box = opt_region(L, 2, "balls", lo, hi);
     if (has(L, 2, "sphere")) {
       lua_getfield(L, 2, "sphere");
       if (lua_type(L, -1) != LUA_TTABLE || !has(L, -1, "center") || !has(L, -1, "radius")) fail("balls: sphere needs center and radius");
@@ -1028,12 +1039,7 @@ int w_balls(lua_State* L) {
       lua_pop(L, 1);
     }
     mat = opt_mat(L, 2, "material", *lw->w, -1, "balls");
-    if (has(L, 2, "template")) {
-      const std::string name = opt_str(L, 2, "template", "");
-      for (std::size_t k = 0; k < lw->w->clump_templates().size(); ++k)
-        if (lw->w->clump_templates()[k].name == name) tmpl = static_cast<std::int32_t>(k);
-      if (tmpl < 0) fail("balls: unknown clump template '" + name + "'");
-    }
+    tmpl = opt_template(L, 2, *lw->w, "balls");
     if (has(L, 2, "clumped")) {
       lua_getfield(L, 2, "clumped");
       owned = lua_toboolean(L, -1) ? 1 : 0;
@@ -1061,20 +1067,8 @@ int w_clumps(lua_State* L) {
   std::int32_t tmpl = -1;
   if (!lua_isnoneornil(L, 2)) {
     check_opts(L, 2, spec_of("clumps"));
-    if (has(L, 2, "region")) {
-      lua_getfield(L, 2, "region");
-      if (lua_type(L, -1) != LUA_TTABLE || !has(L, -1, "min") || !has(L, -1, "max")) fail("clumps: region needs min and max corners");
-      lo = opt_vec(L, -1, "min", lo, "clumps: region");
-      hi = opt_vec(L, -1, "max", hi, "clumps: region");
-      box = true;
-      lua_pop(L, 1);
-    }
-    if (has(L, 2, "template")) {
-      const std::string name = opt_str(L, 2, "template", "");
-      for (std::size_t k = 0; k < lw->w->clump_templates().size(); ++k)
-        if (lw->w->clump_templates()[k].name == name) tmpl = static_cast<std::int32_t>(k);
-      if (tmpl < 0) fail("clumps: unknown clump template '" + name + "'");
-    }
+    box = opt_region(L, 2, "clumps", lo, hi);
+    tmpl = opt_template(L, 2, *lw->w, "clumps");
   }
   lua_newtable(L);
   lua_Integer n = 0;

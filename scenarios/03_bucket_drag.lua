@@ -102,17 +102,10 @@ record(w)
 w:frame()
 
 side("bucket_end.png", "bucket drag, cut at y = 0")
-w:snapshot{ file = "bucket_follow.png", width = W, height = H, camera = { follow = bucket_body, view = "iso" }, cut = halve,
-            color = { field = "inside", measure = inside }, caption = "inside the bucket, cut at y = 0" }
--- the logged series against the cg x-coordinate, as the thesis plots them
-local function plot(y, file, ylabel)
-  w:plot{ series = "bucket", x = "x", y = y, file = file, xlabel = "cg x [m]", ylabel = ylabel }
-end
-plot({ "force1", "force2" }, "bucket_forces.png", "cable force [N]")
-plot("pitch", "bucket_pitch.png", "pitch [deg]")
-plot("z", "bucket_cgz.png", "cg z [m]")
-plot("work", "bucket_work.png", "work done by the cables [J]")
-plot("mass", "bucket_mass.png", "mass inside the bucket [kg]")
+bucket.pictures(w, { prefix = "bucket", width = W, height = H, body = bucket_body, inside = inside, series = "bucket",
+                     plots = { { { "force1", "force2" }, "forces", "cable force [N]" }, { "pitch", "pitch", "pitch [deg]" },
+                               { "z", "cgz", "cg z [m]" }, { "work", "work", "work done by the cables [J]" },
+                               { "mass", "mass", "mass inside the bucket [kg]" } } })
 
 local moved = bucket_body.pos.x - x0
 print(string.format("dragged %.3f m in %.2f s: peak drag %.1f N, pitch %.1f deg, cg z %.3f m, work %.2f J, mass inside %.3f kg (%d balls)",

@@ -22,7 +22,8 @@
 --   seed, cable_damping, volume (an STL of the bucket volume for the mass measure), pictures (0: none),
 --   cache (folder of the tile and bed checkpoints, default the output folder), tile_checkpoint, bed_checkpoint
 --   (reuse these files: one saved from a different scene is an error naming what differs),
---   origin_distance, origin_height (the drag origin ahead of the hitches and above the bed surface, m)
+--   origin_distance, origin_height (the drag origin ahead of the hitches and above the bed surface, m),
+--   hitch_height (the hitch points above the lip, m)
 --
 -- Frames: the bed frame has x along the bed in the drag direction (up the slope), y across, z
 -- normal to the bed's floor; gravity is turned by the inclination about y, so the bed, bucket
@@ -222,7 +223,9 @@ local gravity = { -9.81 * math.sin(theta), 0, -9.81 * math.cos(theta) }
 local bed_scene = {}
 for k, v in pairs(scene) do bed_scene[k] = v end
 bed_scene.inclination, bed_scene.cells, bed_scene.window, bed_scene.length = inclination, cells, cells and window or 0, BL
-local bed_path = arg("bed_checkpoint", string.format("%s/bed_%s_%s_%.4g.h5", cache, tag, cells and ("cells" .. window) or "whole", inclination))
+-- the file name holds every tag that differs between the cases of a study (a bed's length follows the drag time)
+local bed_path = arg("bed_checkpoint", string.format("%s/bed_%s_%s_%.4g_L%.4g.h5", cache, tag, cells and ("cells" .. window) or "whole",
+                                                     inclination, BL))
 local function lay_tile(w, x)
   local m, n = 0, 0
   for _, c in ipairs(tile) do
@@ -289,7 +292,9 @@ print(string.format("bucket: measure volume %.2f L (whole bucket), cg (%.3f, %.3
 -- 4. the cables: from the hitch points to a fixed drag origin ahead of the bucket, above the bed
 local ORIGIN = { x = arg("origin_distance", 1.5), z = arg("origin_height", 0.25) }
 local cables = {}
+local HITCH_Z = arg("hitch_height", bucket.HITCH.z)  -- the hitch points' height above the lip, m
 for k, h in ipairs(B.hitches) do
+  h[3] = HITCH_Z
   local hx = lip[1] + h[1]
   cables[k] = w:cable{ body = body, hitch = h, anchor = { hx + ORIGIN.x, h[2], H + ORIGIN.z }, stiffness = 2e5 / double,
                        speed = 0, damping = arg("cable_damping", 0) }
@@ -404,16 +409,10 @@ w:frame()
 -- 8. the pictures, plots and the report
 side("dragline_end.png")
 if pictures then
-  w:snapshot{ file = "dragline_follow.png", width = PW, height = PH, camera = { follow = body, view = "iso" }, cut = halve,
-              color = { field = "inside", measure = inside }, caption = "inside the bucket, cut at y = 0" }
-  local function plot(y, file, ylabel)
-    w:plot{ series = "bucket", x = "x", y = y, file = file, xlabel = "cg x [m]", ylabel = ylabel }
-  end
-  plot({ "force1", "force2" }, "dragline_forces.png", "cable force [N]")
-  plot({ "pitch", "roll" }, "dragline_orientation.png", "angle [deg]")
-  plot("z", "dragline_cgz.png", "cg z [m]")
-  plot("work", "dragline_work.png", "work done by the cables [J]")
-  plot("mass", "dragline_mass.png", "mass inside the bucket [kg]")
+  bucket.pictures(w, { prefix = "dragline", width = PW, height = PH, body = body, inside = inside, series = "bucket",
+                       plots = { { { "force1", "force2" }, "forces", "cable force [N]" }, { { "pitch", "roll" }, "orientation", "angle [deg]" },
+                                 { "z", "cgz", "cg z [m]" }, { "work", "work", "work done by the cables [J]" },
+                                 { "mass", "mass", "mass inside the bucket [kg]" } } })
 end
 
 -- the series as CSV too, for the study and speed-up drivers (scenarios/dragline_study.lua)

@@ -13,10 +13,13 @@
 local M = {}
 
 -- sizes, m: floor length, width, side height, set-back of the sides' top front corner; the lip
--- plate reaches TOOTH ahead of the lip and DROP below it; hitch points 0.31 m apart
+-- plate reaches TOOTH ahead of the lip and DROP below it; hitch points 0.31 m apart at the front
+-- of the side plates, level with the lip (where a dragline's drag chains hitch: a pull 6.2 cm
+-- below the cg that holds the bucket's nose up against the teeth's resistance; hitches 5 cm up
+-- let the small dragline run tip the bucket over its teeth to 72 degrees, docs/notes.md)
 M.L, M.W, M.H, M.A = 0.285, 0.25, 0.165, 0.06
 M.TOOTH, M.DROP = 0.05, 0.02
-M.HITCH = { x = -0.01, y = 0.155, z = 0.05 }
+M.HITCH = { x = -0.01, y = 0.155, z = 0 }
 M.MASS = 7.891
 M.CG = { -0.042, 0, 0.062 }
 M.INERTIA = { { 0.161, 0, -0.014 }, { 0, 0.158, 0 }, { -0.014, 0, 0.23 } }
@@ -107,6 +110,18 @@ function M.build(w, o)
   local hitches = {}
   for _, s in ipairs(half and { M.HITCH.y } or { -M.HITCH.y, M.HITCH.y }) do hitches[#hitches + 1] = { M.HITCH.x, s, M.HITCH.z } end
   return { body = body, shell = shell, volume = volume, inside = inside, hitches = hitches, half = half }
+end
+
+-- the pictures every bucket scenario ends with: a view following the body (cut at y = 0, the grains
+-- inside the measure highlighted) and the logged series against the cg x-coordinate, as the thesis
+-- plots them. plots = { {y column(s), file, y label}, ... }
+function M.pictures(w, o)
+  w:snapshot{ file = o.prefix .. "_follow.png", width = o.width, height = o.height, camera = { follow = o.body, view = "iso" },
+              cut = { point = { 0, 0, 0 }, normal = { 0, -1, 0 } }, color = { field = "inside", measure = o.inside },
+              caption = "inside the bucket, cut at y = 0" }
+  for _, p in ipairs(o.plots) do
+    w:plot{ series = o.series, x = "x", y = p[1], file = o.prefix .. "_" .. p[2] .. ".png", xlabel = "cg x [m]", ylabel = p[3] }
+  end
 end
 
 return M
