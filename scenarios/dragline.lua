@@ -119,7 +119,8 @@ if bedshape == "parabolic" and floor_z(LIP0) > H - DEPTH - bucket.DROP - 0.02 th
                       size, H, floor_z(LIP0)))
 end
 
-local tag = string.format("%s_%s_%s_%s", size, bedshape, scheme, half and "half" or "full")
+-- checkpoint names carry every tag a study or a seed scan varies, so that such runs share one cache folder
+local tag = string.format("%s_%s_%s_%s_s%s_k%.3g", size, bedshape, scheme, half and "half" or "full", tostring(seed), stiff)
 local scene = { scene = "dragline", size = size, bed = bedshape, damping = scheme, symmetry = half, seed = seed, coarse = P.coarse, kn = S.kn,
                 width = BW, depth = H, tile = T, version = 1 }
 
@@ -130,7 +131,8 @@ local SETTLE_DAMPING = 0.7
 local function set_damping(w, settling)
   w:clumps()[1].material.local_damping = settling and SETTLE_DAMPING or (S.local_damping or 0)
   for _, other in ipairs({ "rock", "steel", "mirror" }) do
-    local zeta = settling and 0.7 or (other == "rock" and S.viscous or nil)
+    -- the viscous scheme's dashpots act on rock-rock and rock-bucket contacts, as PFC's viscous damping on balls and walls
+    local zeta = settling and 0.7 or (other ~= "mirror" and S.viscous or nil)
     w:contact{ between = { "rock", other }, model = "linear", damping = zeta and { viscous = zeta } or nil }
   end
 end
@@ -147,7 +149,7 @@ local PSD = { { 0.0132, 0 }, { 0.019, 0.35 }, { 0.0265, 0.85 }, { 0.0375, 1 } }
 local SHAPES = { { "elongated", 0.3 }, { "pyramid", 0.25 }, { "flat", 0.2 }, { "round", 0.25 } }
 local function psd() local p = {}; for i, s in ipairs(PSD) do p[i] = { s[1] * P.coarse, s[2] } end; return p end
 
-local function side_walls(w, steel, mirror, x0, x1)
+local function side_walls(w, steel, mirror, x0)
   w:plane{ point = { x0, 0, 0 }, normal = { 1, 0, 0 }, material = steel }
   w:plane{ point = { 0, y1, 0 }, normal = { 0, -1, 0 }, material = steel }
   if half then w:plane{ point = { 0, 0, 0 }, normal = { 0, 1, 0 }, material = mirror }   -- the symmetry plane
@@ -205,7 +207,7 @@ local function make_tile()
   w:checkpoint(tile_path, scene)
 end
 local function exists(path) local f = io.open(path, "rb"); if f then f:close() end; return f ~= nil end
--- --set tile=FILE / bed=FILE reuse given checkpoints; one saved from a different scene is an error naming what differs
+-- --set tile_checkpoint=FILE / bed_checkpoint=FILE reuse given files; one saved from a different scene is an error naming what differs
 tile_path = arg("tile_checkpoint", tile_path)
 if not exists(tile_path) then make_tile() end
 local tile = {}

@@ -7,8 +7,9 @@
 --                                          [--set extra="--set cells=0"] [--out study]
 --
 -- The cases: 1.44, 15 and 25 degrees at 0.2 m/s; 0.1, 0.16 and 0.2 m/s at 1.44 degrees; the three
--- damping schemes (local 0.05, local 0.15, viscous 0.8) at 1.44 degrees and 0.2 m/s. Beds are
--- checkpointed in the study's folder and reused by every case that shares them.
+-- damping schemes (local 0.05, local 0.15, viscous 0.8) at 1.44 degrees and 0.2 m/s: seven runs,
+-- the 1.44-degree, 0.2 m/s, local 0.15 case serving all three groups. Beds are checkpointed in the
+-- study's folder and reused by every case that shares them. At size small: 35 min on 2 cores.
 local size = scree.args.size or "small"
 local only = scree.args.only
 local extra = scree.args.extra or ""
