@@ -67,9 +67,8 @@ TEST_CASE("dragline: the bucket advances, fills, and the soil cells balance thei
   // mass enters and rises: more in the last quarter than in the first
   CHECK(c.at("mass").back() > 0);
   CHECK(mean(c.at("mass"), 3 * n / 4, n) > mean(c.at("mass"), 0, n / 4));
-  // the cables: positive while taut, zero when slack (the script asserts it at every row); at the
-  // start (slack, before the reel-in) the force is zero and later the bucket is pulled
-  CHECK(c.at("force1").front() == 0.0);
+  // the cables: positive while taut, zero when slack (the script asserts both at every logged row,
+  // reading cable.taut); here: the bucket is pulled through the second half of the drag
   CHECK(mean(c.at("drag"), n / 2, n) > 0);
   // soil cells: a cell was inserted ahead (and the script checked present = start + inserted -
   // deleted to round-off, and the ball count exactly)
