@@ -161,6 +161,8 @@ end
 
 -- 1. the pre-settled tile: rock poured into a box one bucket length long, settled, cut at depth H
 local cache = arg("cache", scree.out)           -- where tile and bed checkpoints are kept (a study shares one)
+-- absolute, so that w:checkpoint (which puts relative names into the output folder) and io.open agree
+if cache:sub(1, 1) ~= "/" then cache = (os.getenv("PWD") or ".") .. "/" .. cache end
 os.execute(string.format("mkdir -p %q", cache))
 local tile_file = "tile_" .. tag .. ".h5"
 local tile_path = cache .. "/" .. tile_file
