@@ -12,65 +12,11 @@
 #include "engine/contact/registry.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
+#include "engine/core/parallel.hpp"
 
 namespace scree {
 
 namespace {
-
-// below this many items a loop runs on one thread: fork/join would cost more than the work
-constexpr std::size_t kParMin = 2048;
-
-// parallel loops that stay out of OpenMP entirely for small n: even an if(false) region makes
-// libgomp resize its thread pool, which costs system calls on every step of a small world
-template <class F>
-void par_for(std::size_t n, F&& f) {
-  if (n > kParMin) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) f(i);
-  } else {
-    for (std::size_t i = 0; i < n; ++i) f(i);
-  }
-}
-
-// as par_for, with a max-reduction of what f returns
-template <class F>
-double par_max(std::size_t n, F&& f, bool dynamic = false) {
-  double m = 0;
-  if (n > kParMin) {
-    if (dynamic) {
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : m)
-      for (std::size_t i = 0; i < n; ++i) m = std::max(m, f(i));
-    } else {
-#pragma omp parallel for schedule(static) reduction(max : m)
-      for (std::size_t i = 0; i < n; ++i) m = std::max(m, f(i));
-    }
-  } else {
-    for (std::size_t i = 0; i < n; ++i) m = std::max(m, f(i));
-  }
-  return m;
-}
-
-// sums in fixed blocks so the result does not depend on the thread count
-template <class F>
-double det_sum(std::size_t n, F&& f) {
-  constexpr std::size_t kBlocks = 64;
-  double part[kBlocks] = {};
-  auto block = [&](std::size_t b) {
-    const std::size_t lo = n * b / kBlocks, hi = n * (b + 1) / kBlocks;
-    double s = 0;
-    for (std::size_t i = lo; i < hi; ++i) s += f(i);
-    part[b] = s;
-  };
-  if (n > kParMin) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t b = 0; b < kBlocks; ++b) block(b);
-  } else {
-    for (std::size_t b = 0; b < kBlocks; ++b) block(b);
-  }
-  double s = 0;
-  for (double v : part) s += v;
-  return s;
-}
 
 std::uint64_t key_of(std::int64_t a, std::int64_t b) {
   return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
@@ -778,6 +724,7 @@ void World::compute_forces(double dt_hist) {
   if (!meshes_.empty()) {
     phase.emplace(times_, Phase::mesh_contacts);
     mesh_forces(dt_hist);
+    phase.emplace(times_, Phase::gather);
   }
   if (!bonds_.empty()) {
     phase.emplace(times_, Phase::bonds);
@@ -795,7 +742,14 @@ void World::compute_forces(double dt_hist) {
     fdamp_.resize(n);
     tdamp_.resize(n);
     double work = 0;
+    const bool clumped = !clumps_.empty();
     par_for(n, [&](std::size_t i) {
+      // a clump member's damping acts on its clump's resultant (clump_damping): its row's is zero
+      if (clumped && balls_.owner[i] >= 0) {
+        fdamp_[i].setZero();
+        tdamp_[i].setZero();
+        return;
+      }
       const double a = mats_[mat[i]].local_damping;
       Vec3 fd, td;
       for (int c = 0; c < 3; ++c) {

@@ -439,6 +439,17 @@ class World {
     ContactAux aux;
   };
   std::vector<MeshContact> mesh_contacts_, old_mesh_contacts_;
+  struct MeshLoad {  // what a ball-mesh contact puts on its wall, and its energy terms
+    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+    double strain = 0, damping = 0, friction = 0, boundary = 0;
+  };
+  struct MeshBlock {  // the contacts of a block of rows, found in parallel, reduced in order
+    std::vector<MeshContact> contacts;
+    std::vector<MeshLoad> loads;
+    double max_rel = 0;
+  };
+  std::vector<MeshBlock> mesh_blocks_;
+  void mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out);
   double mesh_strain_ = 0, cable_strain_ = 0;
 
   Energy acc_;  // accumulated terms

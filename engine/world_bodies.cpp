@@ -7,6 +7,7 @@
 #include "engine/contact/models.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
+#include "engine/core/parallel.hpp"
 #include "engine/world.hpp"
 
 namespace scree {
@@ -286,6 +287,126 @@ void World::build_mesh_candidates() {
   }
 }
 
+// one ball row's contacts with the meshes: its own force and torque, and the records (contacts
+// and wall loads) the ordered reduction in mesh_forces applies
+void World::mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out) {
+  struct Hit {
+    std::int32_t mesh, tri;
+    ClosestPoint cp;
+    Vec3 n;  // world, from the surface towards the ball centre
+    double dist;
+  };
+  thread_local std::vector<Hit> hits, kept;
+  thread_local std::vector<std::uint8_t> claimed;
+  const auto& old = old_mesh_contacts_;
+  const double r = balls_.radius[i];
+  const Vec3& x = balls_.pos[i];
+  hits.clear();
+  std::int32_t last_mesh = -1;
+  Vec3 p_local = Vec3::Zero();
+  for (std::int32_t k = mcstart_[i]; k < mcstart_[i + 1]; ++k) {
+    const MeshCandidate& c = mcand_[static_cast<std::size_t>(k)];
+    const MeshWall& m = meshes_[static_cast<std::size_t>(c.mesh)];
+    if (c.mesh != last_mesh) {
+      p_local = m.to_local(x);
+      last_mesh = c.mesh;
+    }
+    const ClosestPoint cp = closest_on_triangle(*m.mesh, c.tri, p_local);
+    if (!(cp.dist2 < r * r)) continue;
+    Hit h{c.mesh, c.tri, cp, Vec3::Zero(), std::sqrt(cp.dist2)};
+    h.n = h.dist > 1e-12 * r ? Vec3(m.rot * (p_local - cp.point) / h.dist) : Vec3(m.rot * m.mesh->normals[static_cast<std::size_t>(c.tri)]);
+    hits.push_back(h);
+  }
+  if (hits.empty()) return;
+  // one contact per feature, per connected patch: a face hides the edges and vertices of its
+  // triangle, an edge hides its end vertices; of contacts whose normals differ by less than
+  // 30 degrees (one smooth patch, e.g. the facets of a tessellated curve) only the deepest counts
+  std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.dist < b.dist; });
+  kept.clear();
+  for (const Hit& h : hits) {
+    const TriMesh& mm = *meshes_[static_cast<std::size_t>(h.mesh)].mesh;
+    bool drop = false;
+    for (const Hit& k : kept) {
+      if (k.mesh != h.mesh) continue;
+      if (k.cp.feature == h.cp.feature && k.cp.index == h.cp.index) drop = true;
+      else if (k.n.dot(h.n) > 0.8660254037844386) drop = true;
+      else if (k.cp.feature == Feature::Face) {
+        const auto& te = mm.tri_edges[static_cast<std::size_t>(k.cp.index)];
+        const auto& tv = mm.tris[static_cast<std::size_t>(k.cp.index)];
+        if (h.cp.feature == Feature::Edge && (te[0] == h.cp.index || te[1] == h.cp.index || te[2] == h.cp.index)) drop = true;
+        if (h.cp.feature == Feature::Vertex && (tv[0] == h.cp.index || tv[1] == h.cp.index || tv[2] == h.cp.index)) drop = true;
+      } else if (k.cp.feature == Feature::Edge && h.cp.feature == Feature::Vertex) {
+        const auto& ev = mm.edges[static_cast<std::size_t>(k.cp.index)];
+        if (ev[0] == h.cp.index || ev[1] == h.cp.index) drop = true;
+      }
+      if (drop) break;
+    }
+    if (!drop) kept.push_back(h);
+  }
+  // the previous contacts of this ball
+  const auto lo = std::lower_bound(old.begin(), old.end(), static_cast<std::int32_t>(i),
+                                   [](const MeshContact& c, std::int32_t row) { return c.row < row; });
+  auto hi_it = lo;
+  while (hi_it != old.end() && hi_it->row == static_cast<std::int32_t>(i)) ++hi_it;
+  claimed.assign(static_cast<std::size_t>(hi_it - lo), 0);
+  for (const Hit& h : kept) {
+    const MeshWall& m = meshes_[static_cast<std::size_t>(h.mesh)];
+    MeshContact mc{static_cast<std::int32_t>(i), balls_.slot[i], gen_of_slot_[static_cast<std::size_t>(balls_.slot[i])], h.mesh,
+                   feature_key(h.cp.feature, h.cp.index), h.n, ContactHistory{}, ContactAux{}};
+    // carry the history of the same feature, else of the closest normal on the same mesh
+    std::ptrdiff_t best = -1;
+    double best_dot = 0.7;
+    for (auto it = lo; it != hi_it; ++it) {
+      const auto o = static_cast<std::size_t>(it - lo);
+      if (claimed[o] || it->mesh != h.mesh) continue;
+      if (it->feature == mc.feature) {
+        best = static_cast<std::ptrdiff_t>(o);
+        break;
+      }
+      const double d = it->n.dot(h.n);
+      if (d > best_dot) {
+        best_dot = d;
+        best = static_cast<std::ptrdiff_t>(o);
+      }
+    }
+    if (best >= 0) {
+      claimed[static_cast<std::size_t>(best)] = 1;
+      mc.h = (lo + best)->h;
+      mc.aux = (lo + best)->aux;
+    }
+    const Vec3 point = m.to_world(h.cp.point);
+    ContactFrame f;
+    f.n = h.n;
+    f.overlap = r - h.dist;
+    const double ci = h.dist;
+    const Vec3 vrel = balls_.vel[i] - m.velocity_at(point);
+    f.vn = vrel.dot(f.n);
+    f.vt = vrel - f.vn * f.n - (ci * balls_.spin[i]).cross(f.n);
+    f.r_eff = r;
+    f.m_eff = balls_.mass[i];
+    f.dt = dt_hist;
+    const PairParams& p = mats_.pair(balls_.material[i], m.material);
+    ContactResult res = contact_force(f, p, mc.h, need_aux_ ? &mc.aux : nullptr);
+    const Vec3 roll = p.mu_roll > 0 ? rolling_moment(f, p, balls_.spin[i] - m.spin, res) : Vec3::Zero();
+    balls_.force[i] += res.force;
+    balls_.torque[i] += -ci * f.n.cross(res.ft) + roll;
+    if (row_fn_.size() == balls_.size()) row_fn_[i] += res.normal;
+    // the reaction on the wall acts at the contact point (ball centre - ci n)
+    MeshLoad l;
+    l.force = res.force;
+    l.torque = (point - m.pivot).cross(res.force) + roll;
+    out.max_rel = std::max(out.max_rel, f.overlap / r);
+    if (track) {
+      l.strain = res.strain;
+      l.damping = res.damping_work;
+      l.friction = res.friction_work;
+      l.boundary = m.body < 0 ? res.force.dot(m.velocity_at(point)) * dt_hist : 0.0;
+    }
+    out.contacts.push_back(mc);
+    out.loads.push_back(l);
+  }
+}
+
 void World::mesh_forces(double dt_hist) {
   for (MeshWall& m : meshes_) {
     m.force.setZero();
@@ -319,121 +440,38 @@ void World::mesh_forces(double dt_hist) {
     if (!sorted) std::stable_sort(old.begin(), old.end(), [](const MeshContact& a, const MeshContact& b) { return a.row < b.row; });
   }
   const bool track = acc_.tracking;
-  struct Hit {
-    std::int32_t mesh, tri;
-    ClosestPoint cp;
-    Vec3 n;  // world, from the surface towards the ball centre
-    double dist;
+  // rows in fixed blocks: each block finds its rows' contacts and forces in parallel (a row
+  // writes only its own ball), then the blocks are reduced in row order onto the walls, so the
+  // walls' loads and the energy terms are summed in the same order on any thread count
+  const std::size_t nrows = mrows_.size();
+  constexpr std::size_t kRowsPerBlock = 64;
+  const std::size_t nblocks = (nrows + kRowsPerBlock - 1) / kRowsPerBlock;
+  if (mesh_blocks_.size() < nblocks) mesh_blocks_.resize(nblocks);
+  auto block = [&](std::size_t bi) {
+    MeshBlock& out = mesh_blocks_[bi];
+    out.contacts.clear();
+    out.loads.clear();
+    out.max_rel = 0;
+    const std::size_t q1 = std::min(nrows, (bi + 1) * kRowsPerBlock);
+    for (std::size_t q = bi * kRowsPerBlock; q < q1; ++q) mesh_row(static_cast<std::size_t>(mrows_[q]), dt_hist, track, out);
   };
-  std::vector<Hit> hits, kept;
-  std::vector<std::uint8_t> claimed;
-  const std::int64_t nrows = static_cast<std::int64_t>(mrows_.size());
-  for (std::int64_t q = 0; q < nrows; ++q) {
-    const auto i = static_cast<std::size_t>(mrows_[static_cast<std::size_t>(q)]);
-    const double r = balls_.radius[i];
-    const Vec3& x = balls_.pos[i];
-    hits.clear();
-    std::int32_t last_mesh = -1;
-    Vec3 p_local = Vec3::Zero();
-    for (std::int32_t k = mcstart_[i]; k < mcstart_[i + 1]; ++k) {
-      const MeshCandidate& c = mcand_[static_cast<std::size_t>(k)];
-      const MeshWall& m = meshes_[static_cast<std::size_t>(c.mesh)];
-      if (c.mesh != last_mesh) {
-        p_local = m.to_local(x);
-        last_mesh = c.mesh;
-      }
-      const ClosestPoint cp = closest_on_triangle(*m.mesh, c.tri, p_local);
-      if (!(cp.dist2 < r * r)) continue;
-      Hit h{c.mesh, c.tri, cp, Vec3::Zero(), std::sqrt(cp.dist2)};
-      h.n = h.dist > 1e-12 * r ? Vec3(m.rot * (p_local - cp.point) / h.dist) : Vec3(m.rot * m.mesh->normals[static_cast<std::size_t>(c.tri)]);
-      hits.push_back(h);
-    }
-    if (hits.empty()) continue;
-    // one contact per feature, per connected patch: a face hides the edges and vertices of its
-    // triangle, an edge hides its end vertices; of contacts whose normals differ by less than
-    // 30 degrees (one smooth patch, e.g. the facets of a tessellated curve) only the deepest counts
-    std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.dist < b.dist; });
-    kept.clear();
-    for (const Hit& h : hits) {
-      const TriMesh& mm = *meshes_[static_cast<std::size_t>(h.mesh)].mesh;
-      bool drop = false;
-      for (const Hit& k : kept) {
-        if (k.mesh != h.mesh) continue;
-        if (k.cp.feature == h.cp.feature && k.cp.index == h.cp.index) drop = true;
-        else if (k.n.dot(h.n) > 0.8660254037844386) drop = true;
-        else if (k.cp.feature == Feature::Face) {
-          const auto& te = mm.tri_edges[static_cast<std::size_t>(k.cp.index)];
-          const auto& tv = mm.tris[static_cast<std::size_t>(k.cp.index)];
-          if (h.cp.feature == Feature::Edge && (te[0] == h.cp.index || te[1] == h.cp.index || te[2] == h.cp.index)) drop = true;
-          if (h.cp.feature == Feature::Vertex && (tv[0] == h.cp.index || tv[1] == h.cp.index || tv[2] == h.cp.index)) drop = true;
-        } else if (k.cp.feature == Feature::Edge && h.cp.feature == Feature::Vertex) {
-          const auto& ev = mm.edges[static_cast<std::size_t>(k.cp.index)];
-          if (ev[0] == h.cp.index || ev[1] == h.cp.index) drop = true;
-        }
-        if (drop) break;
-      }
-      if (!drop) kept.push_back(h);
-    }
-    // the previous contacts of this ball
-    const auto lo = std::lower_bound(old.begin(), old.end(), static_cast<std::int32_t>(i),
-                                     [](const MeshContact& c, std::int32_t row) { return c.row < row; });
-    auto hi_it = lo;
-    while (hi_it != old.end() && hi_it->row == static_cast<std::int32_t>(i)) ++hi_it;
-    claimed.assign(static_cast<std::size_t>(hi_it - lo), 0);
-    for (const Hit& h : kept) {
-      MeshWall& m = meshes_[static_cast<std::size_t>(h.mesh)];
-      MeshContact mc{static_cast<std::int32_t>(i), balls_.slot[i], gen_of_slot_[static_cast<std::size_t>(balls_.slot[i])], h.mesh,
-                     feature_key(h.cp.feature, h.cp.index), h.n, ContactHistory{}, ContactAux{}};
-      // carry the history of the same feature, else of the closest normal on the same mesh
-      std::ptrdiff_t best = -1;
-      double best_dot = 0.7;
-      for (auto it = lo; it != hi_it; ++it) {
-        const auto o = static_cast<std::size_t>(it - lo);
-        if (claimed[o] || it->mesh != h.mesh) continue;
-        if (it->feature == mc.feature) {
-          best = static_cast<std::ptrdiff_t>(o);
-          break;
-        }
-        const double d = it->n.dot(h.n);
-        if (d > best_dot) {
-          best_dot = d;
-          best = static_cast<std::ptrdiff_t>(o);
-        }
-      }
-      if (best >= 0) {
-        claimed[static_cast<std::size_t>(best)] = 1;
-        mc.h = (lo + best)->h;
-        mc.aux = (lo + best)->aux;
-      }
-      const Vec3 point = m.to_world(h.cp.point);
-      ContactFrame f;
-      f.n = h.n;
-      f.overlap = r - h.dist;
-      const double ci = h.dist;
-      const Vec3 vrel = balls_.vel[i] - m.velocity_at(point);
-      f.vn = vrel.dot(f.n);
-      f.vt = vrel - f.vn * f.n - (ci * balls_.spin[i]).cross(f.n);
-      f.r_eff = r;
-      f.m_eff = balls_.mass[i];
-      f.dt = dt_hist;
-      const PairParams& p = mats_.pair(balls_.material[i], m.material);
-      ContactResult res = contact_force(f, p, mc.h, need_aux_ ? &mc.aux : nullptr);
-      const Vec3 roll = p.mu_roll > 0 ? rolling_moment(f, p, balls_.spin[i] - m.spin, res) : Vec3::Zero();
-      balls_.force[i] += res.force;
-      balls_.torque[i] += -ci * f.n.cross(res.ft) + roll;
-      if (row_fn_.size() == balls_.size()) row_fn_[i] += res.normal;
-      // the reaction on the wall acts at the contact point (ball centre - ci n)
-      m.force -= res.force;
-      m.torque -= (point - m.pivot).cross(res.force) + roll;
-      max_rel_overlap_ = std::max(max_rel_overlap_, f.overlap / r);
+  par_for(nblocks, block, 1);
+  for (std::size_t bi = 0; bi < nblocks; ++bi) {
+    const MeshBlock& out = mesh_blocks_[bi];
+    for (std::size_t k = 0; k < out.contacts.size(); ++k) {
+      const MeshLoad& l = out.loads[k];
+      MeshWall& m = meshes_[static_cast<std::size_t>(out.contacts[k].mesh)];
+      m.force -= l.force;
+      m.torque -= l.torque;
       if (track) {
-        mesh_strain_ += res.strain;
-        acc_.damping += res.damping_work;
-        acc_.friction += res.friction_work;
-        if (m.body < 0) acc_.boundary += res.force.dot(m.velocity_at(point)) * dt_hist;
+        mesh_strain_ += l.strain;
+        acc_.damping += l.damping;
+        acc_.friction += l.friction;
+        acc_.boundary += l.boundary;
       }
-      mesh_contacts_.push_back(mc);
     }
+    mesh_contacts_.insert(mesh_contacts_.end(), out.contacts.begin(), out.contacts.end());
+    max_rel_overlap_ = std::max(max_rel_overlap_, out.max_rel);
   }
   for (std::size_t mi = 0; mi < meshes_.size(); ++mi) {
     const MeshWall& m = meshes_[mi];

@@ -6,9 +6,15 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
+#include "engine/core/parallel.hpp"
 #include "engine/world.hpp"
 
 namespace scree {
+
+namespace {
+// a clump's pass (a rigid-body step, its members' poses) costs tens of ball rows: fork sooner
+constexpr std::size_t kClumpParMin = 64;
+}  // namespace
 
 std::size_t World::add_clump_template(const ClumpTemplate& t) {
   for (const ClumpTemplate& o : templates_)
@@ -94,27 +100,33 @@ void World::place_members(Clump& c, bool positions) {
 }
 
 double World::move_clumps(double dt, bool first_half) {
-  double max_d2 = 0;
-  for (Clump& c : clumps_) {
-    if (!c.alive()) continue;
-    if (first_half) c.rb.first_half(dt, opt_.gravity);
-    else c.rb.second_half(dt, opt_.gravity);
-    place_members(c, first_half);
-    if (first_half)
-      for (std::int32_t s : c.slots) {
-        const auto i = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(s)]);
-        max_d2 = std::max(max_d2, (balls_.pos[i] - balls_.pos0[i]).squaredNorm());
-      }
-  }
-  return max_d2;
+  // each clump moves only its own members' rows: the clumps run in parallel
+  return par_max(
+      clumps_.size(),
+      [&](std::size_t k) {
+        Clump& c = clumps_[k];
+        if (!c.alive()) return 0.0;
+        if (first_half) c.rb.first_half(dt, opt_.gravity);
+        else c.rb.second_half(dt, opt_.gravity);
+        place_members(c, first_half);
+        double d2 = 0;
+        if (first_half)
+          for (std::int32_t s : c.slots) {
+            const auto i = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(s)]);
+            d2 = std::max(d2, (balls_.pos[i] - balls_.pos0[i]).squaredNorm());
+          }
+        return d2;
+      },
+      false, kClumpParMin);
 }
 
 // the members' contact forces (their force less their own weight: the clump carries the weight
 // of the union, not of the sum) and moments about the centroid
 void World::clump_loads() {
   const Vec3 g = opt_.gravity;
-  for (Clump& c : clumps_) {
-    if (!c.alive()) continue;
+  par_for(clumps_.size(), [&](std::size_t k) {
+    Clump& c = clumps_[k];
+    if (!c.alive()) return;
     c.rb.clear_loads();
     const Vec3 x = c.rb.pos();
     for (std::int32_t s : c.slots) {
@@ -124,29 +136,34 @@ void World::clump_loads() {
       c.rb.add_torque((balls_.pos[i] - x).cross(f) + balls_.torque[i]);
     }
     c.unbalanced = c.rb.force() + c.rb.mass() * g;
-  }
+  }, kClumpParMin);
 }
 
 // PFC local damping on the clump's resultant (weight included), per component, with the
 // damping coefficient of its members' material
 void World::clump_damping(double dt_hist) {
   const Vec3 g = opt_.gravity;
-  for (Clump& c : clumps_) {
-    if (!c.alive()) continue;
-    const auto i0 = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(c.slots[0])]);
-    const double a = mats_[balls_.material[i0]].local_damping;
-    if (!(a > 0)) continue;
-    const Vec3 f = c.rb.force() + c.rb.mass() * g, t = c.rb.torque();
-    const Vec3 v = c.rb.vel(), w = c.rb.spin();
-    Vec3 fd, td;
-    for (int k = 0; k < 3; ++k) {
-      fd[k] = -a * std::abs(f[k]) * (v[k] > 0 ? 1.0 : (v[k] < 0 ? -1.0 : 0.0));
-      td[k] = -a * std::abs(t[k]) * (w[k] > 0 ? 1.0 : (w[k] < 0 ? -1.0 : 0.0));
-    }
-    c.rb.add_force(fd);
-    c.rb.add_torque(td);
-    if (acc_.tracking) acc_.damping += -(fd.dot(v) + td.dot(w)) * dt_hist;
-  }
+  const double work = det_sum(
+      clumps_.size(),
+      [&](std::size_t k) {
+        Clump& c = clumps_[k];
+        if (!c.alive()) return 0.0;
+        const auto i0 = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(c.slots[0])]);
+        const double a = mats_[balls_.material[i0]].local_damping;
+        if (!(a > 0)) return 0.0;
+        const Vec3 f = c.rb.force() + c.rb.mass() * g, t = c.rb.torque();
+        const Vec3 v = c.rb.vel(), w = c.rb.spin();
+        Vec3 fd, td;
+        for (int q = 0; q < 3; ++q) {
+          fd[q] = -a * std::abs(f[q]) * (v[q] > 0 ? 1.0 : (v[q] < 0 ? -1.0 : 0.0));
+          td[q] = -a * std::abs(t[q]) * (w[q] > 0 ? 1.0 : (w[q] < 0 ? -1.0 : 0.0));
+        }
+        c.rb.add_force(fd);
+        c.rb.add_torque(td);
+        return -(fd.dot(v) + td.dot(w)) * dt_hist;
+      },
+      kClumpParMin);
+  if (acc_.tracking) acc_.damping += work;
 }
 
 }  // namespace scree
