@@ -23,12 +23,15 @@
 --   cache (folder of the tile and bed checkpoints, default the output folder), tile_checkpoint, bed_checkpoint
 --   (reuse these files: one saved from a different scene is an error naming what differs),
 --   origin_distance, origin_height (the drag origin ahead of the hitches and above the bed surface, m),
---   hitch_height (the hitch points above the lip, m)
+--   hitch_height (the hitch points above the lip, m),
+--   settle (the most simulated time each tile or bed settle may take, s; default per size; a cached
+--   tile or bed is reused whatever budget made it)
 --
 -- Frames: the bed frame has x along the bed in the drag direction (up the slope), y across, z
 -- normal to the bed's floor; gravity is turned by the inclination about y, so the bed, bucket
 -- and pictures stay axis-aligned. The bucket frame is scenarios/lib/bucket.lua's.
 local bucket = require("bucket")
+local rocks = require("rock")
 
 local A = scree.args
 local function arg(name, default) if A[name] == nil then return default end return A[name] end
@@ -52,9 +55,12 @@ local PRESETS = {
   -- solve: the unbalanced-force ratio a settle aims at, settle: the most simulated time it may take, s
   tiny  = { coarse = 1.6, clear = 0.3, depth = 0.12, time = 0.5, stiff = 0.1, solve = 2e-2, settle = 0.25 },
   small = { coarse = 1.6, clear = 1.0, depth = 0.15, time = 1.2, stiff = 0.1, solve = 1e-2, settle = 0.4 },
-  full  = { coarse = 1.0, clear = 1.0, depth = 0.18, time = 2.0, stiff = 1.0, solve = 5e-3, settle = 0.8 },
+  full  = { coarse = 1.0, clear = 1.0, depth = 0.18, time = 2.0, stiff = 1.0, solve = 5e-3, settle = 0.3 },
 }
-local P = PRESETS[size]
+local P = {}
+for k, v in pairs(PRESETS[size]) do P[k] = v end
+P.settle = arg("settle", P.settle)
+if type(P.settle) ~= "number" or P.settle <= 0 then bad("settle", "the settle budget must be a number of simulated seconds > 0") end
 local scheme = pick("damping", "local15", { "local15", "local05", "viscous" })
 local bedshape = pick("bed", "parabolic", { "parabolic", "rect" })
 local cells = flag("cells", 1)
@@ -72,16 +78,10 @@ if cells and window < 3 then
                               window, window * bucket.L))
 end
 
--- thesis table 5.1: the calibrated rock for each damping scheme
-local SCHEMES = {
-  local05 = { density = 1523, kn = 1e7, friction = 0.48, local_damping = 0.05 },
-  local15 = { density = 1523, kn = 1e7, friction = 0.48, local_damping = 0.15 },
-  viscous = { density = 1518, kn = 1.75e7, friction = 0.53, viscous = 0.8 },
-}
-local S = SCHEMES[scheme]
+-- thesis table 5.1's calibrated rock for the scheme (scenarios/lib/rock.lua)
 local stiff = arg("stiffness", P.stiff)           -- --set stiffness=1: table 5.1's kn at any size
 if type(stiff) ~= "number" or stiff <= 0 or stiff > 1 then bad("stiffness", "the stiffness factor must be in (0, 1]") end
-S.kn = S.kn * stiff
+local S = rocks.scheme(scheme, stiff)
 
 local inclination = arg("inclination", 1.44)
 local speed = arg("speed", 0.2)
@@ -125,29 +125,8 @@ local scene = { scene = "dragline", size = size, bed = bedshape, damping = schem
                 width = BW, depth = H, tile = T, version = 1 }
 
 -- ------------------------------------------------------------------ materials and rock
--- beds settle with local damping 0.7 (PFC's way to reach equilibrium quickly); the drag runs with the scheme's
-local SETTLE_DAMPING = 0.7
--- and contact dashpots (critical-damping ratio 0.7) against bouncing; set_damping(w, false) puts the scheme's back
-local function set_damping(w, settling)
-  w:clumps()[1].material.local_damping = settling and SETTLE_DAMPING or (S.local_damping or 0)
-  for _, other in ipairs({ "rock", "steel", "mirror" }) do
-    -- the viscous scheme's dashpots act on rock-rock and rock-bucket contacts, as PFC's viscous damping on balls and walls
-    local zeta = settling and 0.7 or (other ~= "mirror" and S.viscous or nil)
-    w:contact{ between = { "rock", other }, model = "linear", damping = zeta and { viscous = zeta } or nil }
-  end
-end
-local function materials(w)
-  local rock = w:material{ name = "rock", density = S.density, kn = S.kn, ks = S.kn, friction = S.friction,
-                           local_damping = SETTLE_DAMPING }
-  local steel = w:material{ name = "steel", density = 7850, kn = S.kn, ks = S.kn, friction = 0.3 }
-  local mirror = w:material{ name = "mirror", density = 7850, kn = S.kn, ks = S.kn, friction = 0 }
-  return rock, steel, mirror
-end
--- sieve data for the rock (bounding diameters, by number, thesis §5.3) and the shape mix (§5.2);
--- Scree's stand-in for the thesis's figures 5.2 and 5.4, see docs/dragline.md
-local PSD = { { 0.0132, 0 }, { 0.019, 0.35 }, { 0.0265, 0.85 }, { 0.0375, 1 } }
-local SHAPES = { { "elongated", 0.3 }, { "pyramid", 0.25 }, { "flat", 0.2 }, { "round", 0.25 } }
-local function psd() local p = {}; for i, s in ipairs(PSD) do p[i] = { s[1] * P.coarse, s[2] } end; return p end
+local function set_damping(w, settling) rocks.set_damping(w, S, settling) end
+local function materials(w) return rocks.materials(w, S) end
 
 local function side_walls(w, steel, mirror, x0)
   w:plane{ point = { x0, 0, 0 }, normal = { 1, 0, 0 }, material = steel }
@@ -168,39 +147,11 @@ local tile_file = "tile_" .. tag .. ".h5"
 local tile_path = cache .. "/" .. tile_file
 local function make_tile()
   local w = scree.world{ gravity = { 0, 0, -9.81 }, dt = "auto", safety = 0.8, seed = seed }
-  local rock, steel, mirror = materials(w)
+  local _, steel, mirror = materials(w)
   side_walls(w, steel, mirror, 0)
   w:plane{ point = { 0, 0, 0 }, normal = { 0, 0, 1 }, material = steel }
   w:mesh{ triangles = quad_x(T), material = steel }
-  -- count from the mean union volume of the mix and the mean cube of the drawn diameter
-  local t = w:rock_shapes()
-  local d3, pts = 0, psd()
-  for i = 2, #pts do
-    local a, b, f = pts[i - 1][1], pts[i][1], pts[i][2] - pts[i - 1][2]
-    d3 = d3 + f * (b ^ 4 - a ^ 4) / (4 * (b - a))
-  end
-  local v = 0
-  for _, s in ipairs(SHAPES) do v = v + s[2] * t[s[1]].volume end
-  local area = T * (y1 - y0)
-  -- pour in rounds until the settled rock stands above H: each round a loose cloud above the
-  -- surface, its fall and a settle
-  local dmax = PSD[#PSD][1] * P.coarse
-  local surface, n, steps = 0, 0, 0
-  for round = 1, 6 do
-    local k = math.ceil(1.1 * (H + dmax - surface) * area * 0.33 / (v * d3))   -- clumps of these shapes fill about a third
-    local cloud = k * (math.pi / 6) * d3 / (0.35 * area)
-    w:generate{ region = { min = { 0, y0, surface + 0.002 }, max = { T, y1, surface + 0.002 + cloud } }, material = rock, psd = pts,
-                shapes = SHAPES, count = k }
-    n = n + k
-    set_damping(w, true)
-    w:run{ time = math.sqrt(2 * cloud / 9.81) }
-    steps = steps + w:solve{ ratio = P.solve, max_steps = math.ceil(P.settle / w.dt) }
-    local zs = {}
-    for _, c in ipairs(w:clumps()) do zs[#zs + 1] = c.pos.z end
-    table.sort(zs)
-    surface = zs[math.max(1, math.floor(0.95 * #zs))]
-    if surface > H + 0.25 * dmax then break end
-  end
+  local n, steps = rocks.pour(w, S, { lo = { 0, y0, 0 }, hi = { T, y1, 0 } }, H, { coarse = P.coarse, solve = P.solve, settle = P.settle })
   local cut = 0
   for _, c in ipairs(w:clumps()) do if c.pos.z > H then w:delete(c); cut = cut + 1 end end
   w:run{ steps = 200 }
@@ -243,7 +194,7 @@ local function lay_tile(w, x)
 end
 local function make_bed()
   local w = scree.world{ gravity = gravity, dt = "auto", safety = 0.8, seed = seed }
-  local rock, steel, mirror = materials(w)
+  local _, steel, mirror = materials(w)
   w:rock_shapes()
   side_walls(w, steel, mirror, 0)
   if bedshape == "rect" then w:plane{ point = { 0, 0, 0 }, normal = { 0, 0, 1 }, material = steel }
@@ -399,12 +350,13 @@ if not cells then
 end
 record(w)
 w:frame()
-local wall0 = scree.clock()
+local wall0, timers0 = scree.clock(), w:timers()
 local t_end = w.time + drag_time
 while w.time < t_end - 1e-9 and not stopped do
   w:run{ time = math.min(0.05, t_end - w.time) }
 end
 local wall = scree.clock() - wall0
+local timers1 = w:timers()
 local simulated = w.time - t0
 record(w)
 w:frame()
@@ -462,6 +414,15 @@ local report = {
                 pitch_early, pitch_late, moved, z0, zmin, body.pos.z),
   string.format("cost: %.3g s simulated in %.1f s wall (%.1f s wall per simulated second), dt %.3g s, %d balls at the end",
                 simulated, wall, wall / simulated, w.dt, w.ball_count),
+  (function()
+    -- where the drag's wall time went: the step's phases (DESIGN §4), largest first
+    local parts = {}
+    for k, v in pairs(timers1) do parts[#parts + 1] = { k, v - (timers0[k] or 0) } end
+    table.sort(parts, function(a, b) return a[2] > b[2] end)
+    local s = {}
+    for _, p in ipairs(parts) do if p[2] > 0.005 * wall then s[#s + 1] = string.format("%s %.0f %%", p[1], 100 * p[2] / wall) end end
+    return "phases of the drag's wall time: " .. table.concat(s, ", ")
+  end)(),
   string.format("mass bookkeeping: start %.4f kg, inserted %.4f kg (%d cells, %d balls), deleted %.4f kg (%d cells, %d removals, %d balls), present %.4f kg",
                 book.start, book.inserted, book.cells_added, book.inserted_balls, book.deleted, book.cells_removed, book.removals,
                 book.deleted_balls, present()),
