@@ -15,7 +15,7 @@ SIZE=${SIZE:-small}
 TIME=${TIME:-0.1}
 REPS=${REPS:-3}
 THREADS=${THREADS:-2}
-CACHE=${CACHE:-$(mktemp -d -t scree-dragline-ab.XXXXXX)}
+if [ -z "${CACHE:-}" ]; then CACHE=$(mktemp -d -t scree-dragline-ab.XXXXXX); trap 'rm -rf "$CACHE"' EXIT; fi
 mkdir -p "$OUT"
 CSV=$OUT/dragline_ab.csv
 echo "binary,rep,wall_per_second,load" > "$CSV"

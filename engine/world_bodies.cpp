@@ -455,7 +455,7 @@ void World::mesh_forces(double dt_hist) {
     const std::size_t q1 = std::min(nrows, (bi + 1) * kRowsPerBlock);
     for (std::size_t q = bi * kRowsPerBlock; q < q1; ++q) mesh_row(static_cast<std::size_t>(mrows_[q]), dt_hist, track, out);
   };
-  par_for(nblocks, block, 1);
+  par_for(nblocks, block, 2);  // three blocks or more: fewer rows are not worth a fork
   for (std::size_t bi = 0; bi < nblocks; ++bi) {
     const MeshBlock& out = mesh_blocks_[bi];
     for (std::size_t k = 0; k < out.contacts.size(); ++k) {

@@ -33,7 +33,7 @@ local pictures = arg("pictures", 1) ~= 0
 local S = rocks.scheme(scheme, stiff)
 local dmax = rocks.dmax(coarse)
 if Wc < 4 * dmax or D < 2 * dmax or Hc < 4 * dmax then
-  error(string.format("the column (%.3g x %.3g x %.3g m) must be at least 4 x 2 x 4 of the largest rock (%.3g m)", Wc, D, Hc, dmax))
+  error(string.format("the column (--set width=%.3g, depth=%.3g, height=%.3g m) must be at least 4 x 2 x 4 of the largest rock (%.3g m)", Wc, D, Hc, dmax))
 end
 local RUN = 3 * Hc              -- the floor reaches this far beyond the wall: room for the run-out
 
