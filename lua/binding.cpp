@@ -458,8 +458,8 @@ int l_world(lua_State* L) {
     }
     lua_pop(L, 1);
     opt.safety = opt_num(L, 1, "safety", opt.safety);
-    opt.seed = static_cast<std::uint64_t>(opt_num(L, 1, "seed", 1));
-    opt.skin = opt_num(L, 1, "skin", -1);
+    opt.seed = static_cast<std::uint64_t>(opt_num(L, 1, "seed", static_cast<double>(opt.seed)));
+    opt.skin = opt_num(L, 1, "skin", opt.skin);
     opt.max_overlap = opt_num(L, 1, "max_overlap", opt.max_overlap);
     lua_getfield(L, 1, "energy");
     opt.energy = lua_toboolean(L, -1);
@@ -596,16 +596,16 @@ void write_tables_meta(World& w, RunContext* ctx) {
 int w_material(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   check_opts(L, 2, spec_of("material"));
-  Material m;
+  Material m;  // what is not given keeps the engine's default (ks: kn)
   m.name = opt_str(L, 2, "name", "");
   if (m.name.empty()) fail("material: name must not be empty");
-  m.density = opt_num(L, 2, "density", 0);
-  m.kn = opt_num(L, 2, "kn", 0);
-  m.ks = opt_num(L, 2, "ks", m.kn);
-  m.friction = opt_num(L, 2, "friction", 0.5);
-  m.local_damping = opt_num(L, 2, "local_damping", 0);
-  m.young = opt_num(L, 2, "young", NAN);
-  m.poisson = opt_num(L, 2, "poisson", NAN);
+  m.density = opt_num(L, 2, "density", m.density);
+  m.kn = opt_num(L, 2, "kn", m.kn);
+  m.ks = opt_num(L, 2, "ks", m.ks);
+  m.friction = opt_num(L, 2, "friction", m.friction);
+  m.local_damping = opt_num(L, 2, "local_damping", m.local_damping);
+  m.young = opt_num(L, 2, "young", m.young);
+  m.poisson = opt_num(L, 2, "poisson", m.poisson);
   if (!(m.kn > 0) && !(m.young > 0))
     fail("material '" + m.name + "': give kn (linear model) or young and poisson (Hertzian models)");
   const std::int32_t idx = lw->w->add_material(m);

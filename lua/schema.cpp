@@ -1,10 +1,12 @@
 #include "lua/schema.hpp"
 
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <sstream>
 
 #include "engine/contact/registry.hpp"
+#include "engine/state/materials.hpp"
 
 namespace scree::lua {
 
@@ -26,6 +28,15 @@ std::string type_name(OptType t) {
     case T::any: return "any";
   }
   return "?";
+}
+
+// a doc text that ends in an engine default, "... (default 0.5)"; the rows hold views, so the
+// texts are kept for the life of the program
+std::string_view with_default(std::string_view doc, double value) {
+  static std::deque<std::string> texts;
+  std::ostringstream s;
+  s << doc << " (default " << value << ")";
+  return texts.emplace_back(s.str());
 }
 
 std::string range_text(const OptSpec& o) {
@@ -65,8 +76,9 @@ const std::vector<CallSpec>& calls() {
            {"density", T::number, true, 0, kI, true, false, "kg/m^3"},
            {"kn", T::number, false, 0, kI, true, false, "normal stiffness, N/m (the linear model; give kn or young)"},
            {"ks", T::number, false, 0, kI, true, false, "shear stiffness, N/m (default: kn)"},
-           {"friction", T::number, false, 0, kI, false, false, "Coulomb friction coefficient (default 0.5)"},
-           {"local_damping", T::number, false, 0, 1, false, true, "PFC local damping alpha, thesis eq. 2.4.1 (default 0)"},
+           {"friction", T::number, false, 0, kI, false, false, with_default("Coulomb friction coefficient", kDefaultFriction)},
+           {"local_damping", T::number, false, 0, 1, false, true,
+            with_default("PFC local damping alpha, thesis eq. 2.4.1", kDefaultLocalDamping)},
            {"young", T::number, false, 0, kI, true, false, "Young's modulus, Pa (Hertzian models)"},
            {"poisson", T::number, false, 0, 0.5, false, true, "Poisson's ratio (Hertzian models)"},
        }},

@@ -104,3 +104,26 @@ TEST_CASE("field table lists every per-ball array once", "[core]") {
   REQUIRE(b.id[0] == 9);
   REQUIRE(b.radius.size() == 1);
 }
+
+TEST_CASE("a material's defaults are those of w:material: friction 0.5, no local damping, ks = kn", "[core]") {
+  Material m;
+  m.name = "rock";
+  m.density = 2650;
+  m.kn = 1e6;
+  REQUIRE(m.friction == kDefaultFriction);
+  REQUIRE(kDefaultFriction == 0.5);
+  REQUIRE(m.local_damping == kDefaultLocalDamping);
+  REQUIRE(kDefaultLocalDamping == 0);
+  REQUIRE(std::isnan(m.young));
+  REQUIRE(std::isnan(m.poisson));
+  MaterialTable t;
+  const std::int32_t i = t.add(m);
+  REQUIRE(t[i].ks == 1e6);  // not given: the normal stiffness
+  m.name = "sand";
+  m.ks = 4e5;
+  REQUIRE(t[t.add(m)].ks == 4e5);
+  m.name = "glass";
+  m.kn = 0;
+  m.ks = NAN;
+  REQUIRE(t[t.add(m)].ks == 0);  // a Hertzian material without kn
+}

@@ -162,6 +162,17 @@ TEST_CASE("vec3 values behave like vectors", "[lua]") {
   REQUIRE_THAT(r.out, Catch::Contains("vec3(1, 2, 3)"));
 }
 
+TEST_CASE("w:material leaves what is not given at the engine's defaults", "[lua]") {
+  const Result r = run_script(
+      "local w = scree.world{}\nlocal m = w:material{ name = 'rock', density = 2650, kn = 1e6 }\n"
+      "assert(m.friction == 0.5 and m.local_damping == 0 and m.ks == 1e6 and m.young ~= m.young)\n"
+      "local g = w:material{ name = 'glass', density = 2500, young = 5e10, poisson = 0.2 }\n"
+      "assert(g.kn == 0 and g.ks == 0 and g.friction == 0.5)\nprint('ok')\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("ok"));
+}
+
 // the dashpot's work is summed with half-step velocities: first order in omega dt (0.06 here)
 TEST_CASE("ball fields read and write as properties; energy balance from Lua", "[lua]") {
   const Result r = run_script(std::string(kHead) +

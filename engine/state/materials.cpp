@@ -36,6 +36,7 @@ MaterialTable::MaterialTable() {
 std::int32_t MaterialTable::add(const Material& m) {
   if (find(m.name) >= 0) throw Error("material '" + m.name + "' already exists");
   materials_.push_back(m);
+  if (std::isnan(m.ks)) materials_.back().ks = m.kn;
   changed_ = true;
   return static_cast<std::int32_t>(materials_.size() - 1);
 }

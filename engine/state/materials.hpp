@@ -10,14 +10,19 @@
 
 namespace scree {
 
+/// The defaults of a material's options, defined once: Material{} starts from them, and the Lua
+/// binding (w:material) and its documentation read them from here.
+inline constexpr double kDefaultFriction = 0.5;
+inline constexpr double kDefaultLocalDamping = 0;
+
 /// Per-material properties. Which ones a contact model reads is in its registry row.
 struct Material {
   std::string name;
   double density = 0;         ///< kg/m^3
   double kn = 0;              ///< normal stiffness of the material, N/m (series-combined per contact)
-  double ks = 0;              ///< shear stiffness, N/m
-  double friction = 0;        ///< Coulomb coefficient (a pair uses the smaller of the two)
-  double local_damping = 0;   ///< PFC local damping alpha (thesis eq. 2.4.1), in [0, 1)
+  double ks = NAN;            ///< shear stiffness, N/m; NaN (not given): equal to kn, set by MaterialTable::add
+  double friction = kDefaultFriction;           ///< Coulomb coefficient (a pair uses the smaller of the two)
+  double local_damping = kDefaultLocalDamping;  ///< PFC local damping alpha (thesis eq. 2.4.1), in [0, 1)
   double young = NAN;         ///< Young's modulus, Pa (Hertzian models)
   double poisson = NAN;       ///< Poisson's ratio
   bool rigid = false;         ///< the built-in "rigid" wall material: infinite stiffness
@@ -69,7 +74,7 @@ inline double series(double ka, double kb) {
 class MaterialTable {
  public:
   MaterialTable();
-  /// Add a material; returns its index. Throws on a duplicate name.
+  /// Add a material (a shear stiffness not given becomes kn); returns its index. Throws on a duplicate name.
   std::int32_t add(const Material& m);
   /// Index of a material by name, or -1.
   std::int32_t find(const std::string& name) const;
