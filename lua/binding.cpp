@@ -12,10 +12,13 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <string_view>
+#include <type_traits>
 
 #include "engine/contact/registry.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
+#include "engine/edit/edit.hpp"
 #include "engine/generate/generate.hpp"
 #include "engine/world.hpp"
 #include "lua/schema.hpp"
@@ -850,20 +853,20 @@ int w_plane(lua_State* L) {
 int w_box(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   check_opts(L, 2, spec_of("box"));
-  const Vec3 lo = opt_vec(L, 2, "min", Vec3::Zero(), "box"), hi = opt_vec(L, 2, "max", Vec3::Zero(), "box");
-  if (!((hi - lo).array() > 0).all()) fail("box: max must exceed min on every axis");
-  const std::int32_t m = opt_mat(L, 2, "material", *lw->w, 0, "box");
-  const char* faces[6] = {"x-", "x+", "y-", "y+", "z-", "z+"};
-  bool open[6] = {false, false, false, false, false, false};
+  BoxSpec s;
+  s.lo = opt_vec(L, 2, "min", Vec3::Zero(), "box");
+  s.hi = opt_vec(L, 2, "max", Vec3::Zero(), "box");
+  if (!((s.hi - s.lo).array() > 0).all()) fail("box: max must exceed min on every axis");
+  s.material = opt_mat(L, 2, "material", *lw->w, 0, "box");
   lua_getfield(L, 2, "open");
   auto mark = [&](int idx) {
     if (lua_type(L, idx) != LUA_TSTRING) fail("box: open must name faces: top, bottom, x-, x+, y-, y+ (got " + describe(L, idx) + ")");
     std::string f = lua_tostring(L, idx);
     if (f == "top") f = "z+";
     if (f == "bottom") f = "z-";
-    for (int k = 0; k < 6; ++k)
-      if (f == faces[k]) {
-        open[k] = true;
+    for (std::size_t k = 0; k < kBoxFaces.size(); ++k)
+      if (f == kBoxFaces[k]) {
+        s.open[k] = true;
         return;
       }
     fail("box: unknown face '" + f + "' (accepted: top, bottom, x-, x+, y-, y+)");
@@ -878,17 +881,11 @@ int w_box(lua_State* L) {
     mark(-1);
   }
   lua_pop(L, 1);
-  lua_newtable(L);
-  int k = 0;
-  for (int f = 0; f < 6; ++f) {
-    if (open[f]) continue;
-    const int axis = f / 2;
-    Vec3 pt = (f % 2) ? hi : lo;
-    Vec3 n = Vec3::Zero();
-    n[axis] = (f % 2) ? -1.0 : 1.0;  // pointing into the box
-    const std::size_t idx = lw->w->add_plane(pt, n, m);
-    push_child(L, kWallMT, 1, LWall{lw->w, idx});
-    lua_rawseti(L, -2, ++k);
+  const std::vector<std::size_t> planes = add_box(*lw->w, s);
+  lua_createtable(L, static_cast<int>(planes.size()), 0);
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    push_child(L, kWallMT, 1, LWall{lw->w, planes[k]});
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
   }
   return 1;
 }
@@ -1338,30 +1335,42 @@ int ball_index(lua_State* L) {
   fail("ball has no field '" + key + "' (fields: " + known + ", alive)");
 }
 
+// the Vec3 state fields write straight into their row; any other type is refused at compile time below
+template <class T>
+bool write_vec_field(lua_State* L, std::vector<T>& v, std::size_t r, const std::string& what) {
+  if constexpr (std::is_same_v<T, Vec3>) {
+    v[r] = check_vec(L, 3, what);
+    return true;
+  } else {
+    return false;
+  }
+}
+
 int ball_newindex(lua_State* L) {
   LBall* b = check_ball(L, 1);
   const std::string key = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  check_free_ball(*b->w, b->h);
+  if (key == "radius") {
+    if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("ball.radius must be a number > 0 (got " + describe(L, 3) + ")");
+    set_ball_radius(*b->w, b->h, lua_tonumber(L, 3));
+    return 0;
+  }
+  // the fields flagged Lua-write are the settable ones
   const std::size_t r = b->w->row(b->h);
   Balls& bs = b->w->balls();
-  if (bs.owner[r] >= 0)
-    fail(strf("ball %lld is a member of clump %d: set the clump's pos, vel, spin or orientation instead", static_cast<long long>(bs.id[r]),
-              bs.owner[r] + 1));
-  if (key == "pos" || key == "vel" || key == "spin") {
-    const Vec3 v = check_vec(L, 3, "ball." + key);
-    (key == "pos" ? bs.pos : key == "vel" ? bs.vel : bs.spin)[r] = v;
-  } else if (key == "radius") {
-    if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("ball.radius must be a number > 0 (got " + describe(L, 3) + ")");
-    const double rad = lua_tonumber(L, 3);
-    const double m = 4.0 / 3.0 * kPi * rad * rad * rad * b->w->materials()[bs.material[r]].density;
-    bs.radius[r] = rad;
-    bs.mass[r] = m;
-    bs.inv_mass[r] = 1 / m;
-    bs.inv_inertia[r] = 1 / (0.4 * m * rad * rad);
-  } else {
-    fail("ball field '" + key + "' cannot be set (settable: pos, vel, spin, radius)");
+#define SCREE_WRITE(name, type, comps, unit, flags, doc)                                                            \
+  static_assert(!((flags) & kFieldLuaWrite) || std::is_same_v<type, Vec3> || std::string_view(#name) == "radius", \
+                "a Lua-writable ball field is a Vec3 state or has a setter of its own");                           \
+  if (((flags) & kFieldLuaWrite) && key == #name && write_vec_field(L, bs.name, r, "ball." + key)) {              \
+    b->w->touch_balls(key == "pos");                                                                               \
+    return 0;                                                                                                      \
   }
-  b->w->touch_balls(key == "pos" || key == "radius");
-  return 0;
+  SCREE_BALL_FIELDS(SCREE_WRITE)
+#undef SCREE_WRITE
+  std::string settable;
+  for (const FieldInfo& f : ball_fields())
+    if (f.flags & kFieldLuaWrite) settable += (settable.empty() ? "" : ", ") + std::string(f.name);
+  fail("ball field '" + key + "' cannot be set (settable: " + settable + ")");
 }
 
 int ball_tostring(lua_State* L) {

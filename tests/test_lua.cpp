@@ -173,6 +173,25 @@ TEST_CASE("w:material leaves what is not given at the engine's defaults", "[lua]
   REQUIRE_THAT(r.out, Catch::Contains("ok"));
 }
 
+TEST_CASE("ball writes: the Lua-writable fields, radius with its mass, clump members refused", "[lua]") {
+  const Result r = run_script(
+      std::string(kHead) +
+      "local b = w:ball{ pos = {0, 0, 1}, radius = 0.01, material = m }\n"  // 3
+      "local m0 = b.mass\nb.radius = 0.02\nb.pos = {1, 2, 3}\nb.vel = {0, 0, 1}\nb.spin = {0, 1, 0}\n"
+      "assert(b.mass / m0 == 8 and b.pos.y == 2 and b.vel.z == 1 and b.spin.y == 1)\n"  // 9
+      "print(pcall(function() b.mass = 1 end))\n"
+      "print(pcall(function() b.radius = -1 end))\n"
+      "local t = w:clump_template{ name = 'pair', spheres = { {0, 0, 0, 0.01}, {0.012, 0, 0, 0.01} } }\n"
+      "w:clump{ template = t, material = m, pos = {0, 1, 0} }\n"
+      "local mem = w:balls{ clumped = true }[1]\n"
+      "print(pcall(function() mem.radius = 0.5 end))\n");  // 15
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:10: ball field 'mass' cannot be set (settable: pos, vel, spin, radius)"));
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:11: ball.radius must be a number > 0 (got -1)"));
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:15: ball 2 is a member of clump 1: set the clump's pos, vel, spin or orientation instead"));
+}
+
 // the dashpot's work is summed with half-step velocities: first order in omega dt (0.06 here)
 TEST_CASE("ball fields read and write as properties; energy balance from Lua", "[lua]") {
   const Result r = run_script(std::string(kHead) +
