@@ -20,6 +20,7 @@
 #include "engine/core/log.hpp"
 #include "engine/edit/edit.hpp"
 #include "engine/generate/generate.hpp"
+#include "engine/generate/rock_shapes.hpp"
 #include "engine/world.hpp"
 #include "lua/schema.hpp"
 #include "render/draw.hpp"
@@ -1960,38 +1961,13 @@ int w_clump(lua_State* L) {
   return 1;
 }
 
-// The four rock shapes of thesis §5.1 (fig. 5.1) as clump templates, each with a bounding
-// diameter of 1 (scale them with w:clump{ scale = } or let w:generate size them)
 int w_rock_shapes(lua_State* L) {
   LWorld* lw = check_world(L, 1);
-  struct Shape {
-    const char* name;
-    std::vector<std::array<double, 4>> spheres;
-  };
-  const std::vector<Shape> shapes = {
-      // 1: long, sides in a ratio above 2
-      {"elongated", {{{-0.3, 0, 0, 0.18}}, {{-0.1, 0, 0, 0.2}}, {{0.1, 0, 0, 0.2}}, {{0.3, 0, 0, 0.18}}}},
-      // 2: a pyramid: a wide base of three and an apex
-      {"pyramid", {{{0.22, 0, -0.1, 0.2}}, {{-0.11, 0.19, -0.1, 0.2}}, {{-0.11, -0.19, -0.1, 0.2}}, {{0, 0, 0.18, 0.16}}}},
-      // 3: flat: length / width < 2, height / length < 0.5
-      {"flat", {{{-0.2, -0.14, 0, 0.15}}, {{0.2, -0.14, 0, 0.15}}, {{-0.2, 0.14, 0, 0.15}}, {{0.2, 0.14, 0, 0.15}}, {{0, 0, 0, 0.15}}}},
-      // 4: round, slightly out of true
-      {"round", {{{-0.06, 0, 0, 0.42}}, {{0.06, 0.02, 0, 0.42}}}},
-  };
   lua_newtable(L);
-  for (const Shape& sh : shapes) {
-    ClumpTemplate t;
-    t.name = sh.name;
-    t.spheres = sh.spheres;
-    // normalise the bounding diameter to 1
-    const UnionProperties u = union_properties(t.spheres, 64);
-    double bound = 0;
-    for (const auto& sp : t.spheres) bound = std::max(bound, (Vec3(sp[0], sp[1], sp[2]) - u.centroid).norm() + sp[3]);
-    for (auto& sp : t.spheres)
-      for (double& v : sp) v *= 0.5 / bound;
+  for (const ClumpTemplate& t : rock_shapes()) {
     const std::size_t idx = lw->w->add_clump_template(t);
     push_child(L, kTemplateMT, 1, LTemplate{lw->w, idx});
-    lua_setfield(L, -2, sh.name);
+    lua_setfield(L, -2, t.name.c_str());
   }
   return 1;
 }

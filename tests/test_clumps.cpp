@@ -1,5 +1,5 @@
 // Clumps: the mass properties of a union of spheres (VALIDATION §7), principal axes, a clump
-// falling at g, coming to rest on a plane, and bad templates.
+// falling at g, coming to rest on a plane, bad templates, and the thesis's rock shapes.
 #include <catch2/catch.hpp>
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -7,6 +7,7 @@
 #include "checks.hpp"
 #include "engine/core/error.hpp"
 #include "engine/geometry/mesh.hpp"
+#include "engine/generate/rock_shapes.hpp"
 #include "helpers.hpp"
 
 using namespace scree;
@@ -174,4 +175,27 @@ TEST_CASE("a clump template fills a closed shape with spheres inside it", "[bodi
   TriangleSoup open = box_soup(Vec3::Zero(), Vec3::Ones());
   open.pop_back();
   CHECK_THROWS_WITH(fill_mesh(make_mesh(open), 5, 0.9), Catch::Contains("open"));
+}
+
+TEST_CASE("the four rock shapes of thesis §5.1 are templates of bounding diameter 1", "[bodies]") {
+  const std::vector<ClumpTemplate> shapes = rock_shapes();
+  REQUIRE(shapes.size() == 4);
+  const char* names[4] = {"elongated", "pyramid", "flat", "round"};
+  World w = make_world(1e-4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    CAPTURE(names[k]);
+    REQUIRE(shapes[k].name == names[k]);
+    const ClumpTemplate& t = w.clump_templates()[w.add_clump_template(shapes[k])];
+    CHECK(t.bound == Approx(0.5).epsilon(1e-3));  // normalised with a coarser quadrature of the centroid
+    // extents along x, y, z of the union
+    Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
+    for (const auto& s : t.spheres) {
+      lo = lo.cwiseMin(Vec3(s[0], s[1], s[2]) - Vec3::Constant(s[3]));
+      hi = hi.cwiseMax(Vec3(s[0], s[1], s[2]) + Vec3::Constant(s[3]));
+    }
+    const Vec3 ext = hi - lo;
+    if (k == 0) CHECK(ext.x() > 2 * ext.y());                                // elongated: sides above 2:1
+    if (k == 2) CHECK((ext.x() < 2 * ext.y() && ext.z() < 0.5 * ext.x()));  // flat
+    if (k == 3) CHECK(ext.maxCoeff() < 1.2 * ext.minCoeff());               // round, nearly
+  }
 }
