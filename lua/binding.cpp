@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <type_traits>
@@ -21,6 +22,8 @@
 #include "engine/edit/edit.hpp"
 #include "engine/generate/generate.hpp"
 #include "engine/generate/rock_shapes.hpp"
+#include "engine/query/select.hpp"
+#include "engine/query/summary.hpp"
 #include "engine/world.hpp"
 #include "lua/schema.hpp"
 #include "render/draw.hpp"
@@ -997,15 +1000,16 @@ int w_delete(lua_State* L) {
   return 0;
 }
 
-// the filters w:balls and w:clumps share: region = { min, max } (true when given) and a template by name
-bool opt_region(lua_State* L, int idx, const std::string& what, Vec3& lo, Vec3& hi) {
-  if (!has(L, idx, "region")) return false;
+// the filters w:balls and w:clumps share: region = { min, max } and a template by name
+std::optional<Region> opt_region(lua_State* L, int idx, const std::string& what) {
+  if (!has(L, idx, "region")) return std::nullopt;
   lua_getfield(L, idx, "region");
   if (lua_type(L, -1) != LUA_TTABLE || !has(L, -1, "min") || !has(L, -1, "max")) fail(what + ": region needs min and max corners");
-  lo = opt_vec(L, -1, "min", lo, what + ": region");
-  hi = opt_vec(L, -1, "max", hi, what + ": region");
+  Region r;
+  r.lo = opt_vec(L, -1, "min", r.lo, what + ": region");
+  r.hi = opt_vec(L, -1, "max", r.hi, what + ": region");
   lua_pop(L, 1);
-  return true;
+  return r;
 }
 std::int32_t opt_template(lua_State* L, int idx, const World& w, const std::string& what) {
   if (!has(L, idx, "template")) return -1;
@@ -1017,68 +1021,42 @@ std::int32_t opt_template(lua_State* L, int idx, const World& w, const std::stri
 
 int w_balls(lua_State* L) {
   LWorld* lw = check_world(L, 1);
-  const Balls& b = lw->w->balls();
-  // optional filters: a box region, a sphere, a material, clump members or free balls
-  bool box = false, sphere = false;
-  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero(), centre = Vec3::Zero();
-  double radius = 0;
-  std::int32_t mat = -1;
-  int owned = -1;  // -1 any, 0 free balls only, 1 clump members only
-  std::int32_t tmpl = -1;  // members of clumps of this template
+  BallFilter f;
   if (!lua_isnoneornil(L, 2)) {
     check_opts(L, 2, spec_of("balls"));
-    box = opt_region(L, 2, "balls", lo, hi);
+    f.region = opt_region(L, 2, "balls");
     if (has(L, 2, "sphere")) {
       lua_getfield(L, 2, "sphere");
       if (lua_type(L, -1) != LUA_TTABLE || !has(L, -1, "center") || !has(L, -1, "radius")) fail("balls: sphere needs center and radius");
-      centre = opt_vec(L, -1, "center", centre, "balls: sphere");
-      radius = opt_num(L, -1, "radius", 0);
-      sphere = true;
+      f.centre = opt_vec(L, -1, "center", Vec3::Zero(), "balls: sphere");
+      f.radius = opt_num(L, -1, "radius", 0);
       lua_pop(L, 1);
     }
-    mat = opt_mat(L, 2, "material", *lw->w, -1, "balls");
-    tmpl = opt_template(L, 2, *lw->w, "balls");
+    f.material = opt_mat(L, 2, "material", *lw->w, -1, "balls");
+    f.tmpl = opt_template(L, 2, *lw->w, "balls");
     if (has(L, 2, "clumped")) {
       lua_getfield(L, 2, "clumped");
-      owned = lua_toboolean(L, -1) ? 1 : 0;
+      f.clumped = lua_toboolean(L, -1) != 0;
       lua_pop(L, 1);
     }
   }
-  std::vector<Handle> hs;
-  for (std::size_t r = 0; r < b.size(); ++r) {
-    const Vec3& p = b.pos[r];
-    if (box && ((p.array() < lo.array()).any() || (p.array() > hi.array()).any())) continue;
-    if (sphere && (p - centre).norm() > radius) continue;
-    if (mat >= 0 && b.material[r] != mat) continue;
-    if (owned >= 0 && (b.owner[r] >= 0) != (owned == 1)) continue;
-    if (tmpl >= 0 && (b.owner[r] < 0 || lw->w->clumps()[static_cast<std::size_t>(b.owner[r])].tmpl != tmpl)) continue;
-    hs.push_back(lw->w->handle_of_row(r));
-  }
-  push_group(L, 1, lw->w, hs);
+  push_group(L, 1, lw->w, select_balls(*lw->w, f));
   return 1;
 }
 
 int w_clumps(lua_State* L) {
   LWorld* lw = check_world(L, 1);
-  bool box = false;
-  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
-  std::int32_t tmpl = -1;
+  ClumpFilter f;
   if (!lua_isnoneornil(L, 2)) {
     check_opts(L, 2, spec_of("clumps"));
-    box = opt_region(L, 2, "clumps", lo, hi);
-    tmpl = opt_template(L, 2, *lw->w, "clumps");
+    f.region = opt_region(L, 2, "clumps");
+    f.tmpl = opt_template(L, 2, *lw->w, "clumps");
   }
-  lua_newtable(L);
-  lua_Integer n = 0;
-  const auto& cs = lw->w->clumps();
-  for (std::size_t k = 0; k < cs.size(); ++k) {
-    const Clump& c = cs[k];
-    if (!c.alive()) continue;
-    const Vec3& p = c.rb.pos();
-    if (box && ((p.array() < lo.array()).any() || (p.array() > hi.array()).any())) continue;
-    if (tmpl >= 0 && c.tmpl != tmpl) continue;
-    push_child(L, kClumpMT, 1, LClump{lw->w, k});
-    lua_rawseti(L, -2, ++n);
+  const std::vector<std::size_t> ks = select_clumps(*lw->w, f);
+  lua_createtable(L, static_cast<int>(ks.size()), 0);
+  for (std::size_t n = 0; n < ks.size(); ++n) {
+    push_child(L, kClumpMT, 1, LClump{lw->w, ks[n]});
+    lua_rawseti(L, -2, static_cast<lua_Integer>(n + 1));
   }
   return 1;
 }
@@ -1102,7 +1080,7 @@ int w_energy(lua_State* L) {
   set("friction", e.friction);
   set("damping", e.damping);
   set("boundary", e.boundary);
-  set("total", e.kinetic + e.gravity + e.strain + e.friction + e.damping - e.boundary);
+  set("total", energy_total(e));
   return 1;
 }
 
@@ -1131,29 +1109,19 @@ int w_critical_dt(lua_State* L) {
 }
 
 int w_summary(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  const Balls& b = lw->w->balls();
-  double kt = 0, kr = 0, m = 0, zmax = -kInf;
-  Vec3 com = Vec3::Zero();
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    kt += 0.5 * b.mass[i] * b.vel[i].squaredNorm();
-    kr += 0.5 / b.inv_inertia[i] * b.spin[i].squaredNorm();
-    com += b.mass[i] * b.pos[i];
-    m += b.mass[i];
-    zmax = std::max(zmax, b.pos[i].z());
-  }
+  const Summary s = summary(*check_world(L, 1)->w);
   lua_createtable(L, 0, 6);
-  lua_pushnumber(L, kt);
+  lua_pushnumber(L, s.kinetic_translation);
   lua_setfield(L, -2, "kinetic_translation");
-  lua_pushnumber(L, kr);
+  lua_pushnumber(L, s.kinetic_rotation);
   lua_setfield(L, -2, "kinetic_rotation");
-  push_vec(L, m > 0 ? Vec3(com / m) : Vec3::Zero());
+  push_vec(L, s.com);
   lua_setfield(L, -2, "com");
-  lua_pushnumber(L, b.size() ? zmax : 0.0);
+  lua_pushnumber(L, s.max_z);
   lua_setfield(L, -2, "max_z");
-  lua_pushnumber(L, m);
+  lua_pushnumber(L, s.mass);
   lua_setfield(L, -2, "mass");
-  lua_pushnumber(L, b.size() ? 2.0 * static_cast<double>(lw->w->ball_contact_count()) / static_cast<double>(b.size()) : 0.0);
+  lua_pushnumber(L, s.coordination);
   lua_setfield(L, -2, "coordination");
   return 1;
 }
@@ -1526,13 +1494,6 @@ void push_mat3(lua_State* L, const Mat3& m) {
     }
     lua_rawseti(L, -2, r + 1);
   }
-}
-
-/// Yaw, pitch and roll of a reference -> world rotation (z-y-x order: R = Rz(yaw) Ry(pitch) Rx(roll)), rad.
-Vec3 yaw_pitch_roll(const Quat& q) {
-  const Mat3 r = q.toRotationMatrix();
-  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
-  return Vec3(std::atan2(r(1, 0), r(0, 0)), pitch, std::atan2(r(2, 1), r(2, 2)));
 }
 
 int w_mesh(lua_State* L) {
@@ -1989,16 +1950,9 @@ int clump_index(lua_State* L) {
   else if (k == "count") lua_pushinteger(L, static_cast<lua_Integer>(c.slots.size()));
   else if (k == "template") lua_pushstring(L, h->w->clump_templates()[static_cast<std::size_t>(c.tmpl)].name.c_str());
   else if (k == "alive") lua_pushboolean(L, c.alive());
-  else if ((k == "scale" || k == "material") && !c.alive()) fail(strf("clump %lld was deleted", static_cast<long long>(c.id)));
-  else if (k == "scale") {
-    // the first member's radius over the template's: the scale the clump was made with
-    const Balls& b = h->w->balls();
-    const double r0 = h->w->clump_templates()[static_cast<std::size_t>(c.tmpl)].spheres.front()[3];
-    lua_pushnumber(L, b.radius[h->w->row(h->w->handle_of_slot(c.slots.front()))] / r0);
-  } else if (k == "material") {
-    const Balls& b = h->w->balls();
-    push_child(L, kMatMT, 1, LMat{h->w, b.material[h->w->row(h->w->handle_of_slot(c.slots.front()))]});
-  } else
+  else if (k == "scale") lua_pushnumber(L, clump_scale(*h->w, h->idx));
+  else if (k == "material") push_child(L, kMatMT, 1, LMat{h->w, clump_material(*h->w, h->idx)});
+  else
     fail("clump has no field '" + k + "' (fields: pos, vel, spin, orientation, mass, inertia, moments, force, id, count, template, scale, material, alive)");
   return 1;
 }
