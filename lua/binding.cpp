@@ -22,6 +22,7 @@
 #include "engine/edit/edit.hpp"
 #include "engine/generate/generate.hpp"
 #include "engine/generate/rock_shapes.hpp"
+#include "engine/io/frames.hpp"
 #include "engine/query/select.hpp"
 #include "engine/query/summary.hpp"
 #include "engine/world.hpp"
@@ -579,25 +580,9 @@ int world_gc(lua_State* L) {
   return 0;
 }
 
+// the material and pair tables into the run file, when there is one
 void write_tables_meta(World& w, RunContext* ctx) {
-  if (!ctx) return;
-  std::ostringstream m, p;
-  const MaterialTable& mt = w.materials();
-  for (std::int32_t i = 0; i < mt.size(); ++i) {
-    const Material& x = mt[i];
-    m << x.name << ": density=" << x.density << " kn=" << x.kn << " ks=" << x.ks << " friction=" << x.friction
-      << " local_damping=" << x.local_damping << " young=" << x.young << " poisson=" << x.poisson << "\n";
-  }
-  for (const ContactSpec& s : mt.contacts()) {
-    p << mt[s.a].name << "-" << mt[s.b].name << ": model=" << s.model;
-    if (s.kn) p << " kn=" << *s.kn;
-    if (s.ks) p << " ks=" << *s.ks;
-    if (s.friction) p << " friction=" << *s.friction;
-    p << " damping_normal=" << s.damping_normal << " damping_shear=" << s.damping_shear << "\n";
-  }
-  ctx->file().meta_string("materials", m.str());
-  ctx->file().meta_string("pairs", p.str());
-  ctx->file().meta_number("dt", w.dt());
+  if (ctx) io::write_tables_meta(ctx->file(), w);
 }
 
 int w_material(lua_State* L) {
@@ -1182,34 +1167,11 @@ int series_row(lua_State* L) {
   return 0;
 }
 
-template <class T>
-void frame_field(io::H5Run& f, int k, const char* name, const std::vector<T>& v, const char* unit) {
-  if constexpr (std::is_same_v<T, Vec3>) {
-    std::vector<double> flat(3 * v.size());
-    for (std::size_t i = 0; i < v.size(); ++i)
-      for (int c = 0; c < 3; ++c) flat[3 * i + static_cast<std::size_t>(c)] = v[i][c];
-    f.frame_field(k, name, flat.data(), v.size(), 3, unit);
-  } else if constexpr (std::is_same_v<T, double>) {
-    f.frame_field(k, name, v.data(), v.size(), 1, unit);
-  } else {
-    std::vector<long long> iv(v.begin(), v.end());
-    f.frame_field_i64(k, name, iv.data(), iv.size(), unit);
-  }
-}
-
 int w_frame(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   if (!lw->ctx) fail("frame: no run file (scree run opens one)");
   write_tables_meta(*lw->w, lw->ctx);
-  io::H5Run& f = lw->ctx->file();
-  const int k = f.frame_begin(lw->w->time(), lw->w->step_count());
-  const Balls& b = lw->w->balls();
-#define SCREE_FRAME(name, type, comps, unit, flags, doc) \
-  if ((flags) & kFieldFrame) frame_field(f, k, #name, b.name, unit);
-  SCREE_BALL_FIELDS(SCREE_FRAME)
-#undef SCREE_FRAME
-  f.flush();
-  lua_pushinteger(L, k);
+  lua_pushinteger(L, io::write_frame(lw->ctx->file(), *lw->w));
   return 1;
 }
 

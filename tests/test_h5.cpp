@@ -1,5 +1,5 @@
 // H5Run: series/frames/meta round trips read back with the plain HDF5 C API, error messages,
-// and the crash-safety promise (a SIGKILLed run leaves a readable file).
+// the crash-safety promise (a SIGKILLed run leaves a readable file), and what a World writes.
 #include <catch2/catch.hpp>
 
 #include "host.hpp"
@@ -19,7 +19,9 @@
 #include <vector>
 
 #include "engine/core/error.hpp"
+#include "engine/io/frames.hpp"
 #include "engine/io/h5file.hpp"
+#include "helpers.hpp"
 
 namespace {
 
@@ -376,4 +378,51 @@ TEST_CASE("H5Run file survives SIGKILL mid-run", "[io]") {
   } else {
     WARN("h5dump not on PATH; skipped the h5dump check");
   }
+}
+
+TEST_CASE("write_frame puts every frame-flagged ball field of a World into /frames/<k>; the tables go into /meta", "[io]") {
+  TempDir tmp("world_frame");
+  const std::string path = tmp.file("run.h5");
+  scree::World w = scree::test::make_world(1e-5, scree::Vec3(0, 0, -9.81));
+  const auto m = w.add_material(scree::test::make_material("rock", 2650, 1e6, 5e5, 0.4));
+  scree::BallSpec s;
+  s.material = m;
+  for (int k = 0; k < 3; ++k) {
+    s.pos = scree::Vec3(0.1 * k, 0, 1);
+    s.radius = 0.01 * (k + 1);
+    s.vel = scree::Vec3(0, k, 0);
+    w.add_ball(s);
+  }
+  for (int k = 0; k < 10; ++k) w.step();
+  {
+    H5Run run(path);
+    CHECK(scree::io::write_frame(run, w) == 0);
+    scree::io::write_tables_meta(run, w);
+    CHECK(scree::io::write_frame(run, w) == 1);
+  }
+  const scree::io::FrameData fr = scree::io::read_frame(path, 1);
+  CHECK(fr.n == 3);
+  CHECK(fr.step == 10);
+  CHECK(fr.time == w.time());
+  std::vector<std::string> names;
+  for (const auto& f : scree::ball_fields())
+    if (f.flags & scree::kFieldFrame) names.emplace_back(f.name);
+  REQUIRE(fr.fields.size() == names.size());
+  for (std::size_t k = 0; k < names.size(); ++k) CHECK(fr.fields[k].first == names[k]);
+  const scree::Balls& b = w.balls();
+  const std::vector<double>& pos = *fr.field("pos");
+  const std::vector<double>& radius = *fr.field("radius");
+  const std::vector<double>& id = *fr.field("id");
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t c = 0; c < 3; ++c) CHECK(pos[3 * i + c] == b.pos[i][static_cast<int>(c)]);
+    CHECK(radius[i] == b.radius[i]);
+    CHECK(id[i] == static_cast<double>(b.id[i]));
+  }
+  CHECK(scree::io::read_meta_string(path, "materials") ==
+        "rigid: density=0 kn=inf ks=inf friction=inf local_damping=0 young=inf poisson=0\n"
+        "rock: density=2650 kn=1e+06 ks=500000 friction=0.4 local_damping=0 young=nan poisson=nan\n");
+  hid_t f = open_ro(path);
+  REQUIRE(f >= 0);
+  CHECK(read_scalar_attr<double>(f, "/meta", "dt", H5T_NATIVE_DOUBLE) == 1e-5);
+  H5Fclose(f);
 }
