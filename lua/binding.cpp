@@ -1,39 +1,36 @@
 #include "lua/binding.hpp"
 
 #include <omp.h>
-#include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
-#include <optional>
-#include <sstream>
+#include <memory>
 #include <string_view>
 #include <type_traits>
 
 #include "engine/contact/registry.hpp"
-#include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
 #include "engine/edit/edit.hpp"
 #include "engine/generate/generate.hpp"
 #include "engine/generate/rock_shapes.hpp"
-#include "engine/io/frames.hpp"
-#include "engine/query/select.hpp"
+#include "engine/geometry/mesh.hpp"
 #include "engine/query/summary.hpp"
-#include "engine/world.hpp"
+#include "lua/runtime.hpp"
 #include "lua/schema.hpp"
+#include "lua/wrap.hpp"
 #include "render/draw.hpp"
 #include "render/plot.hpp"
 #include "render/scene.hpp"
 
 namespace scree::lua {
-
-// ---------------------------------------------------------------- run file
 
 io::H5Run& RunContext::file() {
   if (!h5) {
@@ -56,427 +53,6 @@ io::H5Run& RunContext::file() {
 }
 
 namespace {
-
-// ---------------------------------------------------------------- errors
-
-/// An error whose message already starts with `file:line:` (from a callback).
-struct LocatedError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-// the message is copied here so that no C++ object is alive when lua_error longjmps
-thread_local char g_errbuf[4096];
-
-template <int (*F)(lua_State*)>
-int guarded(lua_State* L) {
-  bool located = false;
-  try {
-    return F(L);
-  } catch (const LocatedError& e) {
-    std::snprintf(g_errbuf, sizeof g_errbuf, "%s", e.what());
-    located = true;
-  } catch (const std::exception& e) {
-    std::snprintf(g_errbuf, sizeof g_errbuf, "%s", e.what());
-  }
-  if (located) {
-    lua_pushstring(L, g_errbuf);
-  } else {
-    luaL_where(L, 1);
-    lua_pushstring(L, g_errbuf);
-    lua_concat(L, 2);
-  }
-  return lua_error(L);
-}
-
-[[noreturn]] void fail(const std::string& msg) { throw Error(msg); }
-
-std::string fmt_num(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
-std::string describe(lua_State* L, int idx) {
-  switch (lua_type(L, idx)) {
-    case LUA_TNUMBER: return fmt_num(lua_tonumber(L, idx));
-    case LUA_TSTRING: return std::string("\"") + lua_tostring(L, idx) + "\"";
-    case LUA_TNIL: return "nil";
-    case LUA_TBOOLEAN: return lua_toboolean(L, idx) ? "true" : "false";
-    default: return luaL_typename(L, idx);
-  }
-}
-
-// ---------------------------------------------------------------- userdata types
-
-constexpr const char* kWorldMT = "scree.World";
-constexpr const char* kBallMT = "scree.Ball";
-constexpr const char* kMatMT = "scree.Material";
-constexpr const char* kWallMT = "scree.Wall";
-constexpr const char* kVecMT = "scree.vec3";
-constexpr const char* kSeriesMT = "scree.Series";
-constexpr const char* kGroupMT = "scree.Group";
-constexpr const char* kMeshMT = "scree.Mesh";
-constexpr const char* kBodyMT = "scree.Body";
-constexpr const char* kCableMT = "scree.Cable";
-constexpr const char* kMeasureMT = "scree.Measure";
-constexpr const char* kTemplateMT = "scree.ClumpTemplate";
-constexpr const char* kClumpMT = "scree.Clump";
-
-struct LWorld {
-  World* w = nullptr;
-  RunContext* ctx = nullptr;
-  lua_State* running = nullptr;  // the thread inside w:run, for callbacks
-  int self_ref = LUA_NOREF;
-  std::map<std::string, int>* snapshots = nullptr;  // w:snapshot's counter per file pattern (frame numbers)
-};
-struct LBall {
-  World* w;
-  Handle h;
-};
-struct LMat {
-  World* w;
-  std::int32_t idx;
-};
-struct LWall {
-  World* w;
-  std::size_t idx;
-};
-struct LTemplate {
-  World* w;
-  std::size_t idx;
-};
-struct LClump {
-  World* w;
-  std::size_t idx;
-};
-struct LSeries {
-  RunContext* ctx;
-  int id;
-};
-
-RunContext* g_ctx = nullptr;
-
-LWorld* check_world(lua_State* L, int idx) {
-  auto* p = static_cast<LWorld*>(luaL_testudata(L, idx, kWorldMT));
-  if (!p || !p->w) fail("expected a world (did you write w.f() instead of w:f()?)");
-  return p;
-}
-
-template <class T>
-T* push_child(lua_State* L, const char* mt, int world_idx, const T& v) {
-  world_idx = lua_absindex(L, world_idx);
-  auto* p = static_cast<T*>(lua_newuserdatauv(L, sizeof(T), 1));
-  *p = v;
-  luaL_setmetatable(L, mt);
-  // keep the world alive while a handle to one of its objects exists
-  lua_pushvalue(L, world_idx);
-  lua_setiuservalue(L, -2, 1);
-  return p;
-}
-
-void push_vec(lua_State* L, const Vec3& v) {
-  auto* p = static_cast<double*>(lua_newuserdatauv(L, 3 * sizeof(double), 0));
-  p[0] = v.x();
-  p[1] = v.y();
-  p[2] = v.z();
-  luaL_setmetatable(L, kVecMT);
-}
-
-bool to_vec(lua_State* L, int idx, Vec3& out) {
-  idx = lua_absindex(L, idx);
-  if (auto* p = static_cast<double*>(luaL_testudata(L, idx, kVecMT))) {
-    out = Vec3(p[0], p[1], p[2]);
-    return true;
-  }
-  if (lua_type(L, idx) != LUA_TTABLE) return false;
-  if (lua_rawlen(L, idx) == 3) {
-    for (int c = 0; c < 3; ++c) {
-      lua_rawgeti(L, idx, c + 1);
-      if (lua_type(L, -1) != LUA_TNUMBER) {
-        lua_pop(L, 1);
-        return false;
-      }
-      out[c] = lua_tonumber(L, -1);
-      lua_pop(L, 1);
-    }
-    return true;
-  }
-  const char* names[3] = {"x", "y", "z"};
-  for (int c = 0; c < 3; ++c) {
-    lua_getfield(L, idx, names[c]);
-    if (lua_type(L, -1) != LUA_TNUMBER) {
-      lua_pop(L, 1);
-      return false;
-    }
-    out[c] = lua_tonumber(L, -1);
-    lua_pop(L, 1);
-  }
-  return true;
-}
-
-Vec3 check_vec(lua_State* L, int idx, const std::string& what) {
-  Vec3 v;
-  if (!to_vec(L, idx, v)) fail(what + " must be a vector {x, y, z} (got " + describe(L, idx) + ")");
-  if (!v.allFinite()) fail(what + " must be finite");
-  return v;
-}
-
-std::int32_t to_material(lua_State* L, int idx, World& w, const std::string& what) {
-  if (auto* m = static_cast<LMat*>(luaL_testudata(L, idx, kMatMT))) {
-    if (m->w != &w) fail(what + ": the material belongs to another world");
-    return m->idx;
-  }
-  if (lua_type(L, idx) == LUA_TSTRING) {
-    const std::string name = lua_tostring(L, idx);
-    const std::int32_t i = w.materials().find(name);
-    if (i < 0) {
-      std::string known;
-      for (std::int32_t k = 0; k < w.materials().size(); ++k) known += (k ? ", " : "") + w.materials()[k].name;
-      fail(what + ": unknown material '" + name + "' (defined: " + known + ")");
-    }
-    return i;
-  }
-  fail(what + " must be a material or a material name (got " + describe(L, idx) + ")");
-}
-
-// ---------------------------------------------------------------- option tables
-
-/// Check an option table against its schema: unknown keys, types, ranges, required keys.
-void check_opts(lua_State* L, int idx, const CallSpec& spec) {
-  idx = lua_absindex(L, idx);
-  const std::string call(spec.name);
-  if (lua_type(L, idx) != LUA_TTABLE) fail(call + ": expected an option table { ... } (got " + describe(L, idx) + ")");
-  lua_pushnil(L);
-  while (lua_next(L, idx) != 0) {
-    if (lua_type(L, -2) != LUA_TSTRING) {
-      lua_pop(L, 2);
-      fail(call + ": option keys must be names (got " + describe(L, -1) + ")");
-    }
-    const std::string key = lua_tostring(L, -2);
-    const OptSpec* o = nullptr;
-    for (const OptSpec& s : spec.opts)
-      if (s.key == key) o = &s;
-    if (!o) {
-      std::string accepted;
-      for (const OptSpec& s : spec.opts) accepted += (accepted.empty() ? "" : ", ") + std::string(s.key);
-      lua_pop(L, 2);
-      fail(call + ": unknown option '" + key + "' (accepted: " + accepted + ")");
-    }
-    const int t = lua_type(L, -1);
-    bool ok = true;
-    std::string want;
-    switch (o->type) {
-      case OptType::number: ok = t == LUA_TNUMBER; want = "a number"; break;
-      case OptType::integer:
-        ok = t == LUA_TNUMBER && std::floor(lua_tonumber(L, -1)) == lua_tonumber(L, -1);
-        want = "an integer";
-        break;
-      case OptType::string: ok = t == LUA_TSTRING; want = "a string"; break;
-      case OptType::boolean: ok = t == LUA_TBOOLEAN; want = "true or false"; break;
-      case OptType::table: ok = t == LUA_TTABLE; want = "a table"; break;
-      case OptType::function: ok = t == LUA_TFUNCTION; want = "a function"; break;
-      case OptType::vec3: {
-        Vec3 v;
-        ok = to_vec(L, -1, v);
-        want = "a vector {x, y, z}";
-        break;
-      }
-      case OptType::material: ok = t == LUA_TSTRING || luaL_testudata(L, -1, kMatMT); want = "a material or material name"; break;
-      case OptType::number_or_auto:
-        ok = t == LUA_TNUMBER || (t == LUA_TSTRING && std::strcmp(lua_tostring(L, -1), "auto") == 0);
-        want = "a number or \"auto\"";
-        break;
-      case OptType::any: break;
-    }
-    if (!ok) {
-      const std::string got = describe(L, -1);
-      lua_pop(L, 2);
-      fail(call + ": " + key + " must be " + want + " (got " + got + ")");
-    }
-    if (t == LUA_TNUMBER && (o->type == OptType::number || o->type == OptType::integer || o->type == OptType::number_or_auto)) {
-      const double v = lua_tonumber(L, -1);
-      const bool below = o->lo_open ? !(v > o->lo) : !(v >= o->lo);
-      const bool above = o->hi_open ? !(v < o->hi) : !(v <= o->hi);
-      if (below || above) {
-        std::string rule;
-        if (below) rule = std::string(o->lo_open ? "> " : ">= ") + fmt_num(o->lo);
-        else rule = std::string(o->hi_open ? "< " : "<= ") + fmt_num(o->hi);
-        lua_pop(L, 2);
-        fail(call + ": " + key + " must be " + rule + " (got " + fmt_num(v) + ")");
-      }
-    }
-    lua_pop(L, 1);
-  }
-  for (const OptSpec& s : spec.opts) {
-    if (!s.required) continue;
-    lua_getfield(L, idx, std::string(s.key).c_str());
-    const bool missing = lua_isnil(L, -1);
-    lua_pop(L, 1);
-    if (missing) fail(call + ": missing required option '" + std::string(s.key) + "'");
-  }
-}
-
-const CallSpec& spec_of(const char* name) { return *find_call(name); }
-
-bool has(lua_State* L, int idx, const char* key) {
-  lua_getfield(L, idx, key);
-  const bool r = !lua_isnil(L, -1);
-  lua_pop(L, 1);
-  return r;
-}
-double opt_num(lua_State* L, int idx, const char* key, double def) {
-  lua_getfield(L, idx, key);
-  const double v = lua_isnil(L, -1) ? def : lua_tonumber(L, -1);
-  lua_pop(L, 1);
-  return v;
-}
-std::string opt_str(lua_State* L, int idx, const char* key, const std::string& def) {
-  lua_getfield(L, idx, key);
-  const std::string v = lua_isnil(L, -1) ? def : lua_tostring(L, -1);
-  lua_pop(L, 1);
-  return v;
-}
-Vec3 opt_vec(lua_State* L, int idx, const char* key, const Vec3& def, const std::string& call) {
-  lua_getfield(L, idx, key);
-  Vec3 v = def;
-  if (!lua_isnil(L, -1)) v = check_vec(L, -1, call + ": " + key);
-  lua_pop(L, 1);
-  return v;
-}
-std::int32_t opt_mat(lua_State* L, int idx, const char* key, World& w, std::int32_t def, const std::string& call) {
-  lua_getfield(L, idx, key);
-  std::int32_t m = def;
-  if (!lua_isnil(L, -1)) m = to_material(L, -1, w, call + ": " + key);
-  lua_pop(L, 1);
-  return m;
-}
-
-// ---------------------------------------------------------------- vec3
-
-double* check_vecud(lua_State* L, int idx) {
-  auto* p = static_cast<double*>(luaL_testudata(L, idx, kVecMT));
-  if (!p) fail("expected a vec3 (got " + describe(L, idx) + ")");
-  return p;
-}
-
-int l_vec3(lua_State* L) {
-  if (lua_gettop(L) == 1) {
-    push_vec(L, check_vec(L, 1, "vec3"));
-    return 1;
-  }
-  Vec3 v;
-  for (int c = 0; c < 3; ++c) {
-    if (lua_type(L, c + 1) != LUA_TNUMBER) fail("vec3: component " + std::to_string(c + 1) + " must be a number (got " + describe(L, c + 1) + ")");
-    v[c] = lua_tonumber(L, c + 1);
-  }
-  push_vec(L, v);
-  return 1;
-}
-int vec_index(lua_State* L) {
-  const double* p = check_vecud(L, 1);
-  if (lua_type(L, 2) == LUA_TNUMBER) {
-    const lua_Integer i = lua_tointeger(L, 2);
-    if (i < 1 || i > 3) fail("vec3 index must be 1, 2 or 3 (got " + describe(L, 2) + ")");
-    lua_pushnumber(L, p[i - 1]);
-    return 1;
-  }
-  const char* k = lua_tostring(L, 2);
-  if (!k) fail("vec3: bad key");
-  if (!std::strcmp(k, "x")) lua_pushnumber(L, p[0]);
-  else if (!std::strcmp(k, "y")) lua_pushnumber(L, p[1]);
-  else if (!std::strcmp(k, "z")) lua_pushnumber(L, p[2]);
-  else {
-    luaL_getmetatable(L, kVecMT);
-    lua_getfield(L, -1, "methods");
-    lua_getfield(L, -1, k);
-    if (lua_isnil(L, -1)) fail(std::string("vec3 has no field '") + k + "' (x, y, z, 1-3, norm, dot, cross, unit)");
-  }
-  return 1;
-}
-int vec_add(lua_State* L) {
-  push_vec(L, check_vec(L, 1, "vec3 +") + check_vec(L, 2, "vec3 +"));
-  return 1;
-}
-int vec_sub(lua_State* L) {
-  push_vec(L, check_vec(L, 1, "vec3 -") - check_vec(L, 2, "vec3 -"));
-  return 1;
-}
-int vec_mul(lua_State* L) {
-  if (lua_type(L, 1) == LUA_TNUMBER) push_vec(L, lua_tonumber(L, 1) * check_vec(L, 2, "vec3 *"));
-  else if (lua_type(L, 2) == LUA_TNUMBER) push_vec(L, lua_tonumber(L, 2) * check_vec(L, 1, "vec3 *"));
-  else fail("vec3 * needs a number on one side (use v:dot(u) or v:cross(u))");
-  return 1;
-}
-int vec_div(lua_State* L) {
-  if (lua_type(L, 2) != LUA_TNUMBER) fail("vec3 / needs a number divisor");
-  push_vec(L, check_vec(L, 1, "vec3 /") / lua_tonumber(L, 2));
-  return 1;
-}
-int vec_unm(lua_State* L) {
-  push_vec(L, -check_vec(L, 1, "vec3"));
-  return 1;
-}
-int vec_eq(lua_State* L) {
-  lua_pushboolean(L, check_vec(L, 1, "vec3") == check_vec(L, 2, "vec3"));
-  return 1;
-}
-int vec_tostring(lua_State* L) {
-  const double* p = check_vecud(L, 1);
-  char b[128];
-  std::snprintf(b, sizeof b, "vec3(%.9g, %.9g, %.9g)", p[0], p[1], p[2]);
-  lua_pushstring(L, b);
-  return 1;
-}
-int vec_len(lua_State* L) {
-  lua_pushinteger(L, 3);
-  return 1;
-}
-int vec_norm(lua_State* L) {
-  lua_pushnumber(L, check_vec(L, 1, "vec3").norm());
-  return 1;
-}
-int vec_dot(lua_State* L) {
-  lua_pushnumber(L, check_vec(L, 1, "vec3").dot(check_vec(L, 2, "dot: argument")));
-  return 1;
-}
-int vec_cross(lua_State* L) {
-  push_vec(L, check_vec(L, 1, "vec3").cross(check_vec(L, 2, "cross: argument")));
-  return 1;
-}
-int vec_unit(lua_State* L) {
-  const Vec3 v = check_vec(L, 1, "vec3");
-  if (v.norm() == 0) fail("vec3:unit() of a zero vector");
-  push_vec(L, v.normalized());
-  return 1;
-}
-
-// ---------------------------------------------------------------- world
-
-void push_world(lua_State* L, World* world);
-
-int l_world(lua_State* L) {
-  WorldOptions opt;
-  if (!lua_isnoneornil(L, 1)) {
-    check_opts(L, 1, spec_of("world"));
-    opt.gravity = opt_vec(L, 1, "gravity", opt.gravity, "world");
-    lua_getfield(L, 1, "dt");
-    if (lua_type(L, -1) == LUA_TNUMBER) {
-      opt.dt_auto = false;
-      opt.dt = lua_tonumber(L, -1);
-    }
-    lua_pop(L, 1);
-    opt.safety = opt_num(L, 1, "safety", opt.safety);
-    opt.seed = static_cast<std::uint64_t>(opt_num(L, 1, "seed", static_cast<double>(opt.seed)));
-    opt.skin = opt_num(L, 1, "skin", opt.skin);
-    opt.max_overlap = opt_num(L, 1, "max_overlap", opt.max_overlap);
-    lua_getfield(L, 1, "energy");
-    opt.energy = lua_toboolean(L, -1);
-    lua_pop(L, 1);
-  }
-  push_world(L, new World(opt));
-  if (g_ctx) g_ctx->file().meta_number("seed", static_cast<double>(opt.seed));
-  return 1;
-}
 
 // a world userdata owning `world`, with the progress line wired to the run
 void push_world(lua_State* L, World* world) {
@@ -511,6 +87,30 @@ void push_world(lua_State* L, World* world) {
       std::fflush(stderr);
     };
   }
+}
+
+int l_world(lua_State* L) {
+  WorldOptions opt;
+  if (!lua_isnoneornil(L, 1)) {
+    check_opts(L, 1, spec_of("world"));
+    opt.gravity = opt_vec(L, 1, "gravity", opt.gravity, "world");
+    lua_getfield(L, 1, "dt");
+    if (lua_type(L, -1) == LUA_TNUMBER) {
+      opt.dt_auto = false;
+      opt.dt = lua_tonumber(L, -1);
+    }
+    lua_pop(L, 1);
+    opt.safety = opt_num(L, 1, "safety", opt.safety);
+    opt.seed = static_cast<std::uint64_t>(opt_num(L, 1, "seed", static_cast<double>(opt.seed)));
+    opt.skin = opt_num(L, 1, "skin", opt.skin);
+    opt.max_overlap = opt_num(L, 1, "max_overlap", opt.max_overlap);
+    lua_getfield(L, 1, "energy");
+    opt.energy = lua_toboolean(L, -1);
+    lua_pop(L, 1);
+  }
+  push_world(L, new World(opt));
+  if (g_ctx) g_ctx->file().meta_number("seed", static_cast<double>(opt.seed));
+  return 1;
 }
 
 // relative checkpoint names live in the run's output folder
@@ -580,9 +180,334 @@ int world_gc(lua_State* L) {
   return 0;
 }
 
-// the material and pair tables into the run file, when there is one
-void write_tables_meta(World& w, RunContext* ctx) {
-  if (ctx) io::write_tables_meta(ctx->file(), w);
+int w_run(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("run"));
+  const bool s = has(L, 2, "steps"), t = has(L, 2, "time");
+  if (s == t) fail("run: give exactly one of steps and time");
+  write_tables_meta(*lw->w, lw->ctx);  // the pair table may have changed since the last run
+  lua_State* prev = lw->running;
+  lw->running = L;
+  struct Restore {
+    LWorld* lw;
+    lua_State* prev;
+    ~Restore() {
+      lw->running = prev;
+      if (lw->ctx && lw->ctx->h5) lw->ctx->h5->maybe_flush(0.0);
+    }
+  } restore{lw, prev};
+  if (s) lw->w->run_steps(static_cast<std::int64_t>(opt_num(L, 2, "steps", 0)));
+  else lw->w->run_time(opt_num(L, 2, "time", 0));
+  return 0;
+}
+
+int w_solve(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("solve"));
+  const double ratio = opt_num(L, 2, "ratio", 1e-5);
+  const auto max_steps = static_cast<std::int64_t>(opt_num(L, 2, "max_steps", 1e7));
+  write_tables_meta(*lw->w, lw->ctx);  // the pair table may have changed since the last run
+  lua_State* prev = lw->running;
+  lw->running = L;
+  struct Restore {
+    LWorld* lw;
+    lua_State* prev;
+    ~Restore() { lw->running = prev; }
+  } restore{lw, prev};
+  const std::int64_t n = lw->w->solve(ratio, max_steps);
+  const double r = lw->w->unbalanced_ratio();
+  if (r >= ratio)
+    log_line(LogLevel::warn, strf("solve: ratio %.3g not reached after %lld steps (now %.3g)", ratio, static_cast<long long>(n), r));
+  lua_pushinteger(L, n);
+  return 1;
+}
+
+int w_every(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  Schedule sched;
+  if (lua_type(L, 2) == LUA_TNUMBER) {
+    const double n = lua_tonumber(L, 2);
+    if (!(n >= 1) || std::floor(n) != n) fail("every: the step interval must be an integer >= 1 (got " + fmt_num(n) + ")");
+    sched.steps = static_cast<std::int64_t>(n);
+  } else if (lua_type(L, 2) == LUA_TTABLE) {
+    check_opts(L, 2, spec_of("every"));
+    const bool s = has(L, 2, "steps"), t = has(L, 2, "time");
+    if (s == t) fail("every: give exactly one of steps and time");
+    sched.steps = static_cast<std::int64_t>(opt_num(L, 2, "steps", 0));
+    sched.time = opt_num(L, 2, "time", 0);
+  } else {
+    fail("every: first argument must be a step count or { steps = N } / { time = T } (got " + describe(L, 2) + ")");
+  }
+  if (lua_type(L, 3) != LUA_TFUNCTION) fail("every: second argument must be a function (got " + describe(L, 3) + ")");
+  luaL_where(L, 1);
+  std::string where = lua_tostring(L, -1);
+  lua_pop(L, 1);
+  while (!where.empty() && (where.back() == ' ' || where.back() == ':')) where.pop_back();
+  lua_pushvalue(L, 3);
+  const int fref = luaL_ref(L, LUA_REGISTRYINDEX);
+  if (lw->self_ref == LUA_NOREF) {
+    lua_pushvalue(L, 1);
+    lw->self_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+  }
+  World* w = lw->w;
+  lw->w->every(sched, [lw, w, fref, where]() {
+    lua_State* T = lw->running;
+    if (!T) return;
+    lua_rawgeti(T, LUA_REGISTRYINDEX, fref);
+    lua_rawgeti(T, LUA_REGISTRYINDEX, lw->self_ref);
+    if (lua_pcall(T, 1, 0, 0) != LUA_OK) {
+      std::string msg = lua_type(T, -1) == LUA_TSTRING ? lua_tostring(T, -1) : "(error object is not a string)";
+      lua_pop(T, 1);
+      throw LocatedError(msg + " (in the callback registered at " + where + ", at step " + std::to_string(w->step_count()) + ")");
+    }
+  });
+  return 0;
+}
+
+int w_energy(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  if (!lw->w->energy().tracking) {
+    lw->w->enable_energy();
+    log_line(LogLevel::info, strf("energy tracking starts at step %lld: friction, damping and boundary accumulate from here",
+                                  static_cast<long long>(lw->w->step_count())));
+  }
+  const Energy e = lw->w->energy();
+  lua_createtable(L, 0, 7);
+  auto set = [&](const char* k, double v) {
+    lua_pushnumber(L, v);
+    lua_setfield(L, -2, k);
+  };
+  set("kinetic", e.kinetic);
+  set("gravity", e.gravity);
+  set("strain", e.strain);
+  set("friction", e.friction);
+  set("damping", e.damping);
+  set("boundary", e.boundary);
+  set("total", energy_total(e));
+  return 1;
+}
+
+int w_critical_dt(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  const CriticalStep c = lw->w->critical_step();
+  lua_pushnumber(L, c.dt);
+  lua_createtable(L, 0, 5);
+  lua_pushinteger(L, c.ball_id);
+  lua_setfield(L, -2, "ball");
+  if (c.material >= 0) {
+    lua_pushstring(L, lw->w->materials()[c.material].name.c_str());
+    lua_setfield(L, -2, "material");
+    lua_pushstring(L, lw->w->materials()[c.other].name.c_str());
+    lua_setfield(L, -2, "other");
+  }
+  lua_pushstring(L, c.rotational ? "shear" : "normal");
+  lua_setfield(L, -2, "mode");
+  lua_pushnumber(L, c.stiffness);
+  lua_setfield(L, -2, "stiffness");
+  if (c.bond >= 0) {
+    lua_pushinteger(L, static_cast<lua_Integer>(c.bond));
+    lua_setfield(L, -2, "bond");
+  }
+  return 2;
+}
+
+int w_summary(lua_State* L) {
+  const Summary s = summary(*check_world(L, 1)->w);
+  lua_createtable(L, 0, 6);
+  lua_pushnumber(L, s.kinetic_translation);
+  lua_setfield(L, -2, "kinetic_translation");
+  lua_pushnumber(L, s.kinetic_rotation);
+  lua_setfield(L, -2, "kinetic_rotation");
+  push_vec(L, s.com);
+  lua_setfield(L, -2, "com");
+  lua_pushnumber(L, s.max_z);
+  lua_setfield(L, -2, "max_z");
+  lua_pushnumber(L, s.mass);
+  lua_setfield(L, -2, "mass");
+  lua_pushnumber(L, s.coordination);
+  lua_setfield(L, -2, "coordination");
+  return 1;
+}
+
+int w_timers(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  const PhaseTimes& t = lw->w->phase_times();
+  lua_createtable(L, 0, static_cast<int>(Phase::count));
+  for (int k = 0; k < static_cast<int>(Phase::count); ++k) {
+    lua_pushnumber(L, t.seconds(static_cast<Phase>(k)));
+    lua_setfield(L, -2, std::string(kPhaseNames[static_cast<std::size_t>(k)]).c_str());
+  }
+  return 1;
+}
+
+int l_clock(lua_State* L) {
+  lua_pushnumber(L, std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count());
+  return 1;
+}
+
+int w_unbalanced(lua_State* L) {
+  lua_pushnumber(L, check_world(L, 1)->w->unbalanced_ratio());
+  return 1;
+}
+
+int world_index(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  const char* k = lua_tostring(L, 2);
+  if (!k) fail("world: bad key " + describe(L, 2));
+  luaL_getmetatable(L, kWorldMT);
+  lua_getfield(L, -1, "methods");
+  lua_getfield(L, -1, k);
+  if (!lua_isnil(L, -1)) return 1;
+  lua_pop(L, 3);
+  World& w = *lw->w;
+  const std::string key = k;
+  if (key == "time") lua_pushnumber(L, w.time());
+  else if (key == "step") lua_pushinteger(L, w.step_count());
+  else if (key == "dt") lua_pushnumber(L, w.dt());
+  else if (key == "safety") lua_pushnumber(L, w.safety());
+  else if (key == "ball_count") lua_pushinteger(L, static_cast<lua_Integer>(w.balls().size()));
+  else if (key == "contacts") lua_pushinteger(L, static_cast<lua_Integer>(w.contact_count()));
+  else if (key == "gravity") push_vec(L, w.gravity());
+  else if (key == "seed") lua_pushinteger(L, static_cast<lua_Integer>(w.seed()));
+  else if (key == "neighbor_builds") lua_pushinteger(L, w.neighbor_builds());
+  else if (key == "pairs") lua_pushinteger(L, static_cast<lua_Integer>(w.pair_count()));
+  else if (key == "bonds") lua_pushinteger(L, static_cast<lua_Integer>(w.bonds().size()));
+  else if (key == "broken_bonds") lua_pushinteger(L, static_cast<lua_Integer>(w.bond_breaks().size()));
+  else
+    fail("world has no field or method '" + key +
+         "' (fields: time, step, dt, safety, ball_count, contacts, pairs, bonds, broken_bonds, gravity, seed, neighbor_builds; scree help lists "
+         "the methods)");
+  return 1;
+}
+
+int world_newindex(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "dt") {
+    if (lua_type(L, 3) == LUA_TSTRING && std::string(lua_tostring(L, 3)) == "auto") lw->w->set_dt_auto(lw->w->safety());
+    else if (lua_type(L, 3) == LUA_TNUMBER) {
+      if (!(lua_tonumber(L, 3) > 0)) fail("dt must be > 0 (got " + fmt_num(lua_tonumber(L, 3)) + ")");
+      lw->w->set_dt(lua_tonumber(L, 3));
+    } else fail("dt must be a number or \"auto\" (got " + describe(L, 3) + ")");
+  } else if (k == "safety") {
+    if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("safety must be a number > 0 (got " + describe(L, 3) + ")");
+    lw->w->set_dt_auto(lua_tonumber(L, 3));
+  } else if (k == "gravity") {
+    lw->w->set_gravity(check_vec(L, 3, "gravity"));
+  } else {
+    fail("world field '" + k + "' cannot be set (settable: dt, safety, gravity)");
+  }
+  return 0;
+}
+
+double* check_vecud(lua_State* L, int idx) {
+  auto* p = static_cast<double*>(luaL_testudata(L, idx, kVecMT));
+  if (!p) fail("expected a vec3 (got " + describe(L, idx) + ")");
+  return p;
+}
+
+int l_vec3(lua_State* L) {
+  if (lua_gettop(L) == 1) {
+    push_vec(L, check_vec(L, 1, "vec3"));
+    return 1;
+  }
+  Vec3 v;
+  for (int c = 0; c < 3; ++c) {
+    if (lua_type(L, c + 1) != LUA_TNUMBER) fail("vec3: component " + std::to_string(c + 1) + " must be a number (got " + describe(L, c + 1) + ")");
+    v[c] = lua_tonumber(L, c + 1);
+  }
+  push_vec(L, v);
+  return 1;
+}
+
+int vec_index(lua_State* L) {
+  const double* p = check_vecud(L, 1);
+  if (lua_type(L, 2) == LUA_TNUMBER) {
+    const lua_Integer i = lua_tointeger(L, 2);
+    if (i < 1 || i > 3) fail("vec3 index must be 1, 2 or 3 (got " + describe(L, 2) + ")");
+    lua_pushnumber(L, p[i - 1]);
+    return 1;
+  }
+  const char* k = lua_tostring(L, 2);
+  if (!k) fail("vec3: bad key");
+  if (!std::strcmp(k, "x")) lua_pushnumber(L, p[0]);
+  else if (!std::strcmp(k, "y")) lua_pushnumber(L, p[1]);
+  else if (!std::strcmp(k, "z")) lua_pushnumber(L, p[2]);
+  else {
+    luaL_getmetatable(L, kVecMT);
+    lua_getfield(L, -1, "methods");
+    lua_getfield(L, -1, k);
+    if (lua_isnil(L, -1)) fail(std::string("vec3 has no field '") + k + "' (x, y, z, 1-3, norm, dot, cross, unit)");
+  }
+  return 1;
+}
+
+int vec_add(lua_State* L) {
+  push_vec(L, check_vec(L, 1, "vec3 +") + check_vec(L, 2, "vec3 +"));
+  return 1;
+}
+
+int vec_sub(lua_State* L) {
+  push_vec(L, check_vec(L, 1, "vec3 -") - check_vec(L, 2, "vec3 -"));
+  return 1;
+}
+
+int vec_mul(lua_State* L) {
+  if (lua_type(L, 1) == LUA_TNUMBER) push_vec(L, lua_tonumber(L, 1) * check_vec(L, 2, "vec3 *"));
+  else if (lua_type(L, 2) == LUA_TNUMBER) push_vec(L, lua_tonumber(L, 2) * check_vec(L, 1, "vec3 *"));
+  else fail("vec3 * needs a number on one side (use v:dot(u) or v:cross(u))");
+  return 1;
+}
+
+int vec_div(lua_State* L) {
+  if (lua_type(L, 2) != LUA_TNUMBER) fail("vec3 / needs a number divisor");
+  push_vec(L, check_vec(L, 1, "vec3 /") / lua_tonumber(L, 2));
+  return 1;
+}
+
+int vec_unm(lua_State* L) {
+  push_vec(L, -check_vec(L, 1, "vec3"));
+  return 1;
+}
+
+int vec_eq(lua_State* L) {
+  lua_pushboolean(L, check_vec(L, 1, "vec3") == check_vec(L, 2, "vec3"));
+  return 1;
+}
+
+int vec_tostring(lua_State* L) {
+  const double* p = check_vecud(L, 1);
+  char b[128];
+  std::snprintf(b, sizeof b, "vec3(%.9g, %.9g, %.9g)", p[0], p[1], p[2]);
+  lua_pushstring(L, b);
+  return 1;
+}
+
+int vec_len(lua_State* L) {
+  lua_pushinteger(L, 3);
+  return 1;
+}
+
+int vec_norm(lua_State* L) {
+  lua_pushnumber(L, check_vec(L, 1, "vec3").norm());
+  return 1;
+}
+
+int vec_dot(lua_State* L) {
+  lua_pushnumber(L, check_vec(L, 1, "vec3").dot(check_vec(L, 2, "dot: argument")));
+  return 1;
+}
+
+int vec_cross(lua_State* L) {
+  push_vec(L, check_vec(L, 1, "vec3").cross(check_vec(L, 2, "cross: argument")));
+  return 1;
+}
+
+int vec_unit(lua_State* L) {
+  const Vec3 v = check_vec(L, 1, "vec3");
+  if (v.norm() == 0) fail("vec3:unit() of a zero vector");
+  push_vec(L, v.normalized());
+  return 1;
 }
 
 int w_material(lua_State* L) {
@@ -684,7 +609,45 @@ int w_contact(lua_State* L) {
   return 0;
 }
 
-void push_ball(lua_State* L, int world_idx, World* w, Handle h) { push_child(L, kBallMT, world_idx, LBall{w, h}); }
+int mat_index(lua_State* L) {
+  auto* m = static_cast<LMat*>(luaL_testudata(L, 1, kMatMT));
+  if (!m) fail("expected a material");
+  const Material& x = m->w->materials()[m->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "name") lua_pushstring(L, x.name.c_str());
+  else if (k == "density") lua_pushnumber(L, x.density);
+  else if (k == "kn") lua_pushnumber(L, x.kn);
+  else if (k == "ks") lua_pushnumber(L, x.ks);
+  else if (k == "friction") lua_pushnumber(L, x.friction);
+  else if (k == "local_damping") lua_pushnumber(L, x.local_damping);
+  else if (k == "young") lua_pushnumber(L, x.young);
+  else if (k == "poisson") lua_pushnumber(L, x.poisson);
+  else fail("material has no field '" + k + "' (fields: name, density, kn, ks, friction, local_damping, young, poisson)");
+  return 1;
+}
+
+int mat_newindex(lua_State* L) {
+  auto* m = static_cast<LMat*>(luaL_testudata(L, 1, kMatMT));
+  if (!m) fail("expected a material");
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (lua_type(L, 3) != LUA_TNUMBER) fail("material." + k + " must be a number (got " + describe(L, 3) + ")");
+  const double v = lua_tonumber(L, 3);
+  Material& x = m->w->materials().mutable_material(m->idx);
+  if (k == "friction") {
+    if (!(v >= 0)) fail("material.friction must be >= 0 (got " + fmt_num(v) + ")");
+    x.friction = v;
+  } else if (k == "local_damping") {
+    if (!(v >= 0 && v < 1)) fail("material.local_damping must be in [0, 1) (got " + fmt_num(v) + ")");
+    x.local_damping = v;
+  } else if (k == "kn" || k == "ks") {
+    if (!(v > 0)) fail("material." + k + " must be > 0 (got " + fmt_num(v) + ")");
+    (k == "kn" ? x.kn : x.ks) = v;
+  } else {
+    fail("material field '" + k + "' cannot be set (settable: friction, local_damping, kn, ks)");
+  }
+  m->w->touch_balls(false);
+  return 0;
+}
 
 int w_ball(lua_State* L) {
   LWorld* lw = check_world(L, 1);
@@ -702,269 +665,30 @@ int w_ball(lua_State* L) {
   return 1;
 }
 
-void push_group(lua_State* L, int world_idx, World* w, const std::vector<Handle>& hs) {
-  world_idx = lua_absindex(L, world_idx);
-  lua_createtable(L, static_cast<int>(hs.size()), 0);
-  for (std::size_t i = 0; i < hs.size(); ++i) {
-    push_ball(L, world_idx, w, hs[i]);
-    lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
-  }
-  luaL_setmetatable(L, kGroupMT);
-}
-
-int w_generate(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("generate"));
-  GenerateSpec s;
-  lua_getfield(L, 2, "region");
-  s.lo = opt_vec(L, -1, "min", Vec3::Zero(), "generate: region");
-  s.hi = opt_vec(L, -1, "max", Vec3::Zero(), "generate: region");
-  if (!has(L, -1, "min") || !has(L, -1, "max")) fail("generate: region needs min and max corners");
-  lua_pop(L, 1);
-  s.material = opt_mat(L, 2, "material", *lw->w, -1, "generate");
-  if (s.material == 0) fail("generate: material 'rigid' is for walls");
-  if (has(L, 2, "shapes")) {
-    // { {template, fraction}, ... }: clumps instead of balls
-    lua_getfield(L, 2, "shapes");
-    for (lua_Integer k = 1; k <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++k) {
-      lua_rawgeti(L, -1, k);
-      if (lua_type(L, -1) != LUA_TTABLE || lua_rawlen(L, -1) != 2)
-        fail(strf("generate: shapes[%lld] must be { template, fraction }", static_cast<long long>(k)));
-      lua_rawgeti(L, -1, 1);
-      std::int32_t t = -1;
-      if (auto* tp = static_cast<LTemplate*>(luaL_testudata(L, -1, kTemplateMT))) {
-        if (tp->w != lw->w) fail("generate: a shapes template belongs to another world");
-        t = static_cast<std::int32_t>(tp->idx);
-      }
-      else if (lua_type(L, -1) == LUA_TSTRING)
-        for (std::size_t q = 0; q < lw->w->clump_templates().size(); ++q)
-          if (lw->w->clump_templates()[q].name == lua_tostring(L, -1)) t = static_cast<std::int32_t>(q);
-      if (t < 0) fail(strf("generate: shapes[%lld][1] must be a clump template or the name of one (got ", static_cast<long long>(k)) + describe(L, -1) + ")");
-      lua_rawgeti(L, -2, 2);
-      if (lua_type(L, -1) != LUA_TNUMBER) fail(strf("generate: shapes[%lld][2] must be a number fraction", static_cast<long long>(k)));
-      s.shapes.emplace_back(t, lua_tonumber(L, -1));
-      lua_pop(L, 3);
-    }
+// the live balls of a group (deleted ones are skipped), with their world
+std::vector<LBall*> group_balls(lua_State* L, int idx, const char* what) {
+  if (lua_type(L, idx) != LUA_TTABLE) fail(std::string(what) + ": expected a group (got " + describe(L, idx) + ")");
+  std::vector<LBall*> out;
+  const auto n = static_cast<lua_Integer>(lua_rawlen(L, idx));
+  for (lua_Integer i = 1; i <= n; ++i) {
+    lua_rawgeti(L, idx, i);
+    auto* b = static_cast<LBall*>(luaL_testudata(L, -1, kBallMT));
     lua_pop(L, 1);
+    if (!b) fail(strf("%s: group element %lld is not a ball", what, static_cast<long long>(i)));
+    if (b->w->alive(b->h)) out.push_back(b);
   }
-  const bool by_radius = has(L, 2, "radius"), by_psd = has(L, 2, "psd");
-  if (by_radius == by_psd) fail("generate: give exactly one of radius and psd");
-  if (by_psd) {
-    lua_getfield(L, 2, "psd");
-    std::vector<std::pair<double, double>> pts;
-    for (lua_Integer k = 1; k <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++k) {
-      lua_rawgeti(L, -1, k);
-      if (lua_type(L, -1) != LUA_TTABLE)
-        fail(strf("generate: psd[%lld] must be { size, fraction passing } (got ", static_cast<long long>(k)) + describe(L, -1) +
-             "); write psd = { {size, passing}, ... }");
-      lua_rawgeti(L, -1, 1);
-      lua_rawgeti(L, -2, 2);
-      if (lua_type(L, -1) != LUA_TNUMBER || lua_type(L, -2) != LUA_TNUMBER)
-        fail(strf("generate: psd[%lld] must be { size, fraction passing } (two numbers)", static_cast<long long>(k)));
-      pts.emplace_back(lua_tonumber(L, -2), lua_tonumber(L, -1));
-      lua_pop(L, 3);
-    }
-    lua_pop(L, 1);
-    const std::string basis = opt_str(L, 2, "basis", "number");
-    if (basis != "number" && basis != "mass") fail("generate: basis must be \"number\" or \"mass\" (got \"" + basis + "\")");
-    s.psd.emplace(pts, basis == "mass");
-  }
-  lua_getfield(L, 2, "radius");
-  if (by_psd) {
-    // sizes from the sieve data
-  } else if (lua_type(L, -1) == LUA_TNUMBER) {
-    s.rmin = s.rmax = lua_tonumber(L, -1);
-  } else if (lua_type(L, -1) == LUA_TTABLE && lua_rawlen(L, -1) == 2) {
-    lua_rawgeti(L, -1, 1);
-    lua_rawgeti(L, -2, 2);
-    if (lua_type(L, -1) != LUA_TNUMBER || lua_type(L, -2) != LUA_TNUMBER) fail("generate: radius range must be two numbers { min, max }");
-    s.rmin = lua_tonumber(L, -2);
-    s.rmax = lua_tonumber(L, -1);
-    lua_pop(L, 2);
-  } else {
-    fail("generate: radius must be a number or a range { min, max } (got " + describe(L, -1) + ")");
-  }
-  lua_pop(L, 1);
-  const bool c = has(L, 2, "count"), p = has(L, 2, "porosity");
-  if (c == p) fail("generate: give exactly one of count and porosity");
-  s.count = c ? static_cast<std::int64_t>(opt_num(L, 2, "count", 0)) : -1;
-  s.porosity = p ? opt_num(L, 2, "porosity", 0) : -1;
-  s.vel = opt_vec(L, 2, "vel", Vec3::Zero(), "generate");
-  s.attempts = static_cast<std::int64_t>(opt_num(L, 2, "attempts", 0));
-  if (!(lw->w->materials()[s.material].density > 0)) fail("generate: material density must be > 0");
-  const GenerateResult r = generate_balls(*lw->w, s);
-  push_group(L, 1, lw->w, r.balls);
-  lua_pushnumber(L, r.porosity);
-  lua_setfield(L, -2, "porosity");
-  if (!r.clumps.empty()) {
-    lua_createtable(L, static_cast<int>(r.clumps.size()), 0);
-    for (std::size_t k = 0; k < r.clumps.size(); ++k) {
-      push_child(L, kClumpMT, 1, LClump{lw->w, r.clumps[k]});
-      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-    }
-    lua_setfield(L, -2, "clumps");
-  }
-  if (s.psd) {
-    // { {size, target, produced}, ... } and the worst deviation, also logged
-    lua_createtable(L, static_cast<int>(r.psd_table.size()), 0);
-    std::string line;
-    for (std::size_t k = 0; k < r.psd_table.size(); ++k) {
-      lua_createtable(L, 3, 0);
-      for (int col = 0; col < 3; ++col) {
-        lua_pushnumber(L, r.psd_table[k][static_cast<std::size_t>(col)]);
-        lua_rawseti(L, -2, col + 1);
-      }
-      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-      line += strf(" %g: %.3f/%.3f", r.psd_table[k][0], r.psd_table[k][2], r.psd_table[k][1]);
-    }
-    lua_setfield(L, -2, "psd");
-    lua_pushnumber(L, r.psd_worst);
-    lua_setfield(L, -2, "psd_error");
-    log_line(LogLevel::info, strf("generate: %zu balls; passing by %s, produced/target at each size:%s (worst %.3f)", r.balls.size(),
-                                  s.psd->by_mass() ? "mass" : "number", line.c_str(), r.psd_worst));
-  }
-  return 1;
+  return out;
 }
 
-int w_plane(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("plane"));
-  const Vec3 pt = opt_vec(L, 2, "point", Vec3::Zero(), "plane");
-  const Vec3 n = opt_vec(L, 2, "normal", Vec3::UnitZ(), "plane");
-  if (n.norm() == 0) fail("plane: normal must not be the zero vector");
-  const std::int32_t m = opt_mat(L, 2, "material", *lw->w, 0, "plane");
-  const Vec3 v = opt_vec(L, 2, "vel", Vec3::Zero(), "plane");
-  const std::size_t idx = lw->w->add_plane(pt, n, m, v);
-  push_child(L, kWallMT, 1, LWall{lw->w, idx});
-  return 1;
-}
-
-int w_box(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("box"));
-  BoxSpec s;
-  s.lo = opt_vec(L, 2, "min", Vec3::Zero(), "box");
-  s.hi = opt_vec(L, 2, "max", Vec3::Zero(), "box");
-  if (!((s.hi - s.lo).array() > 0).all()) fail("box: max must exceed min on every axis");
-  s.material = opt_mat(L, 2, "material", *lw->w, 0, "box");
-  lua_getfield(L, 2, "open");
-  auto mark = [&](int idx) {
-    if (lua_type(L, idx) != LUA_TSTRING) fail("box: open must name faces: top, bottom, x-, x+, y-, y+ (got " + describe(L, idx) + ")");
-    std::string f = lua_tostring(L, idx);
-    if (f == "top") f = "z+";
-    if (f == "bottom") f = "z-";
-    for (std::size_t k = 0; k < kBoxFaces.size(); ++k)
-      if (f == kBoxFaces[k]) {
-        s.open[k] = true;
-        return;
-      }
-    fail("box: unknown face '" + f + "' (accepted: top, bottom, x-, x+, y-, y+)");
-  };
-  if (lua_type(L, -1) == LUA_TTABLE) {
-    for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++i) {
-      lua_rawgeti(L, -1, i);
-      mark(-1);
-      lua_pop(L, 1);
-    }
-  } else if (!lua_isnil(L, -1)) {
-    mark(-1);
+// refuse a group that holds clump members before anything changes
+void no_members(const std::vector<LBall*>& balls, const char* what) {
+  for (LBall* b : balls) {
+    const std::size_t r = b->w->row(b->h);
+    if (b->w->balls().owner[r] >= 0)
+      fail(strf("%s: ball %lld of the group is a member of clump %d (filter with w:balls{ clumped = false }); nothing was changed", what,
+                static_cast<long long>(b->w->balls().id[r]), b->w->balls().owner[r] + 1));
   }
-  lua_pop(L, 1);
-  const std::vector<std::size_t> planes = add_box(*lw->w, s);
-  lua_createtable(L, static_cast<int>(planes.size()), 0);
-  for (std::size_t k = 0; k < planes.size(); ++k) {
-    push_child(L, kWallMT, 1, LWall{lw->w, planes[k]});
-    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-  }
-  return 1;
 }
-
-int w_run(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("run"));
-  const bool s = has(L, 2, "steps"), t = has(L, 2, "time");
-  if (s == t) fail("run: give exactly one of steps and time");
-  write_tables_meta(*lw->w, lw->ctx);  // the pair table may have changed since the last run
-  lua_State* prev = lw->running;
-  lw->running = L;
-  struct Restore {
-    LWorld* lw;
-    lua_State* prev;
-    ~Restore() {
-      lw->running = prev;
-      if (lw->ctx && lw->ctx->h5) lw->ctx->h5->maybe_flush(0.0);
-    }
-  } restore{lw, prev};
-  if (s) lw->w->run_steps(static_cast<std::int64_t>(opt_num(L, 2, "steps", 0)));
-  else lw->w->run_time(opt_num(L, 2, "time", 0));
-  return 0;
-}
-
-int w_solve(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("solve"));
-  const double ratio = opt_num(L, 2, "ratio", 1e-5);
-  const auto max_steps = static_cast<std::int64_t>(opt_num(L, 2, "max_steps", 1e7));
-  write_tables_meta(*lw->w, lw->ctx);  // the pair table may have changed since the last run
-  lua_State* prev = lw->running;
-  lw->running = L;
-  struct Restore {
-    LWorld* lw;
-    lua_State* prev;
-    ~Restore() { lw->running = prev; }
-  } restore{lw, prev};
-  const std::int64_t n = lw->w->solve(ratio, max_steps);
-  const double r = lw->w->unbalanced_ratio();
-  if (r >= ratio)
-    log_line(LogLevel::warn, strf("solve: ratio %.3g not reached after %lld steps (now %.3g)", ratio, static_cast<long long>(n), r));
-  lua_pushinteger(L, n);
-  return 1;
-}
-
-int w_every(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  Schedule sched;
-  if (lua_type(L, 2) == LUA_TNUMBER) {
-    const double n = lua_tonumber(L, 2);
-    if (!(n >= 1) || std::floor(n) != n) fail("every: the step interval must be an integer >= 1 (got " + fmt_num(n) + ")");
-    sched.steps = static_cast<std::int64_t>(n);
-  } else if (lua_type(L, 2) == LUA_TTABLE) {
-    check_opts(L, 2, spec_of("every"));
-    const bool s = has(L, 2, "steps"), t = has(L, 2, "time");
-    if (s == t) fail("every: give exactly one of steps and time");
-    sched.steps = static_cast<std::int64_t>(opt_num(L, 2, "steps", 0));
-    sched.time = opt_num(L, 2, "time", 0);
-  } else {
-    fail("every: first argument must be a step count or { steps = N } / { time = T } (got " + describe(L, 2) + ")");
-  }
-  if (lua_type(L, 3) != LUA_TFUNCTION) fail("every: second argument must be a function (got " + describe(L, 3) + ")");
-  luaL_where(L, 1);
-  std::string where = lua_tostring(L, -1);
-  lua_pop(L, 1);
-  while (!where.empty() && (where.back() == ' ' || where.back() == ':')) where.pop_back();
-  lua_pushvalue(L, 3);
-  const int fref = luaL_ref(L, LUA_REGISTRYINDEX);
-  if (lw->self_ref == LUA_NOREF) {
-    lua_pushvalue(L, 1);
-    lw->self_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-  }
-  World* w = lw->w;
-  lw->w->every(sched, [lw, w, fref, where]() {
-    lua_State* T = lw->running;
-    if (!T) return;
-    lua_rawgeti(T, LUA_REGISTRYINDEX, fref);
-    lua_rawgeti(T, LUA_REGISTRYINDEX, lw->self_ref);
-    if (lua_pcall(T, 1, 0, 0) != LUA_OK) {
-      std::string msg = lua_type(T, -1) == LUA_TSTRING ? lua_tostring(T, -1) : "(error object is not a string)";
-      lua_pop(T, 1);
-      throw LocatedError(msg + " (in the callback registered at " + where + ", at step " + std::to_string(w->step_count()) + ")");
-    }
-  });
-  return 0;
-}
-
-std::vector<LBall*> group_balls(lua_State* L, int idx, const char* what);
-void no_members(const std::vector<LBall*>& balls, const char* what);
 
 int w_delete(lua_State* L) {
   LWorld* lw = check_world(L, 1);
@@ -983,25 +707,6 @@ int w_delete(lua_State* L) {
     fail("delete: expected a ball or a group (got " + describe(L, 2) + ")");
   }
   return 0;
-}
-
-// the filters w:balls and w:clumps share: region = { min, max } and a template by name
-std::optional<Region> opt_region(lua_State* L, int idx, const std::string& what) {
-  if (!has(L, idx, "region")) return std::nullopt;
-  lua_getfield(L, idx, "region");
-  if (lua_type(L, -1) != LUA_TTABLE || !has(L, -1, "min") || !has(L, -1, "max")) fail(what + ": region needs min and max corners");
-  Region r;
-  r.lo = opt_vec(L, -1, "min", r.lo, what + ": region");
-  r.hi = opt_vec(L, -1, "max", r.hi, what + ": region");
-  lua_pop(L, 1);
-  return r;
-}
-std::int32_t opt_template(lua_State* L, int idx, const World& w, const std::string& what) {
-  if (!has(L, idx, "template")) return -1;
-  const std::string name = opt_str(L, idx, "template", "");
-  for (std::size_t k = 0; k < w.clump_templates().size(); ++k)
-    if (w.clump_templates()[k].name == name) return static_cast<std::int32_t>(k);
-  fail(what + ": unknown clump template '" + name + "'");
 }
 
 int w_balls(lua_State* L) {
@@ -1027,210 +732,6 @@ int w_balls(lua_State* L) {
   }
   push_group(L, 1, lw->w, select_balls(*lw->w, f));
   return 1;
-}
-
-int w_clumps(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  ClumpFilter f;
-  if (!lua_isnoneornil(L, 2)) {
-    check_opts(L, 2, spec_of("clumps"));
-    f.region = opt_region(L, 2, "clumps");
-    f.tmpl = opt_template(L, 2, *lw->w, "clumps");
-  }
-  const std::vector<std::size_t> ks = select_clumps(*lw->w, f);
-  lua_createtable(L, static_cast<int>(ks.size()), 0);
-  for (std::size_t n = 0; n < ks.size(); ++n) {
-    push_child(L, kClumpMT, 1, LClump{lw->w, ks[n]});
-    lua_rawseti(L, -2, static_cast<lua_Integer>(n + 1));
-  }
-  return 1;
-}
-
-int w_energy(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  if (!lw->w->energy().tracking) {
-    lw->w->enable_energy();
-    log_line(LogLevel::info, strf("energy tracking starts at step %lld: friction, damping and boundary accumulate from here",
-                                  static_cast<long long>(lw->w->step_count())));
-  }
-  const Energy e = lw->w->energy();
-  lua_createtable(L, 0, 7);
-  auto set = [&](const char* k, double v) {
-    lua_pushnumber(L, v);
-    lua_setfield(L, -2, k);
-  };
-  set("kinetic", e.kinetic);
-  set("gravity", e.gravity);
-  set("strain", e.strain);
-  set("friction", e.friction);
-  set("damping", e.damping);
-  set("boundary", e.boundary);
-  set("total", energy_total(e));
-  return 1;
-}
-
-int w_critical_dt(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  const CriticalStep c = lw->w->critical_step();
-  lua_pushnumber(L, c.dt);
-  lua_createtable(L, 0, 5);
-  lua_pushinteger(L, c.ball_id);
-  lua_setfield(L, -2, "ball");
-  if (c.material >= 0) {
-    lua_pushstring(L, lw->w->materials()[c.material].name.c_str());
-    lua_setfield(L, -2, "material");
-    lua_pushstring(L, lw->w->materials()[c.other].name.c_str());
-    lua_setfield(L, -2, "other");
-  }
-  lua_pushstring(L, c.rotational ? "shear" : "normal");
-  lua_setfield(L, -2, "mode");
-  lua_pushnumber(L, c.stiffness);
-  lua_setfield(L, -2, "stiffness");
-  if (c.bond >= 0) {
-    lua_pushinteger(L, static_cast<lua_Integer>(c.bond));
-    lua_setfield(L, -2, "bond");
-  }
-  return 2;
-}
-
-int w_summary(lua_State* L) {
-  const Summary s = summary(*check_world(L, 1)->w);
-  lua_createtable(L, 0, 6);
-  lua_pushnumber(L, s.kinetic_translation);
-  lua_setfield(L, -2, "kinetic_translation");
-  lua_pushnumber(L, s.kinetic_rotation);
-  lua_setfield(L, -2, "kinetic_rotation");
-  push_vec(L, s.com);
-  lua_setfield(L, -2, "com");
-  lua_pushnumber(L, s.max_z);
-  lua_setfield(L, -2, "max_z");
-  lua_pushnumber(L, s.mass);
-  lua_setfield(L, -2, "mass");
-  lua_pushnumber(L, s.coordination);
-  lua_setfield(L, -2, "coordination");
-  return 1;
-}
-
-int w_timers(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  const PhaseTimes& t = lw->w->phase_times();
-  lua_createtable(L, 0, static_cast<int>(Phase::count));
-  for (int k = 0; k < static_cast<int>(Phase::count); ++k) {
-    lua_pushnumber(L, t.seconds(static_cast<Phase>(k)));
-    lua_setfield(L, -2, std::string(kPhaseNames[static_cast<std::size_t>(k)]).c_str());
-  }
-  return 1;
-}
-
-int l_clock(lua_State* L) {
-  lua_pushnumber(L, std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count());
-  return 1;
-}
-
-int w_unbalanced(lua_State* L) {
-  lua_pushnumber(L, check_world(L, 1)->w->unbalanced_ratio());
-  return 1;
-}
-
-int w_series(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  if (lua_type(L, 2) != LUA_TSTRING) fail("series: name must be a string (got " + describe(L, 2) + ")");
-  const std::string name = lua_tostring(L, 2);
-  if (name.empty() || name.find('/') != std::string::npos) fail("series: name must be non-empty and contain no '/' (got \"" + name + "\")");
-  if (!lw->ctx) fail("series: no run file (scree run opens one)");
-  write_tables_meta(*lw->w, lw->ctx);
-  const int id = lw->ctx->file().series(name);
-  push_child(L, kSeriesMT, 1, LSeries{lw->ctx, id});
-  return 1;
-}
-
-int series_row(lua_State* L) {
-  auto* s = static_cast<LSeries*>(luaL_testudata(L, 1, kSeriesMT));
-  if (!s) fail("row: expected a series (write log:row{...})");
-  if (lua_type(L, 2) != LUA_TTABLE) fail("row: expected a table { column = number, ... } (got " + describe(L, 2) + ")");
-  std::vector<std::pair<std::string, double>> row;
-  lua_pushnil(L);
-  while (lua_next(L, 2)) {
-    if (lua_type(L, -2) != LUA_TSTRING) fail("row: column names must be strings");
-    const std::string k = lua_tostring(L, -2);
-    double v;
-    if (lua_type(L, -1) == LUA_TNUMBER) v = lua_tonumber(L, -1);
-    else if (lua_type(L, -1) == LUA_TBOOLEAN) v = lua_toboolean(L, -1) ? 1 : 0;
-    else fail("row: column '" + k + "' must be a number (got " + describe(L, -1) + ")");
-    row.emplace_back(k, v);
-    lua_pop(L, 1);
-  }
-  if (row.empty()) fail("row: a row needs at least one column");
-  std::sort(row.begin(), row.end());
-  s->ctx->file().append(s->id, row);
-  s->ctx->file().maybe_flush();
-  return 0;
-}
-
-int w_frame(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  if (!lw->ctx) fail("frame: no run file (scree run opens one)");
-  write_tables_meta(*lw->w, lw->ctx);
-  lua_pushinteger(L, io::write_frame(lw->ctx->file(), *lw->w));
-  return 1;
-}
-
-int world_index(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  const char* k = lua_tostring(L, 2);
-  if (!k) fail("world: bad key " + describe(L, 2));
-  luaL_getmetatable(L, kWorldMT);
-  lua_getfield(L, -1, "methods");
-  lua_getfield(L, -1, k);
-  if (!lua_isnil(L, -1)) return 1;
-  lua_pop(L, 3);
-  World& w = *lw->w;
-  const std::string key = k;
-  if (key == "time") lua_pushnumber(L, w.time());
-  else if (key == "step") lua_pushinteger(L, w.step_count());
-  else if (key == "dt") lua_pushnumber(L, w.dt());
-  else if (key == "safety") lua_pushnumber(L, w.safety());
-  else if (key == "ball_count") lua_pushinteger(L, static_cast<lua_Integer>(w.balls().size()));
-  else if (key == "contacts") lua_pushinteger(L, static_cast<lua_Integer>(w.contact_count()));
-  else if (key == "gravity") push_vec(L, w.gravity());
-  else if (key == "seed") lua_pushinteger(L, static_cast<lua_Integer>(w.seed()));
-  else if (key == "neighbor_builds") lua_pushinteger(L, w.neighbor_builds());
-  else if (key == "pairs") lua_pushinteger(L, static_cast<lua_Integer>(w.pair_count()));
-  else if (key == "bonds") lua_pushinteger(L, static_cast<lua_Integer>(w.bonds().size()));
-  else if (key == "broken_bonds") lua_pushinteger(L, static_cast<lua_Integer>(w.bond_breaks().size()));
-  else
-    fail("world has no field or method '" + key +
-         "' (fields: time, step, dt, safety, ball_count, contacts, pairs, bonds, broken_bonds, gravity, seed, neighbor_builds; scree help lists "
-         "the methods)");
-  return 1;
-}
-
-int world_newindex(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k == "dt") {
-    if (lua_type(L, 3) == LUA_TSTRING && std::string(lua_tostring(L, 3)) == "auto") lw->w->set_dt_auto(lw->w->safety());
-    else if (lua_type(L, 3) == LUA_TNUMBER) {
-      if (!(lua_tonumber(L, 3) > 0)) fail("dt must be > 0 (got " + fmt_num(lua_tonumber(L, 3)) + ")");
-      lw->w->set_dt(lua_tonumber(L, 3));
-    } else fail("dt must be a number or \"auto\" (got " + describe(L, 3) + ")");
-  } else if (k == "safety") {
-    if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("safety must be a number > 0 (got " + describe(L, 3) + ")");
-    lw->w->set_dt_auto(lua_tonumber(L, 3));
-  } else if (k == "gravity") {
-    lw->w->set_gravity(check_vec(L, 3, "gravity"));
-  } else {
-    fail("world field '" + k + "' cannot be set (settable: dt, safety, gravity)");
-  }
-  return 0;
-}
-
-// ---------------------------------------------------------------- ball
-
-LBall* check_ball(lua_State* L, int idx) {
-  auto* b = static_cast<LBall*>(luaL_testudata(L, idx, kBallMT));
-  if (!b) fail("expected a ball (got " + describe(L, idx) + ")");
-  return b;
 }
 
 void push_field(lua_State* L, const Vec3& v) { push_vec(L, v); }
@@ -1322,46 +823,87 @@ int ball_eq(lua_State* L) {
   return 1;
 }
 
-// ---------------------------------------------------------------- material, wall
-
-int mat_index(lua_State* L) {
-  auto* m = static_cast<LMat*>(luaL_testudata(L, 1, kMatMT));
-  if (!m) fail("expected a material");
-  const Material& x = m->w->materials()[m->idx];
-  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k == "name") lua_pushstring(L, x.name.c_str());
-  else if (k == "density") lua_pushnumber(L, x.density);
-  else if (k == "kn") lua_pushnumber(L, x.kn);
-  else if (k == "ks") lua_pushnumber(L, x.ks);
-  else if (k == "friction") lua_pushnumber(L, x.friction);
-  else if (k == "local_damping") lua_pushnumber(L, x.local_damping);
-  else if (k == "young") lua_pushnumber(L, x.young);
-  else if (k == "poisson") lua_pushnumber(L, x.poisson);
-  else fail("material has no field '" + k + "' (fields: name, density, kn, ks, friction, local_damping, young, poisson)");
+int group_count(lua_State* L) {
+  lua_pushinteger(L, static_cast<lua_Integer>(lua_rawlen(L, 1)));
   return 1;
 }
 
-int mat_newindex(lua_State* L) {
-  auto* m = static_cast<LMat*>(luaL_testudata(L, 1, kMatMT));
-  if (!m) fail("expected a material");
-  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (lua_type(L, 3) != LUA_TNUMBER) fail("material." + k + " must be a number (got " + describe(L, 3) + ")");
-  const double v = lua_tonumber(L, 3);
-  Material& x = m->w->materials().mutable_material(m->idx);
-  if (k == "friction") {
-    if (!(v >= 0)) fail("material.friction must be >= 0 (got " + fmt_num(v) + ")");
-    x.friction = v;
-  } else if (k == "local_damping") {
-    if (!(v >= 0 && v < 1)) fail("material.local_damping must be in [0, 1) (got " + fmt_num(v) + ")");
-    x.local_damping = v;
-  } else if (k == "kn" || k == "ks") {
-    if (!(v > 0)) fail("material." + k + " must be > 0 (got " + fmt_num(v) + ")");
-    (k == "kn" ? x.kn : x.ks) = v;
-  } else {
-    fail("material field '" + k + "' cannot be set (settable: friction, local_damping, kn, ks)");
-  }
-  m->w->touch_balls(false);
+int group_mass(lua_State* L) {
+  double m = 0;
+  for (LBall* b : group_balls(L, 1, "group:mass")) m += b->w->mass_share(b->w->row(b->h));
+  lua_pushnumber(L, m);
+  return 1;
+}
+
+int group_delete(lua_State* L) {
+  const auto balls = group_balls(L, 1, "group:delete");
+  no_members(balls, "group:delete");
+  for (LBall* b : balls) b->w->delete_ball(b->h);
   return 0;
+}
+
+int group_set_material(lua_State* L) {
+  const auto balls = group_balls(L, 1, "group:set_material");
+  if (balls.empty()) return 0;
+  World& w = *balls.front()->w;
+  const std::int32_t m = to_material(L, 2, w, "group:set_material");
+  if (m == 0) fail("group:set_material: material 'rigid' is for walls");
+  no_members(balls, "group:set_material");
+  for (LBall* b : balls) w.set_ball_material(b->h, m);
+  return 0;
+}
+
+int w_plane(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("plane"));
+  const Vec3 pt = opt_vec(L, 2, "point", Vec3::Zero(), "plane");
+  const Vec3 n = opt_vec(L, 2, "normal", Vec3::UnitZ(), "plane");
+  if (n.norm() == 0) fail("plane: normal must not be the zero vector");
+  const std::int32_t m = opt_mat(L, 2, "material", *lw->w, 0, "plane");
+  const Vec3 v = opt_vec(L, 2, "vel", Vec3::Zero(), "plane");
+  const std::size_t idx = lw->w->add_plane(pt, n, m, v);
+  push_child(L, kWallMT, 1, LWall{lw->w, idx});
+  return 1;
+}
+
+int w_box(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("box"));
+  BoxSpec s;
+  s.lo = opt_vec(L, 2, "min", Vec3::Zero(), "box");
+  s.hi = opt_vec(L, 2, "max", Vec3::Zero(), "box");
+  if (!((s.hi - s.lo).array() > 0).all()) fail("box: max must exceed min on every axis");
+  s.material = opt_mat(L, 2, "material", *lw->w, 0, "box");
+  lua_getfield(L, 2, "open");
+  auto mark = [&](int idx) {
+    if (lua_type(L, idx) != LUA_TSTRING) fail("box: open must name faces: top, bottom, x-, x+, y-, y+ (got " + describe(L, idx) + ")");
+    std::string f = lua_tostring(L, idx);
+    if (f == "top") f = "z+";
+    if (f == "bottom") f = "z-";
+    for (std::size_t k = 0; k < kBoxFaces.size(); ++k)
+      if (f == kBoxFaces[k]) {
+        s.open[k] = true;
+        return;
+      }
+    fail("box: unknown face '" + f + "' (accepted: top, bottom, x-, x+, y-, y+)");
+  };
+  if (lua_type(L, -1) == LUA_TTABLE) {
+    for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++i) {
+      lua_rawgeti(L, -1, i);
+      mark(-1);
+      lua_pop(L, 1);
+    }
+  } else if (!lua_isnil(L, -1)) {
+    mark(-1);
+  }
+  lua_pop(L, 1);
+  const std::vector<std::size_t> planes = add_box(*lw->w, s);
+  lua_createtable(L, static_cast<int>(planes.size()), 0);
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    push_child(L, kWallMT, 1, LWall{lw->w, planes[k]});
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  return 1;
 }
 
 int wall_index(lua_State* L) {
@@ -1385,77 +927,6 @@ int wall_newindex(lua_State* L) {
   if (k != "vel") fail("wall field '" + k + "' cannot be set (settable: vel)");
   w->w->planes()[w->idx].vel = check_vec(L, 3, "wall.vel");
   return 0;
-}
-
-// ---------------------------------------------------------------- meshes, bodies, cables, measures
-
-struct LMesh {
-  World* w;
-  std::size_t idx;
-};
-struct LBody {
-  World* w;
-  std::size_t idx;
-};
-struct LCable {
-  World* w;
-  std::size_t idx;
-};
-struct LMeasure {
-  World* w;
-  std::size_t idx;
-};
-
-Quat check_quat(lua_State* L, int idx, const std::string& what) {
-  idx = lua_absindex(L, idx);
-  if (lua_type(L, idx) != LUA_TTABLE || lua_rawlen(L, idx) != 4) fail(what + " must be a quaternion {w, x, y, z} (got " + describe(L, idx) + ")");
-  double q[4];
-  for (int c = 0; c < 4; ++c) {
-    lua_rawgeti(L, idx, c + 1);
-    if (lua_type(L, -1) != LUA_TNUMBER) fail(what + " must be a quaternion {w, x, y, z} of numbers");
-    q[c] = lua_tonumber(L, -1);
-    lua_pop(L, 1);
-  }
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (!(n > 0) || !std::isfinite(n)) fail(what + " must be a non-zero quaternion {w, x, y, z}");
-  if (std::abs(n - 1) > 1e-6) fail(what + strf(" must be a unit quaternion (its norm is %.9g)", n));
-  return Quat(q[0], q[1], q[2], q[3]).normalized();
-}
-
-void push_quat(lua_State* L, const Quat& q) {
-  lua_createtable(L, 4, 0);
-  const double v[4] = {q.w(), q.x(), q.y(), q.z()};
-  for (int c = 0; c < 4; ++c) {
-    lua_pushnumber(L, v[c]);
-    lua_rawseti(L, -2, c + 1);
-  }
-}
-
-Mat3 check_mat3(lua_State* L, int idx, const std::string& what) {
-  idx = lua_absindex(L, idx);
-  const std::string form = " must be a 3x3 table {{xx, xy, xz}, {yx, yy, yz}, {zx, zy, zz}}";
-  if (lua_type(L, idx) != LUA_TTABLE || lua_rawlen(L, idx) != 3) fail(what + form + " (got " + describe(L, idx) + ")");
-  Mat3 m;
-  for (int r = 0; r < 3; ++r) {
-    lua_rawgeti(L, idx, r + 1);
-    Vec3 row;
-    if (!to_vec(L, -1, row)) fail(what + form + strf(" (row %d is ", r + 1) + describe(L, -1) + ")");
-    m.row(r) = row.transpose();
-    lua_pop(L, 1);
-  }
-  return m;
-}
-
-void push_mat3(lua_State* L, const Mat3& m) {
-  lua_createtable(L, 3, 0);
-  for (int r = 0; r < 3; ++r) {
-    lua_createtable(L, 3, 0);
-    for (int c = 0; c < 3; ++c) {
-      lua_pushnumber(L, m(r, c));
-      lua_rawseti(L, -2, c + 1);
-    }
-    lua_rawseti(L, -2, r + 1);
-  }
 }
 
 int w_mesh(lua_State* L) {
@@ -1529,12 +1000,6 @@ int w_meshes(lua_State* L) {
     lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
   }
   return 1;
-}
-
-LMesh* check_mesh(lua_State* L, int idx, const std::string& what) {
-  auto* m = static_cast<LMesh*>(luaL_testudata(L, idx, kMeshMT));
-  if (!m) fail(what + " must be a mesh from w:mesh (got " + describe(L, idx) + ")");
-  return m;
 }
 
 int mesh_index(lua_State* L) {
@@ -1635,12 +1100,6 @@ int w_body(lua_State* L) {
   const std::size_t idx = w.add_body(s);
   push_child(L, kBodyMT, 1, LBody{lw->w, idx});
   return 1;
-}
-
-LBody* check_body(lua_State* L, int idx, const std::string& what) {
-  auto* b = static_cast<LBody*>(luaL_testudata(L, idx, kBodyMT));
-  if (!b) fail(what + " must be a body from w:body (got " + describe(L, idx) + ")");
-  return b;
 }
 
 int body_index(lua_State* L) {
@@ -1760,11 +1219,6 @@ int measure_index(lua_State* L) {
   else fail("measure has no field '" + k + "' (fields: count, mass, volume, ball_volume, seconds)");
   return 1;
 }
-
-// ---------------------------------------------------------------- clumps
-
-
-void check_keys(lua_State* L, int idx, const std::string& what, std::initializer_list<const char*> keys);
 
 int w_clump_template(lua_State* L) {
   LWorld* lw = check_world(L, 1);
@@ -1934,27 +1388,322 @@ int clump_newindex(lua_State* L) {
   return 0;
 }
 
-// ---------------------------------------------------------------- snapshots and plots
+int w_clumps(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  ClumpFilter f;
+  if (!lua_isnoneornil(L, 2)) {
+    check_opts(L, 2, spec_of("clumps"));
+    f.region = opt_region(L, 2, "clumps");
+    f.tmpl = opt_template(L, 2, *lw->w, "clumps");
+  }
+  const std::vector<std::size_t> ks = select_clumps(*lw->w, f);
+  lua_createtable(L, static_cast<int>(ks.size()), 0);
+  for (std::size_t n = 0; n < ks.size(); ++n) {
+    push_child(L, kClumpMT, 1, LClump{lw->w, ks[n]});
+    lua_rawseti(L, -2, static_cast<lua_Integer>(n + 1));
+  }
+  return 1;
+}
 
-/// Unknown keys of a nested option table (camera, cut, color) are errors naming the accepted ones.
-void check_keys(lua_State* L, int idx, const std::string& what, std::initializer_list<const char*> keys) {
-  idx = lua_absindex(L, idx);
-  lua_pushnil(L);
-  while (lua_next(L, idx) != 0) {
-    lua_pop(L, 1);
-    if (lua_type(L, -1) != LUA_TSTRING) continue;  // list parts are checked by the caller
-    const std::string k = lua_tostring(L, -1);
-    bool ok = false;
-    std::string accepted;
-    for (const char* a : keys) {
-      ok = ok || k == a;
-      accepted += (accepted.empty() ? "" : ", ") + std::string(a);
-    }
-    if (!ok) {
+// the bond options shared by w:bond and w:bond_all
+BondSpec bond_spec(lua_State* L, int idx, const char* call) {
+  BondSpec s;
+  const std::string kind = opt_str(L, idx, "kind", "parallel");
+  if (kind == "parallel") s.kind = BondKind::parallel;
+  else if (kind == "contact") s.kind = BondKind::contact;
+  else fail(std::string(call) + ": kind must be \"parallel\" or \"contact\" (got \"" + kind + "\")");
+  s.kn = opt_num(L, idx, "kn", 0);
+  s.ks = opt_num(L, idx, "ks", 0);
+  s.radius = opt_num(L, idx, "radius", 1);
+  s.gap = opt_num(L, idx, "gap", 0);
+  lua_getfield(L, idx, "strength");
+  if (lua_type(L, -1) == LUA_TTABLE) {
+    for (const char* k : {"normal", "shear"}) {
+      lua_getfield(L, -1, k);
+      if (!lua_isnil(L, -1) && lua_type(L, -1) != LUA_TNUMBER)
+        fail(std::string(call) + ": strength." + k + " must be a number (got " + describe(L, -1) + ")");
+      if (!lua_isnil(L, -1)) (std::string(k) == "normal" ? s.normal_strength : s.shear_strength) = lua_tonumber(L, -1);
       lua_pop(L, 1);
-      fail(what + ": unknown option '" + k + "' (accepted: " + accepted + ")");
+    }
+    lua_pushnil(L);
+    while (lua_next(L, -2) != 0) {
+      const std::string key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
+      lua_pop(L, 1);
+      if (key != "normal" && key != "shear") fail(std::string(call) + ": strength has no field '" + key + "' (fields: normal, shear)");
+    }
+  } else if (!lua_isnil(L, -1)) {
+    fail(std::string(call) + ": strength must be { normal = , shear = } (got " + describe(L, -1) + ")");
+  }
+  lua_pop(L, 1);
+  return s;
+}
+
+void push_bond(lua_State* L, int world_idx, World* w, std::int64_t id) { push_child(L, kBondMT, world_idx, LBond{w, id}); }
+
+int w_bond(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("bond"));
+  lua_getfield(L, 2, "a");
+  LBall* ba = check_ball(L, -1);
+  if (ba->w != lw->w) fail("bond: ball a belongs to another world");
+  const Handle a = ba->h;
+  lua_getfield(L, 2, "b");
+  LBall* bb = check_ball(L, -1);
+  if (bb->w != lw->w) fail("bond: ball b belongs to another world");
+  const Handle b = bb->h;
+  lua_pop(L, 2);
+  const BondSpec s = bond_spec(L, 2, "bond");
+  push_bond(L, 1, lw->w, lw->w->add_bond(a, b, s));
+  return 1;
+}
+
+int w_bond_all(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("bond_all"));
+  const BondSpec s = bond_spec(L, 2, "bond_all");
+  std::vector<Handle> group;
+  lua_getfield(L, 2, "balls");
+  const bool has_group = !lua_isnil(L, -1);
+  if (has_group) {
+    if (lua_type(L, -1) != LUA_TTABLE) fail("bond_all: balls must be a group or a list of balls (got " + describe(L, -1) + ")");
+    for (lua_Integer k = 1; k <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++k) {
+      lua_rawgeti(L, -1, k);
+      {
+        LBall* gb = check_ball(L, -1);
+        if (gb->w != lw->w) fail("bond_all: a ball of balls belongs to another world");
+        group.push_back(gb->h);
+      }
+      lua_pop(L, 1);
     }
   }
+  lua_pop(L, 1);
+  lua_pushinteger(L, static_cast<lua_Integer>(lw->w->bond_all(s, has_group ? &group : nullptr)));
+  return 1;
+}
+
+int w_bond_breaks(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  const auto& log = lw->w->bond_breaks();
+  lua_createtable(L, static_cast<int>(log.size()), 0);
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    const BondBreak& e = log[k];
+    lua_createtable(L, 0, 9);
+    auto set = [&](const char* name, double v) {
+      lua_pushnumber(L, v);
+      lua_setfield(L, -2, name);
+    };
+    auto seti = [&](const char* name, std::int64_t v) {
+      lua_pushinteger(L, static_cast<lua_Integer>(v));
+      lua_setfield(L, -2, name);
+    };
+    seti("step", e.step);
+    set("time", e.time);
+    seti("bond", e.bond);
+    seti("a", e.id_a);
+    seti("b", e.id_b);
+    lua_pushstring(L, e.tension ? "tension" : "shear");
+    lua_setfield(L, -2, "cause");
+    set("sigma", e.sigma);
+    set("tau", e.tau);
+    set("energy", e.energy);
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  return 1;
+}
+
+int bond_index(lua_State* L) {
+  auto* h = static_cast<LBond*>(luaL_testudata(L, 1, kBondMT));
+  if (!h) fail("expected a bond");
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  const Bond* b = h->w->find_bond(h->id);
+  if (k == "id") {
+    lua_pushinteger(L, static_cast<lua_Integer>(h->id));
+    return 1;
+  }
+  if (k == "intact") {
+    lua_pushboolean(L, b != nullptr);
+    return 1;
+  }
+  if (!b) {
+    for (const BondBreak& e : h->w->bond_breaks())
+      if (e.bond == h->id) fail(strf("bond %lld broke at step %lld (%s)", static_cast<long long>(h->id), static_cast<long long>(e.step), e.tension ? "tension" : "shear"));
+    fail(strf("bond %lld was removed with one of its balls", static_cast<long long>(h->id)));
+  }
+  if (k == "a" || k == "b") {
+    lua_getiuservalue(L, 1, 1);
+    push_ball(L, -1, h->w, k == "a" ? Handle{b->slot_a, b->gen_a} : Handle{b->slot_b, b->gen_b});
+  } else if (k == "kind") lua_pushstring(L, b->kind == BondKind::parallel ? "parallel" : "contact");
+  else if (k == "kn") lua_pushnumber(L, b->kn);
+  else if (k == "ks") lua_pushnumber(L, b->ks);
+  else if (k == "radius") lua_pushnumber(L, b->R);
+  else if (k == "normal_force") lua_pushnumber(L, b->fn);
+  else if (k == "shear_force") push_vec(L, b->fs);
+  else if (k == "twist") lua_pushnumber(L, b->mt);
+  else if (k == "bending") push_vec(L, b->mb);
+  else if (k == "sigma") lua_pushnumber(L, b->sigma);
+  else if (k == "tau") lua_pushnumber(L, b->tau);
+  else if (k == "strain") lua_pushnumber(L, b->strain());
+  else
+    fail("bond has no field '" + k +
+         "' (fields: id, intact, a, b, kind, kn, ks, radius, normal_force, shear_force, twist, bending, sigma, tau, strain)");
+  return 1;
+}
+
+int w_generate(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("generate"));
+  GenerateSpec s;
+  lua_getfield(L, 2, "region");
+  s.lo = opt_vec(L, -1, "min", Vec3::Zero(), "generate: region");
+  s.hi = opt_vec(L, -1, "max", Vec3::Zero(), "generate: region");
+  if (!has(L, -1, "min") || !has(L, -1, "max")) fail("generate: region needs min and max corners");
+  lua_pop(L, 1);
+  s.material = opt_mat(L, 2, "material", *lw->w, -1, "generate");
+  if (s.material == 0) fail("generate: material 'rigid' is for walls");
+  if (has(L, 2, "shapes")) {
+    // { {template, fraction}, ... }: clumps instead of balls
+    lua_getfield(L, 2, "shapes");
+    for (lua_Integer k = 1; k <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++k) {
+      lua_rawgeti(L, -1, k);
+      if (lua_type(L, -1) != LUA_TTABLE || lua_rawlen(L, -1) != 2)
+        fail(strf("generate: shapes[%lld] must be { template, fraction }", static_cast<long long>(k)));
+      lua_rawgeti(L, -1, 1);
+      std::int32_t t = -1;
+      if (auto* tp = static_cast<LTemplate*>(luaL_testudata(L, -1, kTemplateMT))) {
+        if (tp->w != lw->w) fail("generate: a shapes template belongs to another world");
+        t = static_cast<std::int32_t>(tp->idx);
+      }
+      else if (lua_type(L, -1) == LUA_TSTRING)
+        for (std::size_t q = 0; q < lw->w->clump_templates().size(); ++q)
+          if (lw->w->clump_templates()[q].name == lua_tostring(L, -1)) t = static_cast<std::int32_t>(q);
+      if (t < 0) fail(strf("generate: shapes[%lld][1] must be a clump template or the name of one (got ", static_cast<long long>(k)) + describe(L, -1) + ")");
+      lua_rawgeti(L, -2, 2);
+      if (lua_type(L, -1) != LUA_TNUMBER) fail(strf("generate: shapes[%lld][2] must be a number fraction", static_cast<long long>(k)));
+      s.shapes.emplace_back(t, lua_tonumber(L, -1));
+      lua_pop(L, 3);
+    }
+    lua_pop(L, 1);
+  }
+  const bool by_radius = has(L, 2, "radius"), by_psd = has(L, 2, "psd");
+  if (by_radius == by_psd) fail("generate: give exactly one of radius and psd");
+  if (by_psd) {
+    lua_getfield(L, 2, "psd");
+    std::vector<std::pair<double, double>> pts;
+    for (lua_Integer k = 1; k <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++k) {
+      lua_rawgeti(L, -1, k);
+      if (lua_type(L, -1) != LUA_TTABLE)
+        fail(strf("generate: psd[%lld] must be { size, fraction passing } (got ", static_cast<long long>(k)) + describe(L, -1) +
+             "); write psd = { {size, passing}, ... }");
+      lua_rawgeti(L, -1, 1);
+      lua_rawgeti(L, -2, 2);
+      if (lua_type(L, -1) != LUA_TNUMBER || lua_type(L, -2) != LUA_TNUMBER)
+        fail(strf("generate: psd[%lld] must be { size, fraction passing } (two numbers)", static_cast<long long>(k)));
+      pts.emplace_back(lua_tonumber(L, -2), lua_tonumber(L, -1));
+      lua_pop(L, 3);
+    }
+    lua_pop(L, 1);
+    const std::string basis = opt_str(L, 2, "basis", "number");
+    if (basis != "number" && basis != "mass") fail("generate: basis must be \"number\" or \"mass\" (got \"" + basis + "\")");
+    s.psd.emplace(pts, basis == "mass");
+  }
+  lua_getfield(L, 2, "radius");
+  if (by_psd) {
+    // sizes from the sieve data
+  } else if (lua_type(L, -1) == LUA_TNUMBER) {
+    s.rmin = s.rmax = lua_tonumber(L, -1);
+  } else if (lua_type(L, -1) == LUA_TTABLE && lua_rawlen(L, -1) == 2) {
+    lua_rawgeti(L, -1, 1);
+    lua_rawgeti(L, -2, 2);
+    if (lua_type(L, -1) != LUA_TNUMBER || lua_type(L, -2) != LUA_TNUMBER) fail("generate: radius range must be two numbers { min, max }");
+    s.rmin = lua_tonumber(L, -2);
+    s.rmax = lua_tonumber(L, -1);
+    lua_pop(L, 2);
+  } else {
+    fail("generate: radius must be a number or a range { min, max } (got " + describe(L, -1) + ")");
+  }
+  lua_pop(L, 1);
+  const bool c = has(L, 2, "count"), p = has(L, 2, "porosity");
+  if (c == p) fail("generate: give exactly one of count and porosity");
+  s.count = c ? static_cast<std::int64_t>(opt_num(L, 2, "count", 0)) : -1;
+  s.porosity = p ? opt_num(L, 2, "porosity", 0) : -1;
+  s.vel = opt_vec(L, 2, "vel", Vec3::Zero(), "generate");
+  s.attempts = static_cast<std::int64_t>(opt_num(L, 2, "attempts", 0));
+  if (!(lw->w->materials()[s.material].density > 0)) fail("generate: material density must be > 0");
+  const GenerateResult r = generate_balls(*lw->w, s);
+  push_group(L, 1, lw->w, r.balls);
+  lua_pushnumber(L, r.porosity);
+  lua_setfield(L, -2, "porosity");
+  if (!r.clumps.empty()) {
+    lua_createtable(L, static_cast<int>(r.clumps.size()), 0);
+    for (std::size_t k = 0; k < r.clumps.size(); ++k) {
+      push_child(L, kClumpMT, 1, LClump{lw->w, r.clumps[k]});
+      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+    }
+    lua_setfield(L, -2, "clumps");
+  }
+  if (s.psd) {
+    // { {size, target, produced}, ... } and the worst deviation, also logged
+    lua_createtable(L, static_cast<int>(r.psd_table.size()), 0);
+    std::string line;
+    for (std::size_t k = 0; k < r.psd_table.size(); ++k) {
+      lua_createtable(L, 3, 0);
+      for (int col = 0; col < 3; ++col) {
+        lua_pushnumber(L, r.psd_table[k][static_cast<std::size_t>(col)]);
+        lua_rawseti(L, -2, col + 1);
+      }
+      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+      line += strf(" %g: %.3f/%.3f", r.psd_table[k][0], r.psd_table[k][2], r.psd_table[k][1]);
+    }
+    lua_setfield(L, -2, "psd");
+    lua_pushnumber(L, r.psd_worst);
+    lua_setfield(L, -2, "psd_error");
+    log_line(LogLevel::info, strf("generate: %zu balls; passing by %s, produced/target at each size:%s (worst %.3f)", r.balls.size(),
+                                  s.psd->by_mass() ? "mass" : "number", line.c_str(), r.psd_worst));
+  }
+  return 1;
+}
+
+int w_series(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  if (lua_type(L, 2) != LUA_TSTRING) fail("series: name must be a string (got " + describe(L, 2) + ")");
+  const std::string name = lua_tostring(L, 2);
+  if (name.empty() || name.find('/') != std::string::npos) fail("series: name must be non-empty and contain no '/' (got \"" + name + "\")");
+  if (!lw->ctx) fail("series: no run file (scree run opens one)");
+  write_tables_meta(*lw->w, lw->ctx);
+  const int id = lw->ctx->file().series(name);
+  push_child(L, kSeriesMT, 1, LSeries{lw->ctx, id});
+  return 1;
+}
+
+int series_row(lua_State* L) {
+  auto* s = static_cast<LSeries*>(luaL_testudata(L, 1, kSeriesMT));
+  if (!s) fail("row: expected a series (write log:row{...})");
+  if (lua_type(L, 2) != LUA_TTABLE) fail("row: expected a table { column = number, ... } (got " + describe(L, 2) + ")");
+  std::vector<std::pair<std::string, double>> row;
+  lua_pushnil(L);
+  while (lua_next(L, 2)) {
+    if (lua_type(L, -2) != LUA_TSTRING) fail("row: column names must be strings");
+    const std::string k = lua_tostring(L, -2);
+    double v;
+    if (lua_type(L, -1) == LUA_TNUMBER) v = lua_tonumber(L, -1);
+    else if (lua_type(L, -1) == LUA_TBOOLEAN) v = lua_toboolean(L, -1) ? 1 : 0;
+    else fail("row: column '" + k + "' must be a number (got " + describe(L, -1) + ")");
+    row.emplace_back(k, v);
+    lua_pop(L, 1);
+  }
+  if (row.empty()) fail("row: a row needs at least one column");
+  std::sort(row.begin(), row.end());
+  s->ctx->file().append(s->id, row);
+  s->ctx->file().maybe_flush();
+  return 0;
+}
+
+int w_frame(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  if (!lw->ctx) fail("frame: no run file (scree run opens one)");
+  write_tables_meta(*lw->w, lw->ctx);
+  lua_pushinteger(L, io::write_frame(lw->ctx->file(), *lw->w));
+  return 1;
 }
 
 std::string join_names(const std::vector<std::string>& v) {
@@ -2292,284 +2041,29 @@ int w_plot(lua_State* L) {
   return 1;
 }
 
-// ---------------------------------------------------------------- bonds
-
-constexpr const char* kBondMT = "scree.Bond";
-struct LBond {
-  World* w;
-  std::int64_t id;
-};
-
-// the bond options shared by w:bond and w:bond_all
-BondSpec bond_spec(lua_State* L, int idx, const char* call) {
-  BondSpec s;
-  const std::string kind = opt_str(L, idx, "kind", "parallel");
-  if (kind == "parallel") s.kind = BondKind::parallel;
-  else if (kind == "contact") s.kind = BondKind::contact;
-  else fail(std::string(call) + ": kind must be \"parallel\" or \"contact\" (got \"" + kind + "\")");
-  s.kn = opt_num(L, idx, "kn", 0);
-  s.ks = opt_num(L, idx, "ks", 0);
-  s.radius = opt_num(L, idx, "radius", 1);
-  s.gap = opt_num(L, idx, "gap", 0);
-  lua_getfield(L, idx, "strength");
-  if (lua_type(L, -1) == LUA_TTABLE) {
-    for (const char* k : {"normal", "shear"}) {
-      lua_getfield(L, -1, k);
-      if (!lua_isnil(L, -1) && lua_type(L, -1) != LUA_TNUMBER)
-        fail(std::string(call) + ": strength." + k + " must be a number (got " + describe(L, -1) + ")");
-      if (!lua_isnil(L, -1)) (std::string(k) == "normal" ? s.normal_strength : s.shear_strength) = lua_tonumber(L, -1);
-      lua_pop(L, 1);
-    }
-    lua_pushnil(L);
-    while (lua_next(L, -2) != 0) {
-      const std::string key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
-      lua_pop(L, 1);
-      if (key != "normal" && key != "shear") fail(std::string(call) + ": strength has no field '" + key + "' (fields: normal, shear)");
-    }
-  } else if (!lua_isnil(L, -1)) {
-    fail(std::string(call) + ": strength must be { normal = , shear = } (got " + describe(L, -1) + ")");
-  }
-  lua_pop(L, 1);
-  return s;
-}
-
-void push_bond(lua_State* L, int world_idx, World* w, std::int64_t id) { push_child(L, kBondMT, world_idx, LBond{w, id}); }
-
-int w_bond(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("bond"));
-  lua_getfield(L, 2, "a");
-  LBall* ba = check_ball(L, -1);
-  if (ba->w != lw->w) fail("bond: ball a belongs to another world");
-  const Handle a = ba->h;
-  lua_getfield(L, 2, "b");
-  LBall* bb = check_ball(L, -1);
-  if (bb->w != lw->w) fail("bond: ball b belongs to another world");
-  const Handle b = bb->h;
-  lua_pop(L, 2);
-  const BondSpec s = bond_spec(L, 2, "bond");
-  push_bond(L, 1, lw->w, lw->w->add_bond(a, b, s));
-  return 1;
-}
-
-int w_bond_all(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("bond_all"));
-  const BondSpec s = bond_spec(L, 2, "bond_all");
-  std::vector<Handle> group;
-  lua_getfield(L, 2, "balls");
-  const bool has_group = !lua_isnil(L, -1);
-  if (has_group) {
-    if (lua_type(L, -1) != LUA_TTABLE) fail("bond_all: balls must be a group or a list of balls (got " + describe(L, -1) + ")");
-    for (lua_Integer k = 1; k <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++k) {
-      lua_rawgeti(L, -1, k);
-      {
-        LBall* gb = check_ball(L, -1);
-        if (gb->w != lw->w) fail("bond_all: a ball of balls belongs to another world");
-        group.push_back(gb->h);
-      }
-      lua_pop(L, 1);
-    }
-  }
-  lua_pop(L, 1);
-  lua_pushinteger(L, static_cast<lua_Integer>(lw->w->bond_all(s, has_group ? &group : nullptr)));
-  return 1;
-}
-
-int w_bond_breaks(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  const auto& log = lw->w->bond_breaks();
-  lua_createtable(L, static_cast<int>(log.size()), 0);
-  for (std::size_t k = 0; k < log.size(); ++k) {
-    const BondBreak& e = log[k];
-    lua_createtable(L, 0, 9);
-    auto set = [&](const char* name, double v) {
-      lua_pushnumber(L, v);
-      lua_setfield(L, -2, name);
-    };
-    auto seti = [&](const char* name, std::int64_t v) {
-      lua_pushinteger(L, static_cast<lua_Integer>(v));
-      lua_setfield(L, -2, name);
-    };
-    seti("step", e.step);
-    set("time", e.time);
-    seti("bond", e.bond);
-    seti("a", e.id_a);
-    seti("b", e.id_b);
-    lua_pushstring(L, e.tension ? "tension" : "shear");
-    lua_setfield(L, -2, "cause");
-    set("sigma", e.sigma);
-    set("tau", e.tau);
-    set("energy", e.energy);
-    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-  }
-  return 1;
-}
-
-int bond_index(lua_State* L) {
-  auto* h = static_cast<LBond*>(luaL_testudata(L, 1, kBondMT));
-  if (!h) fail("expected a bond");
-  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  const Bond* b = h->w->find_bond(h->id);
-  if (k == "id") {
-    lua_pushinteger(L, static_cast<lua_Integer>(h->id));
-    return 1;
-  }
-  if (k == "intact") {
-    lua_pushboolean(L, b != nullptr);
-    return 1;
-  }
-  if (!b) {
-    for (const BondBreak& e : h->w->bond_breaks())
-      if (e.bond == h->id) fail(strf("bond %lld broke at step %lld (%s)", static_cast<long long>(h->id), static_cast<long long>(e.step), e.tension ? "tension" : "shear"));
-    fail(strf("bond %lld was removed with one of its balls", static_cast<long long>(h->id)));
-  }
-  if (k == "a" || k == "b") {
-    lua_getiuservalue(L, 1, 1);
-    push_ball(L, -1, h->w, k == "a" ? Handle{b->slot_a, b->gen_a} : Handle{b->slot_b, b->gen_b});
-  } else if (k == "kind") lua_pushstring(L, b->kind == BondKind::parallel ? "parallel" : "contact");
-  else if (k == "kn") lua_pushnumber(L, b->kn);
-  else if (k == "ks") lua_pushnumber(L, b->ks);
-  else if (k == "radius") lua_pushnumber(L, b->R);
-  else if (k == "normal_force") lua_pushnumber(L, b->fn);
-  else if (k == "shear_force") push_vec(L, b->fs);
-  else if (k == "twist") lua_pushnumber(L, b->mt);
-  else if (k == "bending") push_vec(L, b->mb);
-  else if (k == "sigma") lua_pushnumber(L, b->sigma);
-  else if (k == "tau") lua_pushnumber(L, b->tau);
-  else if (k == "strain") lua_pushnumber(L, b->strain());
-  else
-    fail("bond has no field '" + k +
-         "' (fields: id, intact, a, b, kind, kn, ks, radius, normal_force, shear_force, twist, bending, sigma, tau, strain)");
-  return 1;
-}
-
-// ---------------------------------------------------------------- group
-
-int group_count(lua_State* L) {
-  lua_pushinteger(L, static_cast<lua_Integer>(lua_rawlen(L, 1)));
-  return 1;
-}
-
-// the live balls of a group (deleted ones are skipped), with their world
-std::vector<LBall*> group_balls(lua_State* L, int idx, const char* what) {
-  if (lua_type(L, idx) != LUA_TTABLE) fail(std::string(what) + ": expected a group (got " + describe(L, idx) + ")");
-  std::vector<LBall*> out;
-  const auto n = static_cast<lua_Integer>(lua_rawlen(L, idx));
-  for (lua_Integer i = 1; i <= n; ++i) {
-    lua_rawgeti(L, idx, i);
-    auto* b = static_cast<LBall*>(luaL_testudata(L, -1, kBallMT));
-    lua_pop(L, 1);
-    if (!b) fail(strf("%s: group element %lld is not a ball", what, static_cast<long long>(i)));
-    if (b->w->alive(b->h)) out.push_back(b);
-  }
-  return out;
-}
-
-int group_mass(lua_State* L) {
-  double m = 0;
-  for (LBall* b : group_balls(L, 1, "group:mass")) m += b->w->mass_share(b->w->row(b->h));
-  lua_pushnumber(L, m);
-  return 1;
-}
-
-// refuse a group that holds clump members before anything changes
-void no_members(const std::vector<LBall*>& balls, const char* what) {
-  for (LBall* b : balls) {
-    const std::size_t r = b->w->row(b->h);
-    if (b->w->balls().owner[r] >= 0)
-      fail(strf("%s: ball %lld of the group is a member of clump %d (filter with w:balls{ clumped = false }); nothing was changed", what,
-                static_cast<long long>(b->w->balls().id[r]), b->w->balls().owner[r] + 1));
-  }
-}
-
-int group_delete(lua_State* L) {
-  const auto balls = group_balls(L, 1, "group:delete");
-  no_members(balls, "group:delete");
-  for (LBall* b : balls) b->w->delete_ball(b->h);
-  return 0;
-}
-
-int group_set_material(lua_State* L) {
-  const auto balls = group_balls(L, 1, "group:set_material");
-  if (balls.empty()) return 0;
-  World& w = *balls.front()->w;
-  const std::int32_t m = to_material(L, 2, w, "group:set_material");
-  if (m == 0) fail("group:set_material: material 'rigid' is for walls");
-  no_members(balls, "group:set_material");
-  for (LBall* b : balls) w.set_ball_material(b->h, m);
-  return 0;
-}
-
 int l_help(lua_State* L) {
   const char* topic = lua_tostring(L, 1);
   lua_pushstring(L, help_text(topic ? topic : "").c_str());
   return 1;
 }
 
-void make_meta(lua_State* L, const char* name, std::initializer_list<luaL_Reg> meta, std::initializer_list<luaL_Reg> methods) {
-  luaL_newmetatable(L, name);
-  for (const luaL_Reg& r : meta) {
-    lua_pushcfunction(L, r.func);
-    lua_setfield(L, -2, r.name);
-  }
-  lua_newtable(L);
-  for (const luaL_Reg& r : methods) {
-    lua_pushcfunction(L, r.func);
-    lua_setfield(L, -2, r.name);
-  }
-  lua_setfield(L, -2, "methods");
-  lua_pop(L, 1);
-}
-
 }  // namespace
 
-void open_scree(lua_State* L, RunContext* ctx) {
-  g_ctx = ctx;
+void open_world(lua_State* L, int lib) {
   make_meta(L, kWorldMT, {{"__index", guarded<world_index>}, {"__newindex", guarded<world_newindex>}, {"__gc", world_gc}},
-            {{"material", guarded<w_material>},
-             {"contact", guarded<w_contact>},
-             {"ball", guarded<w_ball>},
-             {"generate", guarded<w_generate>},
-             {"plane", guarded<w_plane>},
-             {"box", guarded<w_box>},
-             {"mesh", guarded<w_mesh>},
-             {"body", guarded<w_body>},
-             {"cable", guarded<w_cable>},
-             {"measure", guarded<w_measure>},
-             {"clump_template", guarded<w_clump_template>},
-             {"clump", guarded<w_clump>},
-             {"clumps", guarded<w_clumps>},
-             {"meshes", guarded<w_meshes>},
-             {"rock_shapes", guarded<w_rock_shapes>},
-             {"checkpoint", guarded<w_checkpoint>},
-             {"bond", guarded<w_bond>},
-             {"bond_all", guarded<w_bond_all>},
-             {"bond_breaks", guarded<w_bond_breaks>},
+            {{"checkpoint", guarded<w_checkpoint>},
              {"run", guarded<w_run>},
              {"solve", guarded<w_solve>},
              {"every", guarded<w_every>},
-             {"delete", guarded<w_delete>},
-             {"balls", guarded<w_balls>},
              {"energy", guarded<w_energy>},
              {"critical_dt", guarded<w_critical_dt>},
              {"unbalanced", guarded<w_unbalanced>},
              {"summary", guarded<w_summary>},
-             {"timers", guarded<w_timers>},
-             {"series", guarded<w_series>},
-             {"frame", guarded<w_frame>},
-             {"snapshot", guarded<w_snapshot>},
-             {"plot", guarded<w_plot>}});
-  make_meta(L, kBallMT, {{"__index", guarded<ball_index>}, {"__newindex", guarded<ball_newindex>}, {"__tostring", guarded<ball_tostring>}, {"__eq", ball_eq}}, {});
-  make_meta(L, kMatMT, {{"__index", guarded<mat_index>}, {"__newindex", guarded<mat_newindex>}}, {});
-  make_meta(L, kWallMT, {{"__index", guarded<wall_index>}, {"__newindex", guarded<wall_newindex>}}, {});
-  make_meta(L, kMeshMT, {{"__index", guarded<mesh_index>}, {"__newindex", guarded<mesh_newindex>}}, {});
-  make_meta(L, kBodyMT, {{"__index", guarded<body_index>}, {"__newindex", guarded<body_newindex>}}, {});
-  make_meta(L, kCableMT, {{"__index", guarded<cable_index>}, {"__newindex", guarded<cable_newindex>}}, {});
-  make_meta(L, kMeasureMT, {{"__index", guarded<measure_index>}}, {});
-  make_meta(L, kTemplateMT, {{"__index", guarded<template_index>}}, {});
-  make_meta(L, kClumpMT, {{"__index", guarded<clump_index>}, {"__newindex", guarded<clump_newindex>}}, {});
-  make_meta(L, kBondMT, {{"__index", guarded<bond_index>}}, {});
+             {"timers", guarded<w_timers>}});
+  add_functions(L, lib, {{"world", guarded<l_world>}, {"restore", guarded<l_restore>}, {"clock", l_clock}});
+}
+
+void open_vec3(lua_State* L, int lib) {
   make_meta(L, kVecMT,
             {{"__index", guarded<vec_index>},
              {"__add", guarded<vec_add>},
@@ -2581,31 +2075,90 @@ void open_scree(lua_State* L, RunContext* ctx) {
              {"__len", vec_len},
              {"__tostring", guarded<vec_tostring>}},
             {{"norm", guarded<vec_norm>}, {"dot", guarded<vec_dot>}, {"cross", guarded<vec_cross>}, {"unit", guarded<vec_unit>}});
-  make_meta(L, kSeriesMT, {}, {{"row", guarded<series_row>}});
-  luaL_getmetatable(L, kSeriesMT);
-  lua_getfield(L, -1, "methods");
-  lua_setfield(L, -2, "__index");
-  lua_pop(L, 1);
+  add_functions(L, lib, {{"vec3", guarded<l_vec3>}});
+}
+
+void open_material(lua_State* L, int) {
+  make_meta(L, kMatMT, {{"__index", guarded<mat_index>}, {"__newindex", guarded<mat_newindex>}}, {});
+  add_methods(L, kWorldMT, {{"material", guarded<w_material>}, {"contact", guarded<w_contact>}});
+}
+
+void open_ball(lua_State* L, int) {
+  make_meta(L, kBallMT, {{"__index", guarded<ball_index>}, {"__newindex", guarded<ball_newindex>}, {"__tostring", guarded<ball_tostring>}, {"__eq", ball_eq}}, {});
   make_meta(L, kGroupMT, {}, {{"count", group_count}, {"mass", guarded<group_mass>}, {"delete", guarded<group_delete>},
                               {"set_material", guarded<group_set_material>}});
   luaL_getmetatable(L, kGroupMT);
   lua_getfield(L, -1, "methods");
   lua_setfield(L, -2, "__index");
   lua_pop(L, 1);
+  add_methods(L, kWorldMT, {{"ball", guarded<w_ball>}, {"balls", guarded<w_balls>}, {"delete", guarded<w_delete>}});
+}
 
+void open_wall(lua_State* L, int) {
+  make_meta(L, kWallMT, {{"__index", guarded<wall_index>}, {"__newindex", guarded<wall_newindex>}}, {});
+  add_methods(L, kWorldMT, {{"plane", guarded<w_plane>}, {"box", guarded<w_box>}});
+}
+
+void open_body(lua_State* L, int) {
+  make_meta(L, kMeshMT, {{"__index", guarded<mesh_index>}, {"__newindex", guarded<mesh_newindex>}}, {});
+  make_meta(L, kBodyMT, {{"__index", guarded<body_index>}, {"__newindex", guarded<body_newindex>}}, {});
+  make_meta(L, kCableMT, {{"__index", guarded<cable_index>}, {"__newindex", guarded<cable_newindex>}}, {});
+  make_meta(L, kMeasureMT, {{"__index", guarded<measure_index>}}, {});
+  add_methods(L, kWorldMT,
+              {{"mesh", guarded<w_mesh>},
+               {"meshes", guarded<w_meshes>},
+               {"body", guarded<w_body>},
+               {"cable", guarded<w_cable>},
+               {"measure", guarded<w_measure>}});
+}
+
+void open_clump(lua_State* L, int) {
+  make_meta(L, kTemplateMT, {{"__index", guarded<template_index>}}, {});
+  make_meta(L, kClumpMT, {{"__index", guarded<clump_index>}, {"__newindex", guarded<clump_newindex>}}, {});
+  add_methods(L, kWorldMT,
+              {{"clump_template", guarded<w_clump_template>},
+               {"clump", guarded<w_clump>},
+               {"clumps", guarded<w_clumps>},
+               {"rock_shapes", guarded<w_rock_shapes>}});
+}
+
+void open_bond(lua_State* L, int) {
+  make_meta(L, kBondMT, {{"__index", guarded<bond_index>}}, {});
+  add_methods(L, kWorldMT, {{"bond", guarded<w_bond>}, {"bond_all", guarded<w_bond_all>}, {"bond_breaks", guarded<w_bond_breaks>}});
+}
+
+void open_generate(lua_State* L, int) { add_methods(L, kWorldMT, {{"generate", guarded<w_generate>}}); }
+
+void open_output(lua_State* L, int) {
+  make_meta(L, kSeriesMT, {}, {{"row", guarded<series_row>}});
+  luaL_getmetatable(L, kSeriesMT);
+  lua_getfield(L, -1, "methods");
+  lua_setfield(L, -2, "__index");
+  lua_pop(L, 1);
+  add_methods(L, kWorldMT, {{"series", guarded<w_series>}, {"frame", guarded<w_frame>}});
+}
+
+void open_render(lua_State* L, int lib) {
+  add_methods(L, kWorldMT, {{"snapshot", guarded<w_snapshot>}, {"plot", guarded<w_plot>}});
+  add_functions(L, lib, {{"plot", guarded<l_plot>}});
+}
+
+void open_scree(lua_State* L, RunContext* ctx) {
+  g_ctx = ctx;
   lua_newtable(L);
-  lua_pushcfunction(L, guarded<l_world>);
-  lua_setfield(L, -2, "world");
-  lua_pushcfunction(L, guarded<l_vec3>);
-  lua_setfield(L, -2, "vec3");
-  lua_pushcfunction(L, guarded<l_restore>);
-  lua_setfield(L, -2, "restore");
-  lua_pushcfunction(L, l_clock);
-  lua_setfield(L, -2, "clock");
-  lua_pushcfunction(L, guarded<l_help>);
-  lua_setfield(L, -2, "help");
-  lua_pushcfunction(L, guarded<l_plot>);
-  lua_setfield(L, -2, "plot");
+  const int lib = lua_gettop(L);
+  open_world(L, lib);
+  open_vec3(L, lib);
+  open_material(L, lib);
+  open_ball(L, lib);
+  open_wall(L, lib);
+  open_body(L, lib);
+  open_clump(L, lib);
+  open_bond(L, lib);
+  open_generate(L, lib);
+  open_output(L, lib);
+  open_render(L, lib);
+  add_functions(L, lib, {{"help", guarded<l_help>}});
   lua_pushstring(L, SCREE_VERSION);
   lua_setfield(L, -2, "version");
   lua_newtable(L);
