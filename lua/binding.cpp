@@ -13,7 +13,6 @@
 #include <memory>
 
 #include "engine/core/log.hpp"
-#include "engine/edit/edit.hpp"
 #include "engine/generate/generate.hpp"
 #include "engine/generate/rock_shapes.hpp"
 #include "engine/geometry/mesh.hpp"
@@ -48,82 +47,6 @@ io::H5Run& RunContext::file() {
 }
 
 namespace {
-
-int w_plane(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("plane"));
-  const Vec3 pt = opt_vec(L, 2, "point", Vec3::Zero(), "plane");
-  const Vec3 n = opt_vec(L, 2, "normal", Vec3::UnitZ(), "plane");
-  if (n.norm() == 0) fail("plane: normal must not be the zero vector");
-  const std::int32_t m = opt_mat(L, 2, "material", *lw->w, 0, "plane");
-  const Vec3 v = opt_vec(L, 2, "vel", Vec3::Zero(), "plane");
-  const std::size_t idx = lw->w->add_plane(pt, n, m, v);
-  push_child(L, kWallMT, 1, LWall{lw->w, idx});
-  return 1;
-}
-
-int w_box(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("box"));
-  BoxSpec s;
-  s.lo = opt_vec(L, 2, "min", Vec3::Zero(), "box");
-  s.hi = opt_vec(L, 2, "max", Vec3::Zero(), "box");
-  if (!((s.hi - s.lo).array() > 0).all()) fail("box: max must exceed min on every axis");
-  s.material = opt_mat(L, 2, "material", *lw->w, 0, "box");
-  lua_getfield(L, 2, "open");
-  auto mark = [&](int idx) {
-    if (lua_type(L, idx) != LUA_TSTRING) fail("box: open must name faces: top, bottom, x-, x+, y-, y+ (got " + describe(L, idx) + ")");
-    std::string f = lua_tostring(L, idx);
-    if (f == "top") f = "z+";
-    if (f == "bottom") f = "z-";
-    for (std::size_t k = 0; k < kBoxFaces.size(); ++k)
-      if (f == kBoxFaces[k]) {
-        s.open[k] = true;
-        return;
-      }
-    fail("box: unknown face '" + f + "' (accepted: top, bottom, x-, x+, y-, y+)");
-  };
-  if (lua_type(L, -1) == LUA_TTABLE) {
-    for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++i) {
-      lua_rawgeti(L, -1, i);
-      mark(-1);
-      lua_pop(L, 1);
-    }
-  } else if (!lua_isnil(L, -1)) {
-    mark(-1);
-  }
-  lua_pop(L, 1);
-  const std::vector<std::size_t> planes = add_box(*lw->w, s);
-  lua_createtable(L, static_cast<int>(planes.size()), 0);
-  for (std::size_t k = 0; k < planes.size(); ++k) {
-    push_child(L, kWallMT, 1, LWall{lw->w, planes[k]});
-    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-  }
-  return 1;
-}
-
-int wall_index(lua_State* L) {
-  auto* w = static_cast<LWall*>(luaL_testudata(L, 1, kWallMT));
-  if (!w) fail("expected a wall");
-  const Plane& p = w->w->planes()[w->idx];
-  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k == "point") push_vec(L, p.point);
-  else if (k == "normal") push_vec(L, p.normal);
-  else if (k == "vel") push_vec(L, p.vel);
-  else if (k == "force") push_vec(L, p.force);
-  else if (k == "id") lua_pushinteger(L, p.id);
-  else fail("wall has no field '" + k + "' (fields: point, normal, vel, force, id)");
-  return 1;
-}
-
-int wall_newindex(lua_State* L) {
-  auto* w = static_cast<LWall*>(luaL_testudata(L, 1, kWallMT));
-  if (!w) fail("expected a wall");
-  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k != "vel") fail("wall field '" + k + "' cannot be set (settable: vel)");
-  w->w->planes()[w->idx].vel = check_vec(L, 3, "wall.vel");
-  return 0;
-}
 
 int w_mesh(lua_State* L) {
   LWorld* lw = check_world(L, 1);
@@ -1244,11 +1167,6 @@ int l_help(lua_State* L) {
 }
 
 }  // namespace
-
-void open_wall(lua_State* L, int) {
-  make_meta(L, kWallMT, {{"__index", guarded<wall_index>}, {"__newindex", guarded<wall_newindex>}}, {});
-  add_methods(L, kWorldMT, {{"plane", guarded<w_plane>}, {"box", guarded<w_box>}});
-}
 
 void open_body(lua_State* L, int) {
   make_meta(L, kMeshMT, {{"__index", guarded<mesh_index>}, {"__newindex", guarded<mesh_newindex>}}, {});
