@@ -1,0 +1,324 @@
+// w:mesh, w:meshes, w:body, w:cable, w:measure and their fields.
+#include "lua/wrap.hpp"
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include "engine/core/log.hpp"
+#include "engine/geometry/mesh.hpp"
+#include "engine/query/summary.hpp"
+#include "lua/runtime.hpp"
+
+namespace scree::lua {
+
+namespace {
+
+int w_mesh(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("mesh"));
+  World& w = *lw->w;
+  const bool file = has(L, 2, "file"), tris = has(L, 2, "triangles");
+  if (file == tris) fail("mesh: give file = \"name.stl\" or triangles = { {a, b, c}, ... } (one of them)");
+  const double scale = opt_num(L, 2, "scale", 1.0);
+  TriangleSoup soup;
+  MeshSpec s;
+  if (file) {
+    std::string path = opt_str(L, 2, "file", "");
+    // relative names are relative to the script's folder, then to the working directory
+    if (g_ctx && !path.empty() && path[0] != '/') {
+      const std::filesystem::path near = std::filesystem::path(g_ctx->script_path).parent_path() / path;
+      if (std::filesystem::exists(near)) path = near.string();
+    }
+    soup = read_stl(path, scale);
+    s.name = std::filesystem::path(path).filename().string();
+  } else {
+    lua_getfield(L, 2, "triangles");
+    const auto n = static_cast<lua_Integer>(lua_rawlen(L, -1));
+    if (n == 0) fail("mesh: triangles is empty");
+    for (lua_Integer t = 1; t <= n; ++t) {
+      lua_rawgeti(L, -1, t);
+      if (lua_type(L, -1) != LUA_TTABLE || lua_rawlen(L, -1) != 3)
+        fail(strf("mesh: triangles[%lld] must be three corners { a, b, c } (got ", static_cast<long long>(t)) + describe(L, -1) + ")");
+      std::array<Vec3, 3> tri;
+      for (int c = 0; c < 3; ++c) {
+        lua_rawgeti(L, -1, c + 1);
+        tri[static_cast<std::size_t>(c)] = scale * check_vec(L, -1, strf("mesh: triangles[%lld][%d]", static_cast<long long>(t), c + 1));
+        lua_pop(L, 1);
+      }
+      soup.push_back(tri);
+      lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+  }
+  auto mesh = std::make_shared<TriMesh>(make_mesh(soup));
+  if (mesh->dropped_degenerate > 0)
+    log_line(LogLevel::info, strf("mesh '%s': dropped %zu degenerate triangles", s.name.c_str(), mesh->dropped_degenerate));
+  if (mesh->nonmanifold_edges > 0)
+    log_line(LogLevel::warn, strf("mesh '%s': %zu non-manifold edges (shared by more than two triangles)", s.name.c_str(), mesh->nonmanifold_edges));
+  if (mesh->inconsistent_edges > 0)
+    log_line(LogLevel::warn, strf("mesh '%s': %zu edges where neighbouring triangles disagree on orientation", s.name.c_str(), mesh->inconsistent_edges));
+  s.mesh = mesh;
+  s.material = opt_mat(L, 2, "material", w, 0, "mesh");
+  s.pos = opt_vec(L, 2, "pos", Vec3::Zero(), "mesh");
+  if (has(L, 2, "orientation")) {
+    lua_getfield(L, 2, "orientation");
+    s.orientation = check_quat(L, -1, "mesh: orientation");
+    lua_pop(L, 1);
+  }
+  s.vel = opt_vec(L, 2, "vel", Vec3::Zero(), "mesh");
+  s.spin = opt_vec(L, 2, "spin", Vec3::Zero(), "mesh");
+  if (has(L, 2, "center")) s.center = opt_vec(L, 2, "center", Vec3::Zero(), "mesh");
+  lua_getfield(L, 2, "contact");
+  if (!lua_isnil(L, -1)) s.contact = lua_toboolean(L, -1);
+  lua_pop(L, 1);
+  const std::size_t idx = w.add_mesh(s);
+  push_child(L, kMeshMT, 1, LMesh{lw->w, idx});
+  return 1;
+}
+
+int w_meshes(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  lua_createtable(L, static_cast<int>(lw->w->meshes().size()), 0);
+  for (std::size_t k = 0; k < lw->w->meshes().size(); ++k) {
+    push_child(L, kMeshMT, 1, LMesh{lw->w, k});
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  return 1;
+}
+
+int mesh_index(lua_State* L) {
+  LMesh* h = check_mesh(L, 1, "mesh");
+  const MeshWall& m = h->w->meshes()[h->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "id") lua_pushinteger(L, m.id);
+  else if (k == "triangles") lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->tris.size()));
+  else if (k == "vertices") lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->verts.size()));
+  else if (k == "dropped") lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->dropped_degenerate));
+  else if (k == "open_edges") lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->open_edges));
+  else if (k == "nonmanifold_edges") lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->nonmanifold_edges));
+  else if (k == "closed") lua_pushboolean(L, m.mesh->closed());
+  else if (k == "pos") push_vec(L, m.to_world(Vec3::Zero()));
+  else if (k == "orientation") push_quat(L, Quat(m.rot).normalized());
+  else if (k == "vel") push_vec(L, m.vel);
+  else if (k == "spin") push_vec(L, m.spin);
+  else if (k == "force") push_vec(L, m.force);
+  else if (k == "torque") push_vec(L, m.torque);
+  else if (k == "lo") push_vec(L, m.mesh->lo);
+  else if (k == "hi") push_vec(L, m.mesh->hi);
+  else
+    fail("mesh has no field '" + k +
+         "' (fields: id, triangles, vertices, dropped, open_edges, nonmanifold_edges, closed, pos, orientation, vel, spin, force, torque, lo, hi)");
+  return 1;
+}
+
+int mesh_newindex(lua_State* L) {
+  LMesh* h = check_mesh(L, 1, "mesh");
+  MeshWall& m = h->w->meshes()[h->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (m.body >= 0) fail("mesh field '" + k + "' cannot be set: the mesh moves with body " + std::to_string(m.body + 1));
+  if (k == "vel") m.vel = check_vec(L, 3, "mesh.vel");
+  else if (k == "spin") m.spin = check_vec(L, 3, "mesh.spin");
+  else if (k == "pos") m.pivot = check_vec(L, 3, "mesh.pos") + m.rot * m.pivot_local;  // a jump: contacts re-found at the next step
+  else fail("mesh field '" + k + "' cannot be set (settable: pos, vel, spin)");
+  h->w->touch_bodies();
+  return 0;
+}
+
+int w_body(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("body"));
+  World& w = *lw->w;
+  BodySpec s;
+  lua_getfield(L, 2, "walls");
+  if (!lua_isnil(L, -1)) {
+    if (luaL_testudata(L, -1, kMeshMT)) {
+      LMesh* m = check_mesh(L, -1, "body: walls");
+      if (m->w != lw->w) fail("body: the mesh belongs to another world");
+      s.walls.push_back(static_cast<std::int32_t>(m->idx));
+    } else {
+      if (lua_type(L, -1) != LUA_TTABLE) fail("body: walls must be a mesh or a list of meshes (got " + describe(L, -1) + ")");
+      for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++i) {
+        lua_rawgeti(L, -1, i);
+        LMesh* m = check_mesh(L, -1, strf("body: walls[%lld]", static_cast<long long>(i)));
+        if (m->w != lw->w) fail("body: the mesh belongs to another world");
+        s.walls.push_back(static_cast<std::int32_t>(m->idx));
+        lua_pop(L, 1);
+      }
+    }
+  }
+  lua_pop(L, 1);
+  s.mass = opt_num(L, 2, "mass", 0);
+  s.density = opt_num(L, 2, "density", 0);
+  if (has(L, 2, "cg")) s.cg = opt_vec(L, 2, "cg", Vec3::Zero(), "body");
+  if (has(L, 2, "inertia")) {
+    lua_getfield(L, 2, "inertia");
+    s.inertia = check_mat3(L, -1, "body: inertia");
+    lua_pop(L, 1);
+  }
+  s.vel = opt_vec(L, 2, "vel", Vec3::Zero(), "body");
+  s.spin = opt_vec(L, 2, "spin", Vec3::Zero(), "body");
+  lua_getfield(L, 2, "lock");
+  if (!lua_isnil(L, -1)) {
+    const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+    auto mark = [&](int idx) {
+      const std::string v = lua_type(L, idx) == LUA_TSTRING ? lua_tostring(L, idx) : "";
+      for (int k = 0; k < 6; ++k)
+        if (v == names[k]) {
+          (k < 3 ? s.locks.move : s.locks.turn)[static_cast<std::size_t>(k % 3)] = true;
+          return;
+        }
+      fail("body: lock names degrees of freedom: x, y, z (translation), roll, pitch, yaw (rotation about world x, y, z) (got " +
+           describe(L, idx) + ")");
+    };
+    if (lua_type(L, -1) == LUA_TTABLE) {
+      for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++i) {
+        lua_rawgeti(L, -1, i);
+        mark(-1);
+        lua_pop(L, 1);
+      }
+    } else {
+      mark(-1);
+    }
+  }
+  lua_pop(L, 1);
+  const std::size_t idx = w.add_body(s);
+  push_child(L, kBodyMT, 1, LBody{lw->w, idx});
+  return 1;
+}
+
+int body_index(lua_State* L) {
+  LBody* h = check_body(L, 1, "body");
+  const Body& b = h->w->bodies()[h->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "pos") push_vec(L, b.rb.pos());
+  else if (k == "vel") push_vec(L, b.rb.vel());
+  else if (k == "spin") push_vec(L, b.rb.spin());
+  else if (k == "orientation") push_quat(L, b.rb.orientation());
+  else if (k == "force") push_vec(L, b.rb.force());
+  else if (k == "torque") push_vec(L, b.rb.torque());
+  else if (k == "contact_force") push_vec(L, b.contact_force);
+  else if (k == "yaw") lua_pushnumber(L, yaw_pitch_roll(b.rb.orientation())[0]);
+  else if (k == "pitch") lua_pushnumber(L, yaw_pitch_roll(b.rb.orientation())[1]);
+  else if (k == "roll") lua_pushnumber(L, yaw_pitch_roll(b.rb.orientation())[2]);
+  else if (k == "mass") lua_pushnumber(L, b.rb.mass());
+  else if (k == "inertia") push_mat3(L, b.rb.inertia_world());
+  else if (k == "moments") push_vec(L, b.rb.moments());
+  else if (k == "cg") push_vec(L, b.cg_local);
+  else if (k == "id") lua_pushinteger(L, b.id);
+  else if (k == "kinetic") lua_pushnumber(L, b.rb.kinetic_energy());
+  else
+    fail("body has no field '" + k +
+         "' (fields: pos, vel, spin, orientation, force, torque, contact_force, pitch, roll, yaw, mass, inertia, moments, cg, id, kinetic)");
+  return 1;
+}
+
+int body_newindex(lua_State* L) {
+  LBody* h = check_body(L, 1, "body");
+  Body& b = h->w->bodies()[h->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "vel") b.rb.set_vel(check_vec(L, 3, "body.vel"));
+  else if (k == "spin") b.rb.set_spin(check_vec(L, 3, "body.spin"));
+  else if (k == "pos") b.rb.set_pos(check_vec(L, 3, "body.pos"));
+  else if (k == "orientation") b.rb.set_orientation(check_quat(L, 3, "body.orientation"));
+  else fail("body field '" + k + "' cannot be set (settable: pos, vel, spin, orientation)");
+  h->w->touch_bodies();
+  return 0;
+}
+
+int w_cable(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("cable"));
+  CableSpec s;
+  lua_getfield(L, 2, "body");
+  LBody* b = check_body(L, -1, "cable: body");
+  if (b->w != lw->w) fail("cable: the body belongs to another world");
+  s.body = static_cast<std::int32_t>(b->idx);
+  lua_pop(L, 1);
+  s.hitch = opt_vec(L, 2, "hitch", Vec3::Zero(), "cable");
+  s.anchor = opt_vec(L, 2, "anchor", Vec3::Zero(), "cable");
+  s.stiffness = opt_num(L, 2, "stiffness", 0);
+  s.speed = opt_num(L, 2, "speed", 0);
+  s.damping = opt_num(L, 2, "damping", 0);
+  const std::size_t idx = lw->w->add_cable(s);
+  push_child(L, kCableMT, 1, LCable{lw->w, idx});
+  return 1;
+}
+
+int cable_index(lua_State* L) {
+  auto* h = static_cast<LCable*>(luaL_testudata(L, 1, kCableMT));
+  if (!h) fail("expected a cable");
+  const Cable& c = h->w->cables()[h->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "force") push_vec(L, c.force);
+  else if (k == "tension") lua_pushnumber(L, c.tension);
+  else if (k == "length") lua_pushnumber(L, c.length);
+  else if (k == "rest") lua_pushnumber(L, c.rest);
+  else if (k == "taut") lua_pushboolean(L, c.tension > 0);
+  else if (k == "work") lua_pushnumber(L, c.work);
+  else if (k == "hitch") push_vec(L, c.hitch);
+  else if (k == "anchor") push_vec(L, c.anchor);
+  else if (k == "speed") lua_pushnumber(L, c.speed);
+  else if (k == "stiffness") lua_pushnumber(L, c.stiffness);
+  else if (k == "id") lua_pushinteger(L, c.id);
+  else fail("cable has no field '" + k + "' (fields: force, tension, length, rest, taut, work, hitch, anchor, speed, stiffness, id)");
+  return 1;
+}
+
+int cable_newindex(lua_State* L) {
+  auto* h = static_cast<LCable*>(luaL_testudata(L, 1, kCableMT));
+  if (!h) fail("expected a cable");
+  Cable& c = h->w->cables()[h->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "speed") {
+    if (lua_type(L, 3) != LUA_TNUMBER || !std::isfinite(lua_tonumber(L, 3))) fail("cable.speed must be a number (got " + describe(L, 3) + ")");
+    c.speed = lua_tonumber(L, 3);
+  } else {
+    fail("cable field '" + k + "' cannot be set (settable: speed)");
+  }
+  return 0;
+}
+
+int w_measure(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("measure"));
+  lua_getfield(L, 2, "mesh");
+  LMesh* m = check_mesh(L, -1, "measure: mesh");
+  if (m->w != lw->w) fail("measure: the mesh belongs to another world");
+  lua_pop(L, 1);
+  const std::size_t idx = lw->w->add_measure(static_cast<std::int32_t>(m->idx));
+  push_child(L, kMeasureMT, 1, LMeasure{lw->w, idx});
+  return 1;
+}
+
+int measure_index(lua_State* L) {
+  auto* h = static_cast<LMeasure*>(luaL_testudata(L, 1, kMeasureMT));
+  if (!h) fail("expected a measure");
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  const Measure& q = h->w->measure(h->idx);
+  if (k == "count") lua_pushinteger(L, static_cast<lua_Integer>(q.count));
+  else if (k == "mass") lua_pushnumber(L, q.mass);
+  else if (k == "volume") lua_pushnumber(L, q.volume);
+  else if (k == "ball_volume") lua_pushnumber(L, q.ball_volume);
+  else if (k == "seconds") lua_pushnumber(L, q.seconds);
+  else fail("measure has no field '" + k + "' (fields: count, mass, volume, ball_volume, seconds)");
+  return 1;
+}
+
+}  // namespace
+
+void open_body(lua_State* L, int) {
+  make_meta(L, kMeshMT, {{"__index", guarded<mesh_index>}, {"__newindex", guarded<mesh_newindex>}}, {});
+  make_meta(L, kBodyMT, {{"__index", guarded<body_index>}, {"__newindex", guarded<body_newindex>}}, {});
+  make_meta(L, kCableMT, {{"__index", guarded<cable_index>}, {"__newindex", guarded<cable_newindex>}}, {});
+  make_meta(L, kMeasureMT, {{"__index", guarded<measure_index>}}, {});
+  add_methods(L, kWorldMT,
+              {{"mesh", guarded<w_mesh>},
+               {"meshes", guarded<w_meshes>},
+               {"body", guarded<w_body>},
+               {"cable", guarded<w_cable>},
+               {"measure", guarded<w_measure>}});
+}
+
+}  // namespace scree::lua
