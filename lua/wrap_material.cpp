@@ -30,11 +30,8 @@ int w_material(lua_State* L) {
   return 1;
 }
 
-int w_contact(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("contact"));
-  World& w = *lw->w;
-  ContactSpec s;
+// between = { a, b }: the pair's two materials
+void contact_between(lua_State* L, World& w, ContactSpec& s) {
   lua_getfield(L, 2, "between");
   if (lua_rawlen(L, -1) != 2) fail("contact: between must list two materials (got " + std::to_string(lua_rawlen(L, -1)) + ")");
   lua_rawgeti(L, -1, 1);
@@ -43,8 +40,11 @@ int w_contact(lua_State* L) {
   lua_rawgeti(L, -1, 2);
   s.b = to_material(L, -1, w, "contact: between[2]");
   lua_pop(L, 2);
-  s.model = opt_str(L, 2, "model", "linear");
-  const auto& row = contact_models()[static_cast<std::size_t>(contact_model_index(s.model))];  // names the registered ones if unknown
+}
+
+// an option the model does not take is an error naming those it takes
+void check_model_takes(lua_State* L, const std::string& model) {
+  const auto& row = contact_models()[static_cast<std::size_t>(contact_model_index(model))];  // names the registered ones if unknown
   for (const char* k : {"kn", "ks", "friction", "damping", "restitution", "rolling", "unload_growth", "termination", "gamma"}) {
     if (!has(L, 2, k)) continue;
     bool takes = false;
@@ -53,8 +53,61 @@ int w_contact(lua_State* L) {
       takes = takes || prm.name == k;
       list += (list.empty() ? "" : ", ") + std::string(prm.name);
     }
-    if (!takes) fail("contact: model '" + s.model + "' does not take " + k + " (it takes: " + list + ")");
+    if (!takes) fail("contact: model '" + model + "' does not take " + k + " (it takes: " + list + ")");
   }
+}
+
+// a critical-damping ratio in [0, 1]
+double damping_ratio(lua_State* L, int idx, const char* what) {
+  if (lua_type(L, idx) != LUA_TNUMBER) fail(std::string("contact: damping ") + what + " must be a number (got " + describe(L, idx) + ")");
+  const double z = lua_tonumber(L, idx);
+  if (!(z >= 0 && z <= 1)) fail(std::string("contact: damping ") + what + " must be a critical-damping ratio in [0, 1] (got " + fmt_num(z) + ")");
+  return z;
+}
+
+// unknown keys of a damping table, named with the accepted ones
+void damping_keys(lua_State* L, int t, const char* what, const char* a, const char* b, const char* accepted) {
+  lua_pushnil(L);
+  while (lua_next(L, t)) {
+    const char* k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
+    if (std::strcmp(k, a) && (!b || std::strcmp(k, b)))
+      fail(std::string("contact: ") + what + ": unknown option '" + k + "' (accepted: " + accepted + ")");
+    lua_pop(L, 1);
+  }
+}
+
+// damping = { viscous = zeta } or { viscous = { normal = , shear = } }: the dashpot ratios
+void contact_damping(lua_State* L, ContactSpec& s) {
+  lua_getfield(L, 2, "damping");
+  if (!lua_isnil(L, -1)) {
+    const int d = lua_gettop(L);
+    damping_keys(L, d, "damping", "viscous", nullptr, "viscous");
+    lua_getfield(L, d, "viscous");
+    if (lua_type(L, -1) == LUA_TNUMBER) {
+      s.damping_normal = s.damping_shear = damping_ratio(L, -1, "viscous");
+    } else if (lua_type(L, -1) == LUA_TTABLE) {
+      const int v = lua_gettop(L);
+      damping_keys(L, v, "damping.viscous", "normal", "shear", "normal, shear");
+      lua_getfield(L, v, "normal");
+      if (!lua_isnil(L, -1)) s.damping_normal = damping_ratio(L, -1, "viscous.normal");
+      lua_getfield(L, v, "shear");
+      if (!lua_isnil(L, -1)) s.damping_shear = damping_ratio(L, -1, "viscous.shear");
+      lua_pop(L, 2);
+    } else if (!lua_isnil(L, -1)) {
+      fail("contact: damping.viscous must be a number or { normal = , shear = } (got " + describe(L, -1) + ")");
+    }
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+}
+
+int w_contact(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("contact"));
+  ContactSpec s;
+  contact_between(L, *lw->w, s);
+  s.model = opt_str(L, 2, "model", "linear");
+  check_model_takes(L, s.model);
   if (has(L, 2, "restitution")) s.restitution = opt_num(L, 2, "restitution", 1);
   s.rolling = opt_num(L, 2, "rolling", 0);
   if (has(L, 2, "unload_growth")) s.unload_growth = opt_num(L, 2, "unload_growth", 0);
@@ -68,44 +121,8 @@ int w_contact(lua_State* L) {
   if (has(L, 2, "kn")) s.kn = opt_num(L, 2, "kn", 0);
   if (has(L, 2, "ks")) s.ks = opt_num(L, 2, "ks", 0);
   if (has(L, 2, "friction")) s.friction = opt_num(L, 2, "friction", 0);
-  lua_getfield(L, 2, "damping");
-  if (!lua_isnil(L, -1)) {
-    const int d = lua_gettop(L);
-    lua_pushnil(L);
-    while (lua_next(L, d)) {
-      const char* k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
-      if (std::strcmp(k, "viscous") != 0) fail(std::string("contact: damping: unknown option '") + k + "' (accepted: viscous)");
-      lua_pop(L, 1);
-    }
-    lua_getfield(L, d, "viscous");
-    auto ratio = [&](int idx, const char* what) {
-      if (lua_type(L, idx) != LUA_TNUMBER) fail(std::string("contact: damping ") + what + " must be a number (got " + describe(L, idx) + ")");
-      const double z = lua_tonumber(L, idx);
-      if (!(z >= 0 && z <= 1)) fail(std::string("contact: damping ") + what + " must be a critical-damping ratio in [0, 1] (got " + fmt_num(z) + ")");
-      return z;
-    };
-    if (lua_type(L, -1) == LUA_TNUMBER) {
-      s.damping_normal = s.damping_shear = ratio(-1, "viscous");
-    } else if (lua_type(L, -1) == LUA_TTABLE) {
-      const int v = lua_gettop(L);
-      lua_pushnil(L);
-      while (lua_next(L, v)) {
-        const char* k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
-        if (std::strcmp(k, "normal") && std::strcmp(k, "shear")) fail(std::string("contact: damping.viscous: unknown option '") + k + "' (accepted: normal, shear)");
-        lua_pop(L, 1);
-      }
-      lua_getfield(L, v, "normal");
-      if (!lua_isnil(L, -1)) s.damping_normal = ratio(-1, "viscous.normal");
-      lua_getfield(L, v, "shear");
-      if (!lua_isnil(L, -1)) s.damping_shear = ratio(-1, "viscous.shear");
-      lua_pop(L, 2);
-    } else if (!lua_isnil(L, -1)) {
-      fail("contact: damping.viscous must be a number or { normal = , shear = } (got " + describe(L, -1) + ")");
-    }
-    lua_pop(L, 1);
-  }
-  lua_pop(L, 1);
-  w.set_contact(s);
+  contact_damping(L, s);
+  lw->w->set_contact(s);
   return 0;
 }
 
