@@ -161,6 +161,21 @@ void push_quat(lua_State* L, const Quat& q);
 Mat3 check_mat3(lua_State* L, int idx, const std::string& what);
 void push_mat3(lua_State* L, const Mat3& m);
 
+/// Call f(index) for each element of the list at idx, or once for a single value there; not for nil.
+template <class F>
+void each_value(lua_State* L, int idx, F&& f) {
+  idx = lua_absindex(L, idx);
+  if (lua_type(L, idx) == LUA_TTABLE) {
+    for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, idx)); ++i) {
+      lua_rawgeti(L, idx, i);
+      f(lua_gettop(L));
+      lua_pop(L, 1);
+    }
+  } else if (!lua_isnil(L, idx)) {
+    f(idx);
+  }
+}
+
 // ---------------------------------------------------------------- option tables
 
 /// Check an option table against its schema: unknown keys, types, ranges, required keys.

@@ -15,52 +15,63 @@ namespace scree::lua {
 
 namespace {
 
+// triangles = { {a, b, c}, ... }, times scale
+TriangleSoup lua_triangles(lua_State* L, double scale) {
+  TriangleSoup soup;
+  lua_getfield(L, 2, "triangles");
+  const auto n = static_cast<lua_Integer>(lua_rawlen(L, -1));
+  if (n == 0) fail("mesh: triangles is empty");
+  for (lua_Integer t = 1; t <= n; ++t) {
+    lua_rawgeti(L, -1, t);
+    if (lua_type(L, -1) != LUA_TTABLE || lua_rawlen(L, -1) != 3)
+      fail(strf("mesh: triangles[%lld] must be three corners { a, b, c } (got ", static_cast<long long>(t)) + describe(L, -1) + ")");
+    std::array<Vec3, 3> tri;
+    for (int c = 0; c < 3; ++c) {
+      lua_rawgeti(L, -1, c + 1);
+      tri[static_cast<std::size_t>(c)] = scale * check_vec(L, -1, strf("mesh: triangles[%lld][%d]", static_cast<long long>(t), c + 1));
+      lua_pop(L, 1);
+    }
+    soup.push_back(tri);
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  return soup;
+}
+
+// file = "name.stl": relative names are relative to the script's folder, then to the working directory
+TriangleSoup stl_file(lua_State* L, double scale, std::string& name) {
+  std::string path = opt_str(L, 2, "file", "");
+  if (g_ctx && !path.empty() && path[0] != '/') {
+    const std::filesystem::path near = std::filesystem::path(g_ctx->script_path).parent_path() / path;
+    if (std::filesystem::exists(near)) path = near.string();
+  }
+  TriangleSoup soup = read_stl(path, scale);
+  name = std::filesystem::path(path).filename().string();
+  return soup;
+}
+
+// what welding the triangles dropped or found wrong
+void log_mesh_repairs(const TriMesh& mesh, const std::string& name) {
+  if (mesh.dropped_degenerate > 0)
+    log_line(LogLevel::info, strf("mesh '%s': dropped %zu degenerate triangles", name.c_str(), mesh.dropped_degenerate));
+  if (mesh.nonmanifold_edges > 0)
+    log_line(LogLevel::warn, strf("mesh '%s': %zu non-manifold edges (shared by more than two triangles)", name.c_str(), mesh.nonmanifold_edges));
+  if (mesh.inconsistent_edges > 0)
+    log_line(LogLevel::warn, strf("mesh '%s': %zu edges where neighbouring triangles disagree on orientation", name.c_str(), mesh.inconsistent_edges));
+}
+
 int w_mesh(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   check_opts(L, 2, spec_of("mesh"));
-  World& w = *lw->w;
   const bool file = has(L, 2, "file"), tris = has(L, 2, "triangles");
   if (file == tris) fail("mesh: give file = \"name.stl\" or triangles = { {a, b, c}, ... } (one of them)");
   const double scale = opt_num(L, 2, "scale", 1.0);
-  TriangleSoup soup;
   MeshSpec s;
-  if (file) {
-    std::string path = opt_str(L, 2, "file", "");
-    // relative names are relative to the script's folder, then to the working directory
-    if (g_ctx && !path.empty() && path[0] != '/') {
-      const std::filesystem::path near = std::filesystem::path(g_ctx->script_path).parent_path() / path;
-      if (std::filesystem::exists(near)) path = near.string();
-    }
-    soup = read_stl(path, scale);
-    s.name = std::filesystem::path(path).filename().string();
-  } else {
-    lua_getfield(L, 2, "triangles");
-    const auto n = static_cast<lua_Integer>(lua_rawlen(L, -1));
-    if (n == 0) fail("mesh: triangles is empty");
-    for (lua_Integer t = 1; t <= n; ++t) {
-      lua_rawgeti(L, -1, t);
-      if (lua_type(L, -1) != LUA_TTABLE || lua_rawlen(L, -1) != 3)
-        fail(strf("mesh: triangles[%lld] must be three corners { a, b, c } (got ", static_cast<long long>(t)) + describe(L, -1) + ")");
-      std::array<Vec3, 3> tri;
-      for (int c = 0; c < 3; ++c) {
-        lua_rawgeti(L, -1, c + 1);
-        tri[static_cast<std::size_t>(c)] = scale * check_vec(L, -1, strf("mesh: triangles[%lld][%d]", static_cast<long long>(t), c + 1));
-        lua_pop(L, 1);
-      }
-      soup.push_back(tri);
-      lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
-  }
+  const TriangleSoup soup = file ? stl_file(L, scale, s.name) : lua_triangles(L, scale);
   auto mesh = std::make_shared<TriMesh>(make_mesh(soup));
-  if (mesh->dropped_degenerate > 0)
-    log_line(LogLevel::info, strf("mesh '%s': dropped %zu degenerate triangles", s.name.c_str(), mesh->dropped_degenerate));
-  if (mesh->nonmanifold_edges > 0)
-    log_line(LogLevel::warn, strf("mesh '%s': %zu non-manifold edges (shared by more than two triangles)", s.name.c_str(), mesh->nonmanifold_edges));
-  if (mesh->inconsistent_edges > 0)
-    log_line(LogLevel::warn, strf("mesh '%s': %zu edges where neighbouring triangles disagree on orientation", s.name.c_str(), mesh->inconsistent_edges));
+  log_mesh_repairs(*mesh, s.name);
   s.mesh = mesh;
-  s.material = opt_mat(L, 2, "material", w, 0, "mesh");
+  s.material = opt_mat(L, 2, "material", *lw->w, 0, "mesh");
   s.pos = opt_vec(L, 2, "pos", Vec3::Zero(), "mesh");
   if (has(L, 2, "orientation")) {
     lua_getfield(L, 2, "orientation");
@@ -73,8 +84,7 @@ int w_mesh(lua_State* L) {
   lua_getfield(L, 2, "contact");
   if (!lua_isnil(L, -1)) s.contact = lua_toboolean(L, -1);
   lua_pop(L, 1);
-  const std::size_t idx = w.add_mesh(s);
-  push_child(L, kMeshMT, 1, LMesh{lw->w, idx});
+  push_child(L, kMeshMT, 1, LMesh{lw->w, lw->w->add_mesh(s)});
   return 1;
 }
 
@@ -126,29 +136,50 @@ int mesh_newindex(lua_State* L) {
   return 0;
 }
 
-int w_body(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("body"));
-  World& w = *lw->w;
-  BodySpec s;
+// walls = a mesh or a list of meshes of this world
+void body_walls(lua_State* L, const World* w, BodySpec& s) {
   lua_getfield(L, 2, "walls");
   if (!lua_isnil(L, -1)) {
     if (luaL_testudata(L, -1, kMeshMT)) {
       LMesh* m = check_mesh(L, -1, "body: walls");
-      if (m->w != lw->w) fail("body: the mesh belongs to another world");
+      if (m->w != w) fail("body: the mesh belongs to another world");
       s.walls.push_back(static_cast<std::int32_t>(m->idx));
     } else {
       if (lua_type(L, -1) != LUA_TTABLE) fail("body: walls must be a mesh or a list of meshes (got " + describe(L, -1) + ")");
       for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++i) {
         lua_rawgeti(L, -1, i);
         LMesh* m = check_mesh(L, -1, strf("body: walls[%lld]", static_cast<long long>(i)));
-        if (m->w != lw->w) fail("body: the mesh belongs to another world");
+        if (m->w != w) fail("body: the mesh belongs to another world");
         s.walls.push_back(static_cast<std::int32_t>(m->idx));
         lua_pop(L, 1);
       }
     }
   }
   lua_pop(L, 1);
+}
+
+// lock = a degree of freedom or a list of them
+void body_locks(lua_State* L, Locks& locks) {
+  const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  lua_getfield(L, 2, "lock");
+  each_value(L, -1, [&](int idx) {
+    const std::string v = lua_type(L, idx) == LUA_TSTRING ? lua_tostring(L, idx) : "";
+    for (int k = 0; k < 6; ++k)
+      if (v == names[k]) {
+        (k < 3 ? locks.move : locks.turn)[static_cast<std::size_t>(k % 3)] = true;
+        return;
+      }
+    fail("body: lock names degrees of freedom: x, y, z (translation), roll, pitch, yaw (rotation about world x, y, z) (got " +
+         describe(L, idx) + ")");
+  });
+  lua_pop(L, 1);
+}
+
+int w_body(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("body"));
+  BodySpec s;
+  body_walls(L, lw->w, s);
   s.mass = opt_num(L, 2, "mass", 0);
   s.density = opt_num(L, 2, "density", 0);
   if (has(L, 2, "cg")) s.cg = opt_vec(L, 2, "cg", Vec3::Zero(), "body");
@@ -159,32 +190,8 @@ int w_body(lua_State* L) {
   }
   s.vel = opt_vec(L, 2, "vel", Vec3::Zero(), "body");
   s.spin = opt_vec(L, 2, "spin", Vec3::Zero(), "body");
-  lua_getfield(L, 2, "lock");
-  if (!lua_isnil(L, -1)) {
-    const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-    auto mark = [&](int idx) {
-      const std::string v = lua_type(L, idx) == LUA_TSTRING ? lua_tostring(L, idx) : "";
-      for (int k = 0; k < 6; ++k)
-        if (v == names[k]) {
-          (k < 3 ? s.locks.move : s.locks.turn)[static_cast<std::size_t>(k % 3)] = true;
-          return;
-        }
-      fail("body: lock names degrees of freedom: x, y, z (translation), roll, pitch, yaw (rotation about world x, y, z) (got " +
-           describe(L, idx) + ")");
-    };
-    if (lua_type(L, -1) == LUA_TTABLE) {
-      for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++i) {
-        lua_rawgeti(L, -1, i);
-        mark(-1);
-        lua_pop(L, 1);
-      }
-    } else {
-      mark(-1);
-    }
-  }
-  lua_pop(L, 1);
-  const std::size_t idx = w.add_body(s);
-  push_child(L, kBodyMT, 1, LBody{lw->w, idx});
+  body_locks(L, s.locks);
+  push_child(L, kBodyMT, 1, LBody{lw->w, lw->w->add_body(s)});
   return 1;
 }
 

@@ -30,7 +30,7 @@ int w_box(lua_State* L) {
   if (!((s.hi - s.lo).array() > 0).all()) fail("box: max must exceed min on every axis");
   s.material = opt_mat(L, 2, "material", *lw->w, 0, "box");
   lua_getfield(L, 2, "open");
-  auto mark = [&](int idx) {
+  each_value(L, -1, [&](int idx) {
     if (lua_type(L, idx) != LUA_TSTRING) fail("box: open must name faces: top, bottom, x-, x+, y-, y+ (got " + describe(L, idx) + ")");
     std::string f = lua_tostring(L, idx);
     if (f == "top") f = "z+";
@@ -41,16 +41,7 @@ int w_box(lua_State* L) {
         return;
       }
     fail("box: unknown face '" + f + "' (accepted: top, bottom, x-, x+, y-, y+)");
-  };
-  if (lua_type(L, -1) == LUA_TTABLE) {
-    for (lua_Integer i = 1; i <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++i) {
-      lua_rawgeti(L, -1, i);
-      mark(-1);
-      lua_pop(L, 1);
-    }
-  } else if (!lua_isnil(L, -1)) {
-    mark(-1);
-  }
+  });
   lua_pop(L, 1);
   const std::vector<std::size_t> planes = add_box(*lw->w, s);
   lua_createtable(L, static_cast<int>(planes.size()), 0);
