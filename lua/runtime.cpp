@@ -69,6 +69,15 @@ void push_group(lua_State* L, int world_idx, World* w, const std::vector<Handle>
   luaL_setmetatable(L, kGroupMT);
 }
 
+void push_clumps(lua_State* L, int world_idx, World* w, const std::vector<std::size_t>& ks) {
+  world_idx = lua_absindex(L, world_idx);
+  lua_createtable(L, static_cast<int>(ks.size()), 0);
+  for (std::size_t n = 0; n < ks.size(); ++n) {
+    push_child(L, kClumpMT, world_idx, LClump{w, ks[n]});
+    lua_rawseti(L, -2, static_cast<lua_Integer>(n + 1));
+  }
+}
+
 LMesh* check_mesh(lua_State* L, int idx, const std::string& what) {
   auto* m = static_cast<LMesh*>(luaL_testudata(L, idx, kMeshMT));
   if (!m) fail(what + " must be a mesh from w:mesh (got " + describe(L, idx) + ")");

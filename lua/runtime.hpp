@@ -144,6 +144,8 @@ LBall* check_ball(lua_State* L, int idx);
 void push_ball(lua_State* L, int world_idx, World* w, Handle h);
 /// A group: a sequence of ball handles with the group methods.
 void push_group(lua_State* L, int world_idx, World* w, const std::vector<Handle>& hs);
+/// A list of clump handles.
+void push_clumps(lua_State* L, int world_idx, World* w, const std::vector<std::size_t>& ks);
 LMesh* check_mesh(lua_State* L, int idx, const std::string& what);
 LBody* check_body(lua_State* L, int idx, const std::string& what);
 

@@ -14,45 +14,36 @@ namespace scree::lua {
 
 namespace {
 
-int w_clump_template(lua_State* L) {
-  LWorld* lw = check_world(L, 1);
-  check_opts(L, 2, spec_of("clump_template"));
-  ClumpTemplate t;
-  t.name = opt_str(L, 2, "name", "");
-  if (has(L, 2, "fill") == has(L, 2, "spheres")) fail("clump_template: give spheres = { ... } or fill = { mesh = m | file = ..., ... } (one of them)");
-  if (has(L, 2, "fill")) {
-    // spheres that fill a closed shape (a w:mesh, or an STL file read here)
-    lua_getfield(L, 2, "fill");
-    if (lua_type(L, -1) != LUA_TTABLE) fail("clump_template: fill must be a table { mesh = m | file = \"rock.stl\", count =, coverage =, resolution =, scale = }");
-    check_keys(L, -1, "clump_template: fill", {"mesh", "file", "scale", "count", "coverage", "resolution"});
-    std::shared_ptr<const TriMesh> mesh;
-    if (has(L, -1, "mesh")) {
-      lua_getfield(L, -1, "mesh");
-      LMesh* lm = check_mesh(L, -1, "clump_template: fill.mesh");
-      mesh = lm->w->meshes()[lm->idx].mesh;
-      lua_pop(L, 1);
-    } else if (has(L, -1, "file")) {
-      mesh = std::make_shared<TriMesh>(make_mesh(read_stl(opt_str(L, -1, "file", ""), opt_num(L, -1, "scale", 1.0))));
-    } else {
-      fail("clump_template: fill needs mesh = m or file = \"name.stl\"");
-    }
-    const int count = static_cast<int>(opt_num(L, -1, "count", 20));
-    const double coverage = opt_num(L, -1, "coverage", 0.95);
-    const int res = static_cast<int>(opt_num(L, -1, "resolution", 24));
+// fill = { mesh = m | file = "rock.stl", ... }: spheres that fill a closed shape (a w:mesh, or an STL file read here)
+std::shared_ptr<const TriMesh> fill_spheres(lua_State* L, ClumpTemplate& t) {
+  lua_getfield(L, 2, "fill");
+  if (lua_type(L, -1) != LUA_TTABLE) fail("clump_template: fill must be a table { mesh = m | file = \"rock.stl\", count =, coverage =, resolution =, scale = }");
+  check_keys(L, -1, "clump_template: fill", {"mesh", "file", "scale", "count", "coverage", "resolution"});
+  std::shared_ptr<const TriMesh> mesh;
+  if (has(L, -1, "mesh")) {
+    lua_getfield(L, -1, "mesh");
+    LMesh* lm = check_mesh(L, -1, "clump_template: fill.mesh");
+    mesh = lm->w->meshes()[lm->idx].mesh;
     lua_pop(L, 1);
-    try {
-      t.spheres = fill_mesh(*mesh, count, coverage, res);
-    } catch (const Error& e) {
-      fail(std::string(e.what()) + " (template '" + t.name + "')");
-    }
-    const std::size_t idx = lw->w->add_clump_template(t);
-    const ClumpTemplate& made = lw->w->clump_templates()[idx];
-    const double mv = mass_properties(*mesh).volume;
-    log_line(LogLevel::info, strf("clump template '%s': %zu spheres fill the shape; their union is %.1f %% of its volume (%.4g of %.4g m^3)",
-                                  t.name.c_str(), made.spheres.size(), 100 * made.props.volume / mv, made.props.volume, mv));
-    push_child(L, kTemplateMT, 1, LTemplate{lw->w, idx});
-    return 1;
+  } else if (has(L, -1, "file")) {
+    mesh = std::make_shared<TriMesh>(make_mesh(read_stl(opt_str(L, -1, "file", ""), opt_num(L, -1, "scale", 1.0))));
+  } else {
+    fail("clump_template: fill needs mesh = m or file = \"name.stl\"");
   }
+  const int count = static_cast<int>(opt_num(L, -1, "count", 20));
+  const double coverage = opt_num(L, -1, "coverage", 0.95);
+  const int res = static_cast<int>(opt_num(L, -1, "resolution", 24));
+  lua_pop(L, 1);
+  try {
+    t.spheres = fill_mesh(*mesh, count, coverage, res);
+  } catch (const Error& e) {
+    fail(std::string(e.what()) + " (template '" + t.name + "')");
+  }
+  return mesh;
+}
+
+// spheres = { {x, y, z, r}, ... }
+void sphere_list(lua_State* L, ClumpTemplate& t) {
   lua_getfield(L, 2, "spheres");
   const auto n = static_cast<lua_Integer>(lua_rawlen(L, -1));
   if (n == 0) fail("clump_template: spheres is empty: give { {x, y, z, r}, ... }");
@@ -71,7 +62,25 @@ int w_clump_template(lua_State* L) {
     lua_pop(L, 1);
   }
   lua_pop(L, 1);
+}
+
+int w_clump_template(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("clump_template"));
+  ClumpTemplate t;
+  t.name = opt_str(L, 2, "name", "");
+  if (has(L, 2, "fill") == has(L, 2, "spheres")) fail("clump_template: give spheres = { ... } or fill = { mesh = m | file = ..., ... } (one of them)");
+  if (!has(L, 2, "fill")) {
+    sphere_list(L, t);
+    push_child(L, kTemplateMT, 1, LTemplate{lw->w, lw->w->add_clump_template(t)});
+    return 1;
+  }
+  const std::shared_ptr<const TriMesh> mesh = fill_spheres(L, t);
   const std::size_t idx = lw->w->add_clump_template(t);
+  const ClumpTemplate& made = lw->w->clump_templates()[idx];
+  const double mv = mass_properties(*mesh).volume;
+  log_line(LogLevel::info, strf("clump template '%s': %zu spheres fill the shape; their union is %.1f %% of its volume (%.4g of %.4g m^3)",
+                                t.name.c_str(), made.spheres.size(), 100 * made.props.volume / mv, made.props.volume, mv));
   push_child(L, kTemplateMT, 1, LTemplate{lw->w, idx});
   return 1;
 }
@@ -190,12 +199,7 @@ int w_clumps(lua_State* L) {
     f.region = opt_region(L, 2, "clumps");
     f.tmpl = opt_template(L, 2, *lw->w, "clumps");
   }
-  const std::vector<std::size_t> ks = select_clumps(*lw->w, f);
-  lua_createtable(L, static_cast<int>(ks.size()), 0);
-  for (std::size_t n = 0; n < ks.size(); ++n) {
-    push_child(L, kClumpMT, 1, LClump{lw->w, ks[n]});
-    lua_rawseti(L, -2, static_cast<lua_Integer>(n + 1));
-  }
+  push_clumps(L, 1, lw->w, select_clumps(*lw->w, f));
   return 1;
 }
 
