@@ -1,3 +1,4 @@
+// open_scree: every domain's module (lua/wrap_*.cpp) and the plain values of the scree table.
 #include "lua/binding.hpp"
 
 #include <omp.h>
@@ -20,6 +21,25 @@ int l_help(lua_State* L) {
   return 1;
 }
 
+// scree.args: the --set values, typed (integer, number, boolean or string)
+void push_args(lua_State* L, const RunContext* ctx) {
+  lua_newtable(L);
+  if (!ctx) return;
+  for (const auto& [k, v] : ctx->args) {
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    if (!v.empty() && end && *end == '\0') {
+      if (std::floor(d) == d && std::abs(d) < 9e15) lua_pushinteger(L, static_cast<lua_Integer>(d));
+      else lua_pushnumber(L, d);
+    } else if (v == "true" || v == "false") {
+      lua_pushboolean(L, v == "true");
+    } else {
+      lua_pushstring(L, v.c_str());
+    }
+    lua_setfield(L, -2, k.c_str());
+  }
+}
+
 }  // namespace
 
 void open_scree(lua_State* L, RunContext* ctx) {
@@ -40,22 +60,7 @@ void open_scree(lua_State* L, RunContext* ctx) {
   add_functions(L, lib, {{"help", guarded<l_help>}});
   lua_pushstring(L, SCREE_VERSION);
   lua_setfield(L, -2, "version");
-  lua_newtable(L);
-  if (ctx) {
-    for (const auto& [k, v] : ctx->args) {
-      char* end = nullptr;
-      const double d = std::strtod(v.c_str(), &end);
-      if (!v.empty() && end && *end == '\0') {
-        if (std::floor(d) == d && std::abs(d) < 9e15) lua_pushinteger(L, static_cast<lua_Integer>(d));
-        else lua_pushnumber(L, d);
-      } else if (v == "true" || v == "false") {
-        lua_pushboolean(L, v == "true");
-      } else {
-        lua_pushstring(L, v.c_str());
-      }
-      lua_setfield(L, -2, k.c_str());
-    }
-  }
+  push_args(L, ctx);
   lua_setfield(L, -2, "args");
   lua_pushstring(L, ctx ? ctx->out_dir.c_str() : "out");
   lua_setfield(L, -2, "out");

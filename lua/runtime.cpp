@@ -211,6 +211,41 @@ void push_mat3(lua_State* L, const Mat3& m) {
 
 // ---------------------------------------------------------------- option tables
 
+namespace {
+// whether the value on top has the option's type; `want` names the type for the message
+bool type_ok(lua_State* L, OptType type, std::string& want) {
+  const int t = lua_type(L, -1);
+  switch (type) {
+    case OptType::number: want = "a number"; return t == LUA_TNUMBER;
+    case OptType::integer: want = "an integer"; return t == LUA_TNUMBER && std::floor(lua_tonumber(L, -1)) == lua_tonumber(L, -1);
+    case OptType::string: want = "a string"; return t == LUA_TSTRING;
+    case OptType::boolean: want = "true or false"; return t == LUA_TBOOLEAN;
+    case OptType::table: want = "a table"; return t == LUA_TTABLE;
+    case OptType::function: want = "a function"; return t == LUA_TFUNCTION;
+    case OptType::vec3: {
+      Vec3 v;
+      want = "a vector {x, y, z}";
+      return to_vec(L, -1, v);
+    }
+    case OptType::material: want = "a material or material name"; return t == LUA_TSTRING || luaL_testudata(L, -1, kMatMT);
+    case OptType::number_or_auto:
+      want = "a number or \"auto\"";
+      return t == LUA_TNUMBER || (t == LUA_TSTRING && std::strcmp(lua_tostring(L, -1), "auto") == 0);
+    case OptType::any: break;
+  }
+  return true;
+}
+
+// the bound a number breaks ("> 0", "<= 1"), or "" within the option's range
+std::string range_rule(const OptSpec& o, double v) {
+  const bool below = o.lo_open ? !(v > o.lo) : !(v >= o.lo);
+  const bool above = o.hi_open ? !(v < o.hi) : !(v <= o.hi);
+  if (below) return std::string(o.lo_open ? "> " : ">= ") + fmt_num(o.lo);
+  if (above) return std::string(o.hi_open ? "< " : "<= ") + fmt_num(o.hi);
+  return "";
+}
+}  // namespace
+
 void check_opts(lua_State* L, int idx, const CallSpec& spec) {
   idx = lua_absindex(L, idx);
   const std::string call(spec.name);
@@ -231,45 +266,16 @@ void check_opts(lua_State* L, int idx, const CallSpec& spec) {
       lua_pop(L, 2);
       fail(call + ": unknown option '" + key + "' (accepted: " + accepted + ")");
     }
-    const int t = lua_type(L, -1);
-    bool ok = true;
     std::string want;
-    switch (o->type) {
-      case OptType::number: ok = t == LUA_TNUMBER; want = "a number"; break;
-      case OptType::integer:
-        ok = t == LUA_TNUMBER && std::floor(lua_tonumber(L, -1)) == lua_tonumber(L, -1);
-        want = "an integer";
-        break;
-      case OptType::string: ok = t == LUA_TSTRING; want = "a string"; break;
-      case OptType::boolean: ok = t == LUA_TBOOLEAN; want = "true or false"; break;
-      case OptType::table: ok = t == LUA_TTABLE; want = "a table"; break;
-      case OptType::function: ok = t == LUA_TFUNCTION; want = "a function"; break;
-      case OptType::vec3: {
-        Vec3 v;
-        ok = to_vec(L, -1, v);
-        want = "a vector {x, y, z}";
-        break;
-      }
-      case OptType::material: ok = t == LUA_TSTRING || luaL_testudata(L, -1, kMatMT); want = "a material or material name"; break;
-      case OptType::number_or_auto:
-        ok = t == LUA_TNUMBER || (t == LUA_TSTRING && std::strcmp(lua_tostring(L, -1), "auto") == 0);
-        want = "a number or \"auto\"";
-        break;
-      case OptType::any: break;
-    }
-    if (!ok) {
+    if (!type_ok(L, o->type, want)) {
       const std::string got = describe(L, -1);
       lua_pop(L, 2);
       fail(call + ": " + key + " must be " + want + " (got " + got + ")");
     }
-    if (t == LUA_TNUMBER && (o->type == OptType::number || o->type == OptType::integer || o->type == OptType::number_or_auto)) {
+    if (lua_type(L, -1) == LUA_TNUMBER && (o->type == OptType::number || o->type == OptType::integer || o->type == OptType::number_or_auto)) {
       const double v = lua_tonumber(L, -1);
-      const bool below = o->lo_open ? !(v > o->lo) : !(v >= o->lo);
-      const bool above = o->hi_open ? !(v < o->hi) : !(v <= o->hi);
-      if (below || above) {
-        std::string rule;
-        if (below) rule = std::string(o->lo_open ? "> " : ">= ") + fmt_num(o->lo);
-        else rule = std::string(o->hi_open ? "< " : "<= ") + fmt_num(o->hi);
+      const std::string rule = range_rule(*o, v);
+      if (!rule.empty()) {
         lua_pop(L, 2);
         fail(call + ": " + key + " must be " + rule + " (got " + fmt_num(v) + ")");
       }
