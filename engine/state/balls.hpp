@@ -13,7 +13,7 @@ namespace scree {
 enum FieldFlags : unsigned {
   kFieldFrame = 1u << 0,     ///< written into /frames/<k>
   kFieldLuaRead = 1u << 1,   ///< readable as a ball property from Lua
-  kFieldLuaWrite = 1u << 2,  ///< writable from Lua
+  kFieldLuaWrite = 1u << 2,  ///< writable from Lua (Vec3 states; radius through set_ball_radius)
 };
 
 // X(name, type, components, unit, flags, doc)
