@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "engine/core/log.hpp"
+#include "engine/io/frames.hpp"
 
 namespace scree::lua {
 

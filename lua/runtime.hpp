@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "engine/core/error.hpp"
-#include "engine/io/frames.hpp"
 #include "engine/query/select.hpp"
 #include "engine/world.hpp"
 #include "lua/binding.hpp"

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "engine/io/frames.hpp"
 #include "lua/runtime.hpp"
 
 namespace scree::lua {
