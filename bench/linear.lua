@@ -69,7 +69,7 @@ end
 local loop = scree.clock() - t0
 local t = w:timers()
 local parts = {}
-for _, k in ipairs{ "edits", "integrate_positions", "neighbors", "contact_forces", "gather", "mesh_contacts", "integrate_velocities", "checks", "callbacks" } do
+for _, k in ipairs{ "edits", "move_walls", "integrate_positions", "place_members", "neighbors", "pair_forces", "wall_forces", "mesh_forces", "bonds", "loads", "local_damping", "integrate_velocities", "checks", "callbacks" } do
   parts[#parts + 1] = string.format("%s %.0f%%", k, 100 * t[k] / loop)
 end
 print("Phases: " .. table.concat(parts, " "))

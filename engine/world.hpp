@@ -10,52 +10,34 @@
 #include <string>
 #include <vector>
 
-#include "engine/collision/neighbors.hpp"
-#include "engine/contact/bond.hpp"
+#include "engine/collision/pair_contacts.hpp"
+#include "engine/contact/bond_store.hpp"
 #include "engine/contact/frame.hpp"
+#include "engine/core/energy.hpp"
+#include "engine/core/scheduler.hpp"
 #include "engine/core/timer.hpp"
 #include "engine/core/types.hpp"
-#include "engine/dynamics/clump.hpp"
-#include "engine/dynamics/rigid_body.hpp"
+#include "engine/dynamics/bodies.hpp"
+#include "engine/dynamics/clump_store.hpp"
 #include "engine/io/checkpoint.hpp"
-#include "engine/state/balls.hpp"
+#include "engine/state/ball_store.hpp"
 #include "engine/state/materials.hpp"
-#include "engine/state/walls.hpp"
-#include "engine/walls/mesh_wall.hpp"
+#include "engine/walls/mesh_contacts.hpp"
+#include "engine/walls/plane_contacts.hpp"
 
 namespace scree {
-
-/// An allocator whose construct() default-initialises: Eigen vectors stay uninitialised, so the
-/// pages of a large buffer are only mapped where something is written.
-template <class T>
-struct NoInitAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = NoInitAllocator<U>;
-  };
-  NoInitAllocator() = default;
-  template <class U>
-  NoInitAllocator(const NoInitAllocator<U>&) {}
-  template <class U>
-  void construct(U* p) {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... A>
-  void construct(U* p, A&&... a) {
-    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
-  }
-};
 
 /// Options of scree.world{...}.
 struct WorldOptions {
   Vec3 gravity{0, 0, -9.81};
-  bool dt_auto = true;       ///< dt = safety * critical step
   double dt = 0;             ///< fixed step when !dt_auto, s
   double safety = 0.8;       ///< safety factor on the critical step
   std::uint64_t seed = 1;    ///< seed of the world's random generator
   double skin = -1;          ///< Verlet skin, m; < 0: 0.1 x the mean ball diameter at the first build
   double max_overlap = 0.5;  ///< stop when an overlap exceeds this fraction of the smaller radius
+  bool dt_auto = true;       ///< dt = safety * critical step
   bool energy = false;       ///< track the dissipated-energy terms from step 0
+  std::uint8_t unused[6] = {};  ///< explicit padding: checkpoints and the state hash read every byte
 };
 
 /// Arguments of w:ball{...}.
@@ -92,16 +74,6 @@ struct BodySpec {
   Locks locks;
 };
 
-/// A body in the world: a rigid body plus the meshes it carries.
-struct Body {
-  RigidBody rb;
-  Vec3 cg_local = Vec3::Zero();  ///< centre of gravity in the reference (mesh) frame
-  std::vector<std::int32_t> walls;
-  std::int64_t id = 0;
-  Vec3 contact_force = Vec3::Zero(), contact_torque = Vec3::Zero();  ///< from the balls, last step
-  Vec3 to_world(const Vec3& x_local) const { return rb.pos() + rb.orientation() * (x_local - cg_local); }
-};
-
 /// Arguments of w:clump{...}.
 struct ClumpSpec {
   std::int32_t tmpl = -1;               ///< template index
@@ -111,18 +83,6 @@ struct ClumpSpec {
   Vec3 vel = Vec3::Zero();
   Vec3 spin = Vec3::Zero();             ///< world frame, rad/s
   double scale = 1;                     ///< the template's lengths times this
-};
-
-/// A clump in the world: a rigid body whose member spheres are ordinary ball rows (owner = its
-/// index). Collision sees the members; their forces reduce onto the clump.
-struct Clump {
-  RigidBody rb;
-  std::int32_t tmpl = -1;
-  std::vector<std::int32_t> slots;  ///< member ball slots (stable across reorders)
-  std::vector<Vec3> local;          ///< member centres relative to the centroid, template frame
-  std::int64_t id = 0;
-  Vec3 unbalanced = Vec3::Zero();   ///< resultant of contacts and weight in the last step (no damping), N
-  bool alive() const { return !slots.empty(); }  ///< false once deleted
 };
 
 /// Arguments of w:cable{...}.
@@ -135,18 +95,6 @@ struct CableSpec {
   double damping = 0;          ///< critical-damping ratio zeta of a dashpot beside the spring (with the body's mass)
 };
 
-/// The energy budget (w:energy()). friction, damping and boundary accumulate from the moment
-/// tracking started; kinetic + gravity + strain + friction + damping - boundary stays constant.
-struct Energy {
-  double kinetic = 0;   ///< translational + rotational, J
-  double gravity = 0;   ///< potential -m g.x, J (zero at the origin)
-  double strain = 0;    ///< elastic energy stored in contact springs, J
-  double friction = 0;  ///< dissipated by Coulomb slip, J
-  double damping = 0;   ///< dissipated by dashpots and local damping, J
-  double boundary = 0;  ///< work done on the system by moving walls and reeling cables, J
-  bool tracking = false;
-};
-
 /// What limits the automatic time step.
 struct CriticalStep {
   double dt = kInf;            ///< critical step without the safety factor, s
@@ -157,12 +105,6 @@ struct CriticalStep {
   double stiffness = 0;        ///< that contact's stiffness, N/m
   std::int32_t body = -1;      ///< limited by the cables of this body instead
   std::int64_t bond = -1;      ///< limited by this bond (its stiffness added to the pair's contact)
-};
-
-/// A callback schedule: every `steps` steps, or every `time` seconds of simulated time.
-struct Schedule {
-  std::int64_t steps = 0;
-  double time = 0;
 };
 
 /// The simulated world.
@@ -184,7 +126,7 @@ class World {
   /// The handle of the ball in a row.
   Handle handle_of_row(std::size_t row) const;
   /// The current handle of a slot (e.g. a clump member's).
-  Handle handle_of_slot(std::int32_t slot) const { return Handle{slot, gen_of_slot_[static_cast<std::size_t>(slot)]}; }
+  Handle handle_of_slot(std::int32_t slot) const { return balls_.handle_of_slot(slot); }
   /// Remove a ball at the start of the next step.
   void delete_ball(Handle h);
   /// A ball's share of mass: its own for a free ball; for a clump member the clump's (union) mass
@@ -204,15 +146,15 @@ class World {
 
   // walls
   std::size_t add_plane(const Vec3& point, const Vec3& normal, std::int32_t material, const Vec3& vel = Vec3::Zero());
-  std::vector<Plane>& planes() { return planes_; }
-  const std::vector<Plane>& planes() const { return planes_; }
+  std::vector<Plane>& planes() { return pw_.planes; }
+  const std::vector<Plane>& planes() const { return pw_.planes; }
 
   // clumps
   std::size_t add_clump_template(const ClumpTemplate& t);
   std::size_t add_clump(const ClumpSpec& spec);
-  const std::vector<ClumpTemplate>& clump_templates() const { return templates_; }
-  std::vector<Clump>& clumps() { return clumps_; }
-  const std::vector<Clump>& clumps() const { return clumps_; }
+  const std::vector<ClumpTemplate>& clump_templates() const { return cl_.templates; }
+  std::vector<Clump>& clumps() { return cl_.clumps; }
+  const std::vector<Clump>& clumps() const { return cl_.clumps; }
   /// Call after writing a clump's state directly: moves its members.
   void touch_clumps();
   /// Remove a clump and its members at the start of the next step (its index stays taken).
@@ -225,24 +167,24 @@ class World {
   /// bonded yet; returns the number of new bonds.
   std::size_t bond_all(const BondSpec& spec, const std::vector<Handle>* group = nullptr);
   /// The intact bonds, in ascending id.
-  const std::vector<Bond>& bonds() const { return bonds_; }
+  const std::vector<Bond>& bonds() const { return bd_.bonds; }
   /// An intact bond by id, or nullptr when it broke or was removed with a ball.
   const Bond* find_bond(std::int64_t id) const;
-  const std::vector<BondBreak>& bond_breaks() const { return bond_breaks_; }
+  const std::vector<BondBreak>& bond_breaks() const { return bd_.breaks; }
   /// Strain energy released by broken bonds since energy tracking started, J (in Energy::damping).
-  double bond_energy_released() const { return bond_released_; }
+  double bond_energy_released() const { return bd_.released; }
 
   // meshes, bodies, cables, measures
   std::size_t add_mesh(const MeshSpec& spec);
   std::size_t add_body(const BodySpec& spec);
   std::size_t add_cable(const CableSpec& spec);
   std::size_t add_measure(std::int32_t mesh);
-  std::vector<MeshWall>& meshes() { return meshes_; }
-  const std::vector<MeshWall>& meshes() const { return meshes_; }
-  std::vector<Body>& bodies() { return bodies_; }
-  const std::vector<Body>& bodies() const { return bodies_; }
-  std::vector<Cable>& cables() { return cables_; }
-  const std::vector<Cable>& cables() const { return cables_; }
+  std::vector<MeshWall>& meshes() { return bo_.meshes; }
+  const std::vector<MeshWall>& meshes() const { return bo_.meshes; }
+  std::vector<Body>& bodies() { return bo_.bodies; }
+  const std::vector<Body>& bodies() const { return bo_.bodies; }
+  std::vector<Cable>& cables() { return bo_.cables; }
+  const std::vector<Cable>& cables() const { return bo_.cables; }
   /// A measure, evaluated now if the state moved on since its last evaluation.
   const Measure& measure(std::size_t k);
   /// Call after writing a body's state directly.
@@ -252,7 +194,7 @@ class World {
     sync_meshes();
   }
   /// Number of touching ball-mesh contacts.
-  std::size_t mesh_contact_count() const { return mesh_contacts_.size(); }
+  std::size_t mesh_contact_count() const { return mc_.contacts.size(); }
 
   // time stepping
   /// Advance one step.
@@ -293,12 +235,12 @@ class World {
   std::size_t contact_count() const;
   /// Number of touching ball-ball contacts.
   std::size_t ball_contact_count() const;
-  std::size_t pair_count() const { return pairs_.size(); }
+  std::size_t pair_count() const { return pc_.list.size(); }
   std::int64_t neighbor_builds() const { return builds_; }
   const PhaseTimes& phase_times() const { return times_; }
   double skin() const { return skin_; }
   std::mt19937_64& rng() { return rng_; }
-  std::int64_t next_id() { return next_id_++; }
+  std::int64_t next_id() { return balls_.take_id(); }
 
   /// Hash of the state bits (positions, velocities, spins, forces, histories) for determinism tests.
   std::uint64_t state_hash() const;
@@ -313,84 +255,67 @@ class World {
   static std::unique_ptr<World> restore(const std::string& path, const io::SceneTags* expect = nullptr);
 
  private:
+  // the phases of a step, in order (docs/architecture.md, "One time step")
   void apply_edits();
+  void refresh_forces();
+  void move_walls(double dt);
+  void integrate_positions(double dt);
+  void place_members();
   void update_neighbors(bool force);
-  void compute_forces(double dt_history);
-  void integrate_first_half(double dt);
-  void integrate_second_half(double dt);
+  void pair_forces(double dt_history);
+  void wall_forces(double dt_history);
+  void mesh_forces(double dt_history);
+  void bond_forces(double dt_history);
+  void body_and_clump_loads(double dt_history);
+  void local_damping(double dt_history);
+  void integrate_velocities(double dt);
   void check_state();
-  void run_callbacks();
   void recompute_dt();
+  /// The one run loop behind run_steps, run_time and solve.
+  struct Until {
+    std::int64_t steps = -1;  ///< >= 0: this many steps
+    double time = -1;         ///< >= 0: until the simulated time reaches this
+    double ratio = 0;         ///< > 0: until the unbalanced-force ratio falls below it (checked every 10 steps)
+    std::int64_t max_steps = 0;
+  };
+  std::int64_t advance(const Until& until);
   // meshes, bodies and cables (world_bodies.cpp)
   void sync_meshes();
-  void move_meshes_and_bodies(double dt);
-  void finish_bodies(double dt);
   void build_mesh_candidates();
-  void mesh_forces(double dt_history);
+  void mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out);
   void body_loads(double dt_history);
   double mesh_displacement() const;
   // bonds (world_bonds.cpp)
-  void bond_forces(double dt_history);
   void remove_dead_bonds();
   void bond_critical_step(CriticalStep& best, const std::vector<double>& kn_max, const std::vector<double>& ks_max,
                           const std::vector<double>& damp_n, const std::vector<double>& damp_s) const;
   double bond_strain() const;
   // clumps (world_clumps.cpp)
-  double move_clumps(double dt, bool first_half);
   void place_members(Clump& c, bool positions);
   void clump_loads();
   void clump_damping(double dt_history);
-  // checkpoints (world_checkpoint.cpp)
+  // checkpoints (world_checkpoint.cpp): the concatenation of every system's own save
   void save_state(std::vector<unsigned char>& out) const;
   void load_state(const std::vector<unsigned char>& in, const std::string& what);
 
   WorldOptions opt_;
   MaterialTable mats_;
-  Balls balls_;
-  std::vector<Plane> planes_;
-
-  // handles: slot -> row, generation, and what happened to deleted balls
-  std::vector<std::int32_t> row_of_slot_;
-  std::vector<std::uint32_t> gen_of_slot_;
-  std::vector<std::int64_t> deleted_id_, deleted_step_;
-  std::vector<std::int32_t> free_slots_;
-  std::vector<std::int32_t> pending_delete_;  // slots
-
-  // ball-ball contacts: neighbour list, per-pair history and per-pair results
-  CellGrid grid_;
-  PairList pairs_;
-  std::vector<ContactHistory> hist_;
-  std::vector<std::uint8_t> touch_;
-  std::vector<Vec3, NoInitAllocator<Vec3>> pf_, ptj_;  // per pair: force on i, torque on j (cross pairs only)
-  std::vector<double> row_fn_;  // per ball: sum of |normal force| of its pairs as i and its walls
-  std::size_t split_ = 0;       // first row of the upper half (see compute_forces)
-  std::vector<std::uint32_t> row_cost_;  // prefix sums of the estimated pair work per row
-  std::vector<double> pe_strain_, pe_damp_, pe_fric_;
-  // ball-wall contacts, in rows by ball
-  std::vector<std::int32_t> wstart_, wplane_;
-  std::vector<ContactHistory> whist_;
-  std::vector<std::uint8_t> wtouch_;
-  std::vector<double> we_strain_, we_damp_, we_fric_, we_bound_;
-  std::vector<Vec3> wf_;  // force on the ball of each wall contact
+  // the systems, each owning its data and its save/load
+  BallStore balls_;      // ball rows and handles
+  PairContacts pc_;      // neighbour list and ball-ball contacts
+  PlaneContacts pw_;     // planes and ball-plane contacts
+  MeshContacts mc_;      // ball-mesh contacts
+  BondStore bd_;         // bonds
+  ClumpStore cl_;        // clump templates and clumps
+  BodyStore bo_;         // meshes, bodies, cables, measures
+  EnergyLedger ledger_;  // accumulated energy terms
+  Scheduler sched_;      // w:every callbacks (not saved)
   // local damping force of the last evaluation (only when some material uses it)
   std::vector<Vec3> fdamp_, tdamp_;
   bool any_local_damping_ = false;
 
-  std::vector<std::int64_t> old_ids_;  // ball ids by row at the last build
-  // the previous build's lists, kept to carry histories over (and reuse their memory)
-  PairList old_pairs_;
-  std::vector<ContactHistory> old_hist_, old_whist_;
-  std::vector<std::uint8_t> old_touch_, old_wtouch_;
-  std::vector<std::int32_t> old_wstart_, old_wplane_;
-  struct KeyedHistory {
-    std::uint64_t key;
-    ContactHistory h;
-    ContactAux aux;
-  };
-  // extra per-contact history (walton_braun's largest overlap), only while some pair needs it
-  bool need_aux_ = false;
-  std::vector<ContactAux> aux_, old_aux_, waux_, old_waux_;
-  std::vector<KeyedHistory> keyed_, keyed_wall_;
+  // the step's own state
+  bool need_aux_ = false;  // some pair's model keeps extra per-contact history
   double skin_ = -1;
   bool list_valid_ = false;
   bool forces_valid_ = false;
@@ -399,69 +324,11 @@ class World {
   double time_ = 0;
   std::int64_t step_ = 0;
   std::int64_t builds_ = 0;
-  std::int64_t next_id_ = 1;
   std::int64_t next_wall_id_ = 1;
   double max_rel_overlap_ = 0;
-  double max_disp2_ = 0;          // largest squared displacement since the last build (from the drift)
-  std::size_t first_bad_ = 0;     // first row with a non-finite state, or n
-
-  // bonds, in ascending id; loads of the last evaluation (per bond) and the break log
-  std::vector<Bond> bonds_;
-  struct BondLoad {
-    Vec3 f, ta, tb;
-    bool broke;
-  };
-  std::vector<BondLoad> bond_load_;
-  std::vector<BondBreak> bond_breaks_;
-  std::int64_t next_bond_id_ = 1;
-  double bond_released_ = 0;
-
-  std::vector<ClumpTemplate> templates_;
-  std::vector<Clump> clumps_;
-  // meshes, bodies, cables, measures
-  std::vector<MeshWall> meshes_;
-  std::vector<Body> bodies_;
-  std::vector<Cable> cables_;
-  std::vector<Measure> measures_;
-  struct MeshCandidate {
-    std::int32_t mesh, tri;
-  };
-  std::vector<std::int32_t> mcstart_;        // per ball row: CSR into mcand_ (empty when no meshes)
-  std::vector<MeshCandidate> mcand_;
-  std::vector<std::int32_t> mrows_;          // rows that have candidates
-  struct MeshContact {
-    std::int32_t row, slot;
-    std::uint32_t gen;
-    std::int32_t mesh;
-    std::uint32_t feature;                   // kind << 30 | index
-    Vec3 n;
-    ContactHistory h;
-    ContactAux aux;
-  };
-  std::vector<MeshContact> mesh_contacts_, old_mesh_contacts_;
-  struct MeshLoad {  // what a ball-mesh contact puts on its wall, and its energy terms
-    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-    double strain = 0, damping = 0, friction = 0, boundary = 0;
-  };
-  struct MeshBlock {  // the contacts of a block of rows, found in parallel, reduced in order
-    std::vector<MeshContact> contacts;
-    std::vector<MeshLoad> loads;
-    double max_rel = 0;
-  };
-  std::vector<MeshBlock> mesh_blocks_;
-  void mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out);
-  double mesh_strain_ = 0, cable_strain_ = 0;
-
-  Energy acc_;  // accumulated terms
+  double max_disp2_ = 0;       // largest squared displacement since the last build (from the drift)
+  std::size_t first_bad_ = 0;  // first row with a non-finite state, or n
   std::mt19937_64 rng_;
-
-  struct Callback {
-    Schedule when;
-    std::function<void()> fn;
-    std::int64_t next_step = 0;
-    double next_time = 0;
-  };
-  std::vector<Callback> callbacks_;
   PhaseTimes times_;
 };
 

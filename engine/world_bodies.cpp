@@ -50,30 +50,30 @@ std::size_t World::add_mesh(const MeshSpec& s) {
   for (const Vec3& v : s.mesh->verts) m.reach = std::max(m.reach, (v - m.pivot_local).norm());
   m.pivot0 = m.pivot;
   m.rot0 = m.rot;
-  meshes_.push_back(std::move(m));
+  bo_.meshes.push_back(std::move(m));
   list_valid_ = false;
   forces_valid_ = false;
   dt_dirty_ = true;
-  return meshes_.size() - 1;
+  return bo_.meshes.size() - 1;
 }
 
 std::size_t World::add_body(const BodySpec& s) {
   Body b;
-  b.id = static_cast<std::int64_t>(bodies_.size()) + 1;
+  b.id = static_cast<std::int64_t>(bo_.bodies.size()) + 1;
   Quat frame = Quat::Identity();
   Vec3 origin_world = Vec3::Zero();  // where the reference frame's origin is now
   for (std::int32_t wi : s.walls) {
-    if (wi < 0 || static_cast<std::size_t>(wi) >= meshes_.size()) throw Error("body: unknown wall");
-    if (meshes_[static_cast<std::size_t>(wi)].body >= 0)
-      throw Error(strf("body: mesh wall %lld already belongs to body %d", static_cast<long long>(meshes_[static_cast<std::size_t>(wi)].id),
-                       meshes_[static_cast<std::size_t>(wi)].body + 1));
+    if (wi < 0 || static_cast<std::size_t>(wi) >= bo_.meshes.size()) throw Error("body: unknown wall");
+    if (bo_.meshes[static_cast<std::size_t>(wi)].body >= 0)
+      throw Error(strf("body: mesh wall %lld already belongs to body %d", static_cast<long long>(bo_.meshes[static_cast<std::size_t>(wi)].id),
+                       bo_.meshes[static_cast<std::size_t>(wi)].body + 1));
   }
   if (!s.walls.empty()) {
-    const MeshWall& m0 = meshes_[static_cast<std::size_t>(s.walls[0])];
+    const MeshWall& m0 = bo_.meshes[static_cast<std::size_t>(s.walls[0])];
     frame = Quat(m0.rot).normalized();
     origin_world = m0.to_world(Vec3::Zero());
     for (std::int32_t wi : s.walls) {
-      const MeshWall& m = meshes_[static_cast<std::size_t>(wi)];
+      const MeshWall& m = bo_.meshes[static_cast<std::size_t>(wi)];
       if ((m.rot - m0.rot).norm() > 1e-12 || (m.to_world(Vec3::Zero()) - origin_world).norm() > 1e-12)
         throw Error("body: its meshes must share one frame (give them the same pos and orientation)");
     }
@@ -91,7 +91,7 @@ std::size_t World::add_body(const BodySpec& s) {
     Vec3 first = Vec3::Zero();
     Mat3 about_origin = Mat3::Zero();  // per unit density
     for (std::int32_t wi : s.walls) {
-      const MeshWall& m = meshes_[static_cast<std::size_t>(wi)];
+      const MeshWall& m = bo_.meshes[static_cast<std::size_t>(wi)];
       MassProperties mp;
       try {
         mp = mass_properties(*m.mesh);
@@ -116,27 +116,27 @@ std::size_t World::add_body(const BodySpec& s) {
   b.rb.set_vel(s.vel);
   b.rb.set_spin(s.spin);
   b.walls = s.walls;
-  const auto bi = static_cast<std::int32_t>(bodies_.size());
+  const auto bi = static_cast<std::int32_t>(bo_.bodies.size());
   for (std::int32_t wi : s.walls) {
-    MeshWall& m = meshes_[static_cast<std::size_t>(wi)];
+    MeshWall& m = bo_.meshes[static_cast<std::size_t>(wi)];
     m.body = bi;
     // the mesh now turns about the body's cg: how far its vertices reach from it
     m.reach = 0;
     for (const Vec3& v : m.mesh->verts) m.reach = std::max(m.reach, (v - cg).norm());
   }
-  bodies_.push_back(b);
+  bo_.bodies.push_back(b);
   sync_meshes();
   list_valid_ = false;
   forces_valid_ = false;
   dt_dirty_ = true;
-  return bodies_.size() - 1;
+  return bo_.bodies.size() - 1;
 }
 
 std::size_t World::add_cable(const CableSpec& s) {
-  if (s.body < 0 || static_cast<std::size_t>(s.body) >= bodies_.size()) throw Error("cable: unknown body");
+  if (s.body < 0 || static_cast<std::size_t>(s.body) >= bo_.bodies.size()) throw Error("cable: unknown body");
   if (!(s.stiffness > 0) || !std::isfinite(s.stiffness)) throw Error(strf("cable: stiffness must be > 0 (got %g)", s.stiffness));
   if (!std::isfinite(s.speed)) throw Error("cable: speed must be finite");
-  const Body& b = bodies_[static_cast<std::size_t>(s.body)];
+  const Body& b = bo_.bodies[static_cast<std::size_t>(s.body)];
   Cable c;
   c.body = s.body;
   c.hitch_local = s.hitch;
@@ -149,24 +149,24 @@ std::size_t World::add_cable(const CableSpec& s) {
   c.length = (c.anchor - c.hitch).norm();
   if (!(c.length > 0)) throw Error("cable: the anchor coincides with the hitch point");
   c.rest = c.length;  // starts taut at zero tension
-  c.id = static_cast<std::int64_t>(cables_.size()) + 1;
+  c.id = static_cast<std::int64_t>(bo_.cables.size()) + 1;
   // a hitch far from the body is likely a unit or frame mistake
   double size = 0;
-  for (std::int32_t wi : b.walls) size = std::max(size, (meshes_[static_cast<std::size_t>(wi)].mesh->hi - meshes_[static_cast<std::size_t>(wi)].mesh->lo).norm());
+  for (std::int32_t wi : b.walls) size = std::max(size, (bo_.meshes[static_cast<std::size_t>(wi)].mesh->hi - bo_.meshes[static_cast<std::size_t>(wi)].mesh->lo).norm());
   const double dist = (s.hitch - b.cg_local).norm();
   if (size > 0 && dist > 2 * size)
     log_line(LogLevel::warn, strf("cable %lld: the hitch point is %.3g m from the body's centre of gravity, %.3g x the size of its meshes (%.3g m); "
                                   "is it in the body's frame and in metres?",
                                   static_cast<long long>(c.id), dist, dist / size, size));
-  cables_.push_back(c);
+  bo_.cables.push_back(c);
   forces_valid_ = false;
   dt_dirty_ = true;
-  return cables_.size() - 1;
+  return bo_.cables.size() - 1;
 }
 
 std::size_t World::add_measure(std::int32_t mesh) {
-  if (mesh < 0 || static_cast<std::size_t>(mesh) >= meshes_.size()) throw Error("measure: unknown mesh");
-  const MeshWall& m = meshes_[static_cast<std::size_t>(mesh)];
+  if (mesh < 0 || static_cast<std::size_t>(mesh) >= bo_.meshes.size()) throw Error("measure: unknown mesh");
+  const MeshWall& m = bo_.meshes[static_cast<std::size_t>(mesh)];
   Measure q;
   q.mesh = mesh;
   try {
@@ -175,15 +175,15 @@ std::size_t World::add_measure(std::int32_t mesh) {
   } catch (const Error& e) {
     throw Error(std::string("measure: mesh '") + m.name + "' " + e.what());
   }
-  measures_.push_back(q);
-  return measures_.size() - 1;
+  bo_.measures.push_back(q);
+  return bo_.measures.size() - 1;
 }
 
 const Measure& World::measure(std::size_t k) {
-  Measure& q = measures_.at(k);
+  Measure& q = bo_.measures.at(k);
   if (q.step == step_) return q;
   const auto t0 = std::chrono::steady_clock::now();
-  const MeshWall& m = meshes_[static_cast<std::size_t>(q.mesh)];
+  const MeshWall& m = bo_.meshes[static_cast<std::size_t>(q.mesh)];
   const InsideTest& in = *q.inside;
   // world bounding box of the mesh as a pre-filter, then the local-frame test
   const Vec3 lo = in.lo(), hi = in.hi();
@@ -201,7 +201,7 @@ const Measure& World::measure(std::size_t k) {
     if ((p.array() < wlo.array()).any() || (p.array() > whi.array()).any()) continue;
     if (!in.inside(m.to_local(p))) continue;
     ++count;
-    mass += clumps_.empty() ? balls_.mass[i] : mass_share(i);
+    mass += cl_.clumps.empty() ? balls_.mass[i] : mass_share(i);
     const double r = balls_.radius[i];
     vol += 4.0 / 3.0 * kPi * r * r * r;
   }
@@ -216,11 +216,11 @@ const Measure& World::measure(std::size_t k) {
 // ---------------------------------------------------------------- motion
 
 void World::sync_meshes() {
-  for (std::size_t bi = 0; bi < bodies_.size(); ++bi) {
-    const Body& b = bodies_[bi];
+  for (std::size_t bi = 0; bi < bo_.bodies.size(); ++bi) {
+    const Body& b = bo_.bodies[bi];
     const Mat3 r = b.rb.orientation().toRotationMatrix();
     for (std::int32_t wi : b.walls) {
-      MeshWall& m = meshes_[static_cast<std::size_t>(wi)];
+      MeshWall& m = bo_.meshes[static_cast<std::size_t>(wi)];
       m.pivot_local = b.cg_local;
       m.pivot = b.rb.pos();
       m.rot = r;
@@ -230,26 +230,19 @@ void World::sync_meshes() {
   }
 }
 
-void World::move_meshes_and_bodies(double dt) {
-  if (meshes_.empty() && bodies_.empty()) return;
-  for (MeshWall& m : meshes_) {
+// the walls whose motion is prescribed: planes and meshes that belong to no body
+void World::move_walls(double dt) {
+  for (Plane& p : pw_.planes) p.point += dt * p.vel;
+  for (MeshWall& m : bo_.meshes) {
     if (m.body >= 0) continue;
     m.pivot += dt * m.vel;
     if (m.spin.squaredNorm() > 0) m.rot = rotation_of(m.spin, dt) * m.rot;
   }
-  for (Body& b : bodies_) b.rb.first_half(dt, opt_.gravity);
-  sync_meshes();
-  for (Cable& c : cables_) c.rest -= c.speed * dt;
-}
-
-void World::finish_bodies(double dt) {
-  for (Body& b : bodies_) b.rb.second_half(dt, opt_.gravity);
-  sync_meshes();
 }
 
 double World::mesh_displacement() const {
   double d = 0;
-  for (const MeshWall& m : meshes_) d = std::max(d, m.moved());
+  for (const MeshWall& m : bo_.meshes) d = std::max(d, m.moved());
   return d;
 }
 
@@ -257,31 +250,31 @@ double World::mesh_displacement() const {
 
 void World::build_mesh_candidates() {
   const std::size_t n = balls_.size();
-  mcand_.clear();
-  mrows_.clear();
-  if (meshes_.empty()) {
-    mcstart_.clear();
+  mc_.cand.clear();
+  mc_.rows.clear();
+  if (bo_.meshes.empty()) {
+    mc_.start.clear();
     return;
   }
-  mcstart_.assign(n + 1, 0);
+  mc_.start.assign(n + 1, 0);
   std::vector<std::int32_t> tris;
   for (std::size_t i = 0; i < n; ++i) {
     const double reach = balls_.radius[i] + skin_;
-    const std::size_t before = mcand_.size();
-    for (std::size_t mi = 0; mi < meshes_.size(); ++mi) {
-      const MeshWall& m = meshes_[mi];
+    const std::size_t before = mc_.cand.size();
+    for (std::size_t mi = 0; mi < bo_.meshes.size(); ++mi) {
+      const MeshWall& m = bo_.meshes[mi];
       if (!m.contact) continue;
       const Vec3 p = m.to_local(balls_.pos[i]);
       if ((p.array() < m.mesh->lo.array() - reach).any() || (p.array() > m.mesh->hi.array() + reach).any()) continue;
       tris.clear();
       m.grid->query(p, reach, tris);
       std::sort(tris.begin(), tris.end());
-      for (std::int32_t t : tris) mcand_.push_back({static_cast<std::int32_t>(mi), t});
+      for (std::int32_t t : tris) mc_.cand.push_back({static_cast<std::int32_t>(mi), t});
     }
-    if (mcand_.size() > before) mrows_.push_back(static_cast<std::int32_t>(i));
-    mcstart_[i + 1] = static_cast<std::int32_t>(mcand_.size());
+    if (mc_.cand.size() > before) mc_.rows.push_back(static_cast<std::int32_t>(i));
+    mc_.start[i + 1] = static_cast<std::int32_t>(mc_.cand.size());
   }
-  for (MeshWall& m : meshes_) {
+  for (MeshWall& m : bo_.meshes) {
     m.pivot0 = m.pivot;
     m.rot0 = m.rot;
   }
@@ -298,15 +291,15 @@ void World::mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out) 
   };
   thread_local std::vector<Hit> hits, kept;
   thread_local std::vector<std::uint8_t> claimed;
-  const auto& old = old_mesh_contacts_;
+  const auto& old = mc_.old_contacts;
   const double r = balls_.radius[i];
   const Vec3& x = balls_.pos[i];
   hits.clear();
   std::int32_t last_mesh = -1;
   Vec3 p_local = Vec3::Zero();
-  for (std::int32_t k = mcstart_[i]; k < mcstart_[i + 1]; ++k) {
-    const MeshCandidate& c = mcand_[static_cast<std::size_t>(k)];
-    const MeshWall& m = meshes_[static_cast<std::size_t>(c.mesh)];
+  for (std::int32_t k = mc_.start[i]; k < mc_.start[i + 1]; ++k) {
+    const MeshCandidate& c = mc_.cand[static_cast<std::size_t>(k)];
+    const MeshWall& m = bo_.meshes[static_cast<std::size_t>(c.mesh)];
     if (c.mesh != last_mesh) {
       p_local = m.to_local(x);
       last_mesh = c.mesh;
@@ -324,7 +317,7 @@ void World::mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out) 
   std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.dist < b.dist; });
   kept.clear();
   for (const Hit& h : hits) {
-    const TriMesh& mm = *meshes_[static_cast<std::size_t>(h.mesh)].mesh;
+    const TriMesh& mm = *bo_.meshes[static_cast<std::size_t>(h.mesh)].mesh;
     bool drop = false;
     for (const Hit& k : kept) {
       if (k.mesh != h.mesh) continue;
@@ -350,9 +343,9 @@ void World::mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out) 
   while (hi_it != old.end() && hi_it->row == static_cast<std::int32_t>(i)) ++hi_it;
   claimed.assign(static_cast<std::size_t>(hi_it - lo), 0);
   for (const Hit& h : kept) {
-    const MeshWall& m = meshes_[static_cast<std::size_t>(h.mesh)];
-    MeshContact mc{static_cast<std::int32_t>(i), balls_.slot[i], gen_of_slot_[static_cast<std::size_t>(balls_.slot[i])], h.mesh,
-                   feature_key(h.cp.feature, h.cp.index), h.n, ContactHistory{}, ContactAux{}};
+    const MeshWall& m = bo_.meshes[static_cast<std::size_t>(h.mesh)];
+    MeshContact mc{static_cast<std::int32_t>(i), balls_.slot[i], balls_.gen_of_slot(balls_.slot[i]), h.mesh,
+                   feature_key(h.cp.feature, h.cp.index), 0, h.n, ContactHistory{}, ContactAux{}};
     // carry the history of the same feature, else of the closest normal on the same mesh
     std::ptrdiff_t best = -1;
     double best_dot = 0.7;
@@ -390,7 +383,7 @@ void World::mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out) 
     const Vec3 roll = p.mu_roll > 0 ? rolling_moment(f, p, balls_.spin[i] - m.spin, res) : Vec3::Zero();
     balls_.force[i] += res.force;
     balls_.torque[i] += -ci * f.n.cross(res.ft) + roll;
-    if (row_fn_.size() == balls_.size()) row_fn_[i] += res.normal;
+    if (pc_.row_fn.size() == balls_.size()) pc_.row_fn[i] += res.normal;
     // the reaction on the wall acts at the contact point (ball centre - ci n)
     MeshLoad l;
     l.force = res.force;
@@ -408,89 +401,88 @@ void World::mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out) 
 }
 
 void World::mesh_forces(double dt_hist) {
-  for (MeshWall& m : meshes_) {
+  for (MeshWall& m : bo_.meshes) {
     m.force.setZero();
     m.torque.setZero();
   }
-  for (Body& b : bodies_) {
+  for (Body& b : bo_.bodies) {
     b.contact_force.setZero();
     b.contact_torque.setZero();
   }
-  std::swap(old_mesh_contacts_, mesh_contacts_);
-  mesh_contacts_.clear();
-  mesh_strain_ = 0;
-  if (meshes_.empty() || mcstart_.size() != balls_.size() + 1) {
-    old_mesh_contacts_.clear();
+  std::swap(mc_.old_contacts, mc_.contacts);
+  mc_.contacts.clear();
+  mc_.strain = 0;
+  if (bo_.meshes.empty() || mc_.start.size() != balls_.size() + 1) {
+    mc_.old_contacts.clear();
     return;
   }
   // the previous contacts by current row (rows change at deletions and reorderings)
-  auto& old = old_mesh_contacts_;
+  auto& old = mc_.old_contacts;
   {
     std::size_t keep = 0;
     bool sorted = true;
     for (std::size_t k = 0; k < old.size(); ++k) {
       MeshContact c = old[k];
-      const auto s = static_cast<std::size_t>(c.slot);
-      if (s >= row_of_slot_.size() || gen_of_slot_[s] != c.gen || row_of_slot_[s] < 0) continue;
-      c.row = row_of_slot_[s];
+      if (static_cast<std::size_t>(c.slot) >= balls_.slot_count() || balls_.gen_of_slot(c.slot) != c.gen || balls_.row_of_slot(c.slot) < 0) continue;
+      c.row = balls_.row_of_slot(c.slot);
       if (keep > 0 && c.row < old[keep - 1].row) sorted = false;
       old[keep++] = c;
     }
     old.resize(keep);
     if (!sorted) std::stable_sort(old.begin(), old.end(), [](const MeshContact& a, const MeshContact& b) { return a.row < b.row; });
   }
-  const bool track = acc_.tracking;
+  const bool track = ledger_.acc.tracking;
   // rows in fixed blocks: each block finds its rows' contacts and forces in parallel (a row
   // writes only its own ball), then the blocks are reduced in row order onto the walls, so the
   // walls' loads and the energy terms are summed in the same order on any thread count
-  const std::size_t nrows = mrows_.size();
+  const std::size_t nrows = mc_.rows.size();
   constexpr std::size_t kRowsPerBlock = 64;
   const std::size_t nblocks = (nrows + kRowsPerBlock - 1) / kRowsPerBlock;
-  if (mesh_blocks_.size() < nblocks) mesh_blocks_.resize(nblocks);
+  if (mc_.blocks.size() < nblocks) mc_.blocks.resize(nblocks);
   auto block = [&](std::size_t bi) {
-    MeshBlock& out = mesh_blocks_[bi];
+    MeshBlock& out = mc_.blocks[bi];
     out.contacts.clear();
     out.loads.clear();
     out.max_rel = 0;
     const std::size_t q1 = std::min(nrows, (bi + 1) * kRowsPerBlock);
-    for (std::size_t q = bi * kRowsPerBlock; q < q1; ++q) mesh_row(static_cast<std::size_t>(mrows_[q]), dt_hist, track, out);
+    for (std::size_t q = bi * kRowsPerBlock; q < q1; ++q) mesh_row(static_cast<std::size_t>(mc_.rows[q]), dt_hist, track, out);
   };
   par_for(nblocks, block, 2);  // three blocks or more: fewer rows are not worth a fork
   for (std::size_t bi = 0; bi < nblocks; ++bi) {
-    const MeshBlock& out = mesh_blocks_[bi];
+    const MeshBlock& out = mc_.blocks[bi];
     for (std::size_t k = 0; k < out.contacts.size(); ++k) {
       const MeshLoad& l = out.loads[k];
-      MeshWall& m = meshes_[static_cast<std::size_t>(out.contacts[k].mesh)];
+      MeshWall& m = bo_.meshes[static_cast<std::size_t>(out.contacts[k].mesh)];
       m.force -= l.force;
       m.torque -= l.torque;
       if (track) {
-        mesh_strain_ += l.strain;
-        acc_.damping += l.damping;
-        acc_.friction += l.friction;
-        acc_.boundary += l.boundary;
+        mc_.strain += l.strain;
+        ledger_.acc.damping += l.damping;
+        ledger_.acc.friction += l.friction;
+        ledger_.acc.boundary += l.boundary;
       }
     }
-    mesh_contacts_.insert(mesh_contacts_.end(), out.contacts.begin(), out.contacts.end());
+    mc_.contacts.insert(mc_.contacts.end(), out.contacts.begin(), out.contacts.end());
     max_rel_overlap_ = std::max(max_rel_overlap_, out.max_rel);
   }
-  for (std::size_t mi = 0; mi < meshes_.size(); ++mi) {
-    const MeshWall& m = meshes_[mi];
+  for (std::size_t mi = 0; mi < bo_.meshes.size(); ++mi) {
+    const MeshWall& m = bo_.meshes[mi];
     if (m.body < 0) continue;
-    Body& b = bodies_[static_cast<std::size_t>(m.body)];
+    Body& b = bo_.bodies[static_cast<std::size_t>(m.body)];
     b.contact_force += m.force;
     b.contact_torque += m.torque + (m.pivot - b.rb.pos()).cross(m.force);
   }
 }
 
 void World::body_loads(double dt_hist) {
-  cable_strain_ = 0;
-  for (Body& b : bodies_) {
+  bo_.cable_strain = 0;
+  for (Body& b : bo_.bodies) {
     b.rb.clear_loads();
     b.rb.add_force(b.contact_force);
     b.rb.add_torque(b.contact_torque);
   }
-  for (Cable& c : cables_) {
-    Body& b = bodies_[static_cast<std::size_t>(c.body)];
+  for (Cable& c : bo_.cables) {
+    Body& b = bo_.bodies[static_cast<std::size_t>(c.body)];
     const Vec3 hitch = b.to_world(c.hitch_local);
     const Vec3 old_force = c.force, old_hitch = c.hitch;
     const double old_tension = c.tension;
@@ -506,11 +498,11 @@ void World::body_loads(double dt_hist) {
       dash = c.damping * rate;
     }
     c.tension = stretch > 0 ? std::max(0.0, c.stiffness * stretch + dash) : 0.0;
-    if (acc_.tracking && dt_hist > 0 && stretch > 0 && c.damping > 0) {
+    if (ledger_.acc.tracking && dt_hist > 0 && stretch > 0 && c.damping > 0) {
       // what the dashpot takes: its force (tension less the spring's, also while the two cancel) x rate
       const Vec3 vh = b.rb.vel() + b.rb.spin().cross(hitch - b.rb.pos());
       const double rate = -vh.dot(d / c.length) + c.speed;
-      acc_.damping += (c.tension - c.stiffness * stretch) * rate * dt_hist;
+      ledger_.acc.damping += (c.tension - c.stiffness * stretch) * rate * dt_hist;
     }
     c.force = c.length > 0 ? Vec3(c.tension * d / c.length) : Vec3::Zero();
     c.hitch = hitch;
@@ -518,9 +510,9 @@ void World::body_loads(double dt_hist) {
       // work on the body (trapezoidal), and by the reel on the cable
       const double w = 0.5 * (old_force + c.force).dot(hitch - old_hitch);
       c.work += w;
-      if (acc_.tracking) acc_.boundary += 0.5 * (old_tension + c.tension) * c.speed * dt_hist;
+      if (ledger_.acc.tracking) ledger_.acc.boundary += 0.5 * (old_tension + c.tension) * c.speed * dt_hist;
     }
-    if (stretch > 0) cable_strain_ += 0.5 * c.stiffness * stretch * stretch;
+    if (stretch > 0) bo_.cable_strain += 0.5 * c.stiffness * stretch * stretch;
     b.rb.add_force_at(c.force, hitch);
   }
 }

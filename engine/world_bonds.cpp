@@ -35,18 +35,18 @@ std::int64_t World::add_bond(Handle ha, Handle hb, const BondSpec& spec) {
                      "or give a larger gap",
                      static_cast<long long>(balls_.id[ia]), static_cast<long long>(balls_.id[ib]), d - ra - rb, spec.gap));
   const std::uint64_t key = slot_key(ha.slot, hb.slot);
-  for (const Bond& b : bonds_)
+  for (const Bond& b : bd_.bonds)
     if (slot_key(b.slot_a, b.slot_b) == key)
       throw Error(strf("bond: balls %lld and %lld are already bonded (bond %lld)", static_cast<long long>(balls_.id[ia]),
                        static_cast<long long>(balls_.id[ib]), static_cast<long long>(b.id)));
   Bond b;
   init_bond(b, spec, ra, rb);
-  b.id = next_bond_id_++;
+  b.id = bd_.next_id++;
   b.slot_a = ha.slot;
   b.slot_b = hb.slot;
   b.gen_a = ha.gen;
   b.gen_b = hb.gen;
-  bonds_.push_back(b);
+  bd_.bonds.push_back(b);
   dt_dirty_ = true;
   forces_valid_ = false;
   return b.id;
@@ -64,8 +64,8 @@ std::size_t World::bond_all(const BondSpec& spec, const std::vector<Handle>* gro
   if (group)
     for (const Handle& h : *group) in[row(h)] = 1;
   std::vector<std::uint64_t> have;
-  have.reserve(bonds_.size());
-  for (const Bond& b : bonds_) have.push_back(slot_key(b.slot_a, b.slot_b));
+  have.reserve(bd_.bonds.size());
+  for (const Bond& b : bd_.bonds) have.push_back(slot_key(b.slot_a, b.slot_b));
   std::sort(have.begin(), have.end());
   double rmax = 0;
   for (double r : balls_.radius) rmax = std::max(rmax, r);
@@ -73,7 +73,7 @@ std::size_t World::bond_all(const BondSpec& spec, const std::vector<Handle>* gro
   CellGrid grid;
   grid.build(balls_.pos, 2 * rmax + slack);
   PairList pl;
-  build_pair_list(balls_, grid, slack * (1 + 1e-12) + 1e-300, pl, !clumps_.empty());
+  build_pair_list(balls_, grid, slack * (1 + 1e-12) + 1e-300, pl, !cl_.clumps.empty());
   std::size_t added = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!in[i]) continue;
@@ -86,12 +86,12 @@ std::size_t World::bond_all(const BondSpec& spec, const std::vector<Handle>* gro
       if (std::binary_search(have.begin(), have.end(), slot_key(a.slot, b.slot))) continue;
       Bond bd;
       init_bond(bd, spec, balls_.radius[i], balls_.radius[j]);
-      bd.id = next_bond_id_++;
+      bd.id = bd_.next_id++;
       bd.slot_a = a.slot;
       bd.slot_b = b.slot;
       bd.gen_a = a.gen;
       bd.gen_b = b.gen;
-      bonds_.push_back(bd);
+      bd_.bonds.push_back(bd);
       ++added;
     }
   }
@@ -103,16 +103,16 @@ std::size_t World::bond_all(const BondSpec& spec, const std::vector<Handle>* gro
 }
 
 const Bond* World::find_bond(std::int64_t id) const {
-  auto it = std::lower_bound(bonds_.begin(), bonds_.end(), id, [](const Bond& b, std::int64_t v) { return b.id < v; });
-  return it != bonds_.end() && it->id == id ? &*it : nullptr;
+  auto it = std::lower_bound(bd_.bonds.begin(), bd_.bonds.end(), id, [](const Bond& b, std::int64_t v) { return b.id < v; });
+  return it != bd_.bonds.end() && it->id == id ? &*it : nullptr;
 }
 
 // after deletions: a bond whose ball is gone goes with it (no break event: nothing broke)
 void World::remove_dead_bonds() {
   auto dead = [&](const Bond& b) {
-    return gen_of_slot_[static_cast<std::size_t>(b.slot_a)] != b.gen_a || gen_of_slot_[static_cast<std::size_t>(b.slot_b)] != b.gen_b;
+    return balls_.gen_of_slot(b.slot_a) != b.gen_a || balls_.gen_of_slot(b.slot_b) != b.gen_b;
   };
-  bonds_.erase(std::remove_if(bonds_.begin(), bonds_.end(), dead), bonds_.end());
+  bd_.bonds.erase(std::remove_if(bd_.bonds.begin(), bd_.bonds.end(), dead), bd_.bonds.end());
 }
 
 // Each bond's force and moments from the increment of this step (contact/bond.hpp), evaluated in
@@ -120,16 +120,16 @@ void World::remove_dead_bonds() {
 // never depend on the thread count. A bond that breaks applies nothing this step: it is logged,
 // its strain energy goes into the damping term, and it is removed.
 void World::bond_forces(double dt_hist) {
-  const std::size_t nb = bonds_.size();
-  bond_load_.resize(nb);
+  const std::size_t nb = bd_.bonds.size();
+  bd_.load.resize(nb);
   const auto& pos = balls_.pos;
   const auto& vel = balls_.vel;
   const auto& spin = balls_.spin;
   const auto& rad = balls_.radius;
   auto eval = [&](std::size_t k) {
-    Bond& b = bonds_[k];
-    const auto ia = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(b.slot_a)]);
-    const auto ib = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(b.slot_b)]);
+    Bond& b = bd_.bonds[k];
+    const auto ia = static_cast<std::size_t>(balls_.row_of_slot(b.slot_a));
+    const auto ib = static_cast<std::size_t>(balls_.row_of_slot(b.slot_b));
     const Vec3 d = pos[ia] - pos[ib];
     const double dist = d.norm();
     BondFrame f;
@@ -141,7 +141,7 @@ void World::bond_forces(double dt_hist) {
     f.wa = spin[ia];
     f.wb = spin[ib];
     f.dt = dt_hist;
-    BondLoad& L = bond_load_[k];
+    BondStore::Load& L = bd_.load[k];
     L.broke = update_bond(b, f);
     if (L.broke) return;
     const Vec3 nxf = f.n.cross(b.fs);
@@ -158,10 +158,10 @@ void World::bond_forces(double dt_hist) {
   }
   bool any_broke = false;
   for (std::size_t k = 0; k < nb; ++k) {
-    const BondLoad& L = bond_load_[k];
-    const Bond& b = bonds_[k];
-    const auto ia = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(b.slot_a)]);
-    const auto ib = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(b.slot_b)]);
+    const BondStore::Load& L = bd_.load[k];
+    const Bond& b = bd_.bonds[k];
+    const auto ia = static_cast<std::size_t>(balls_.row_of_slot(b.slot_a));
+    const auto ib = static_cast<std::size_t>(balls_.row_of_slot(b.slot_b));
     if (L.broke) {
       any_broke = true;
       BondBreak e;
@@ -174,11 +174,11 @@ void World::bond_forces(double dt_hist) {
       e.sigma = b.sigma;
       e.tau = b.tau;
       e.energy = b.strain();
-      if (acc_.tracking) {
-        acc_.damping += e.energy;
-        bond_released_ += e.energy;
+      if (ledger_.acc.tracking) {
+        ledger_.acc.damping += e.energy;
+        bd_.released += e.energy;
       }
-      bond_breaks_.push_back(e);
+      bd_.breaks.push_back(e);
       continue;
     }
     balls_.force[ia] += L.f;
@@ -189,8 +189,8 @@ void World::bond_forces(double dt_hist) {
   if (any_broke) {
     std::size_t w = 0;
     for (std::size_t k = 0; k < nb; ++k)
-      if (!bond_load_[k].broke) bonds_[w++] = bonds_[k];
-    bonds_.resize(w);
+      if (!bd_.load[k].broke) bd_.bonds[w++] = bd_.bonds[k];
+    bd_.bonds.resize(w);
     dt_dirty_ = true;
   }
 }
@@ -200,9 +200,9 @@ void World::bond_forces(double dt_hist) {
 // sqrt(m / (k + K)) and rotation sqrt(I / ((k_s + K_s) r^2 + k_n I_b + k_s J_b)).
 void World::bond_critical_step(CriticalStep& best, const std::vector<double>& kn_max, const std::vector<double>& ks_max,
                                const std::vector<double>& damp_n, const std::vector<double>& damp_s) const {
-  for (const Bond& b : bonds_) {
+  for (const Bond& b : bd_.bonds) {
     for (const std::int32_t slot : {b.slot_a, b.slot_b}) {
-      const auto i = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(slot)]);
+      const auto i = static_cast<std::size_t>(balls_.row_of_slot(slot));
       const auto a = static_cast<std::size_t>(balls_.material[i]);
       const double m = balls_.mass[i], r = balls_.radius[i];
       const double kt = std::max(kn_max[a] + b.Kn, ks_max[a] + b.Ks);
@@ -223,7 +223,7 @@ void World::bond_critical_step(CriticalStep& best, const std::vector<double>& kn
 
 double World::bond_strain() const {
   double e = 0;
-  for (const Bond& b : bonds_) e += b.strain();
+  for (const Bond& b : bd_.bonds) e += b.strain();
   return e;
 }
 

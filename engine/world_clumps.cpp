@@ -11,37 +11,32 @@
 
 namespace scree {
 
-namespace {
-// a clump's pass (a rigid-body step, its members' poses) costs tens of ball rows: fork sooner
-constexpr std::size_t kClumpParMin = 64;
-}  // namespace
-
 std::size_t World::add_clump_template(const ClumpTemplate& t) {
-  for (const ClumpTemplate& o : templates_)
+  for (const ClumpTemplate& o : cl_.templates)
     if (o.name == t.name) throw Error("clump_template: a template named '" + t.name + "' exists already");
   ClumpTemplate c = t;
   c.props = union_properties(c.spheres);  // validates the spheres
   c.bound = 0;
   for (const auto& s : c.spheres) c.bound = std::max(c.bound, (Vec3(s[0], s[1], s[2]) - c.props.centroid).norm() + s[3]);
-  templates_.push_back(std::move(c));
-  return templates_.size() - 1;
+  cl_.templates.push_back(std::move(c));
+  return cl_.templates.size() - 1;
 }
 
 std::size_t World::add_clump(const ClumpSpec& s) {
-  if (s.tmpl < 0 || static_cast<std::size_t>(s.tmpl) >= templates_.size()) throw Error("clump: unknown template");
+  if (s.tmpl < 0 || static_cast<std::size_t>(s.tmpl) >= cl_.templates.size()) throw Error("clump: unknown template");
   if (s.material <= 0 || s.material >= mats_.size()) throw Error("clump: a clump needs a material (not 'rigid')");
-  const ClumpTemplate& t = templates_[static_cast<std::size_t>(s.tmpl)];
+  const ClumpTemplate& t = cl_.templates[static_cast<std::size_t>(s.tmpl)];
   const double rho = mats_[s.material].density;
   if (!(rho > 0)) throw Error("clump: material '" + mats_[s.material].name + "' needs a density > 0");
   Clump c;
   c.tmpl = s.tmpl;
-  c.id = static_cast<std::int64_t>(clumps_.size()) + 1;
+  c.id = static_cast<std::int64_t>(cl_.clumps.size()) + 1;
   if (!(s.scale > 0) || !std::isfinite(s.scale)) throw Error(strf("clump: scale must be > 0 (got %g)", s.scale));
   const double k = s.scale;
   c.rb = RigidBody(rho * t.props.volume * k * k * k, rho * t.props.inertia * (k * k * k * k * k), s.pos, s.orientation);
   c.rb.set_vel(s.vel);
   c.rb.set_spin(s.spin);
-  const auto ci = static_cast<std::int32_t>(clumps_.size());
+  const auto ci = static_cast<std::int32_t>(cl_.clumps.size());
   for (const auto& sp : t.spheres) {
     BallSpec b;
     b.radius = k * sp[3];
@@ -51,36 +46,35 @@ std::size_t World::add_clump(const ClumpSpec& s) {
     c.slots.push_back(h.slot);
     c.local.push_back(k * (Vec3(sp[0], sp[1], sp[2]) - t.props.centroid));
   }
-  clumps_.push_back(std::move(c));
-  place_members(clumps_.back(), true);
+  cl_.clumps.push_back(std::move(c));
+  place_members(cl_.clumps.back(), true);
   list_valid_ = false;
   forces_valid_ = false;
   dt_dirty_ = true;
-  return clumps_.size() - 1;
+  return cl_.clumps.size() - 1;
 }
 
 double World::mass_share(std::size_t i) const {
   const std::int32_t o = balls_.owner[i];
   if (o < 0) return balls_.mass[i];
-  const Clump& c = clumps_[static_cast<std::size_t>(o)];
+  const Clump& c = cl_.clumps[static_cast<std::size_t>(o)];
   if (!c.alive()) return balls_.mass[i];  // a deleted clump's members, gone at the next step
   double sum = 0;
-  for (std::int32_t s : c.slots) sum += balls_.mass[static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(s)])];
+  for (std::int32_t s : c.slots) sum += balls_.mass[static_cast<std::size_t>(balls_.row_of_slot(s))];
   return c.rb.mass() * balls_.mass[i] / sum;
 }
 
 void World::delete_clump(std::size_t k) {
-  Clump& c = clumps_.at(k);
+  Clump& c = cl_.clumps.at(k);
   if (!c.alive()) throw Error(strf("clump %lld was deleted already", static_cast<long long>(c.id)));
-  for (std::int32_t s : c.slots)
-    if (std::find(pending_delete_.begin(), pending_delete_.end(), s) == pending_delete_.end()) pending_delete_.push_back(s);
+  for (std::int32_t s : c.slots) balls_.queue_delete(s);
   c.slots.clear();
   c.local.clear();
   c.unbalanced.setZero();
 }
 
 void World::touch_clumps() {
-  for (Clump& c : clumps_)
+  for (Clump& c : cl_.clumps)
     if (c.alive()) place_members(c, true);
   forces_valid_ = false;
   list_valid_ = false;
@@ -91,7 +85,7 @@ void World::place_members(Clump& c, bool positions) {
   const Mat3 r = c.rb.orientation().toRotationMatrix();
   const Vec3 x = c.rb.pos(), v = c.rb.vel(), w = c.rb.spin();
   for (std::size_t k = 0; k < c.slots.size(); ++k) {
-    const auto i = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(c.slots[k])]);
+    const auto i = static_cast<std::size_t>(balls_.row_of_slot(c.slots[k]));
     const Vec3 arm = r * c.local[k];
     if (positions) balls_.pos[i] = x + arm;
     balls_.vel[i] = v + w.cross(arm);
@@ -99,38 +93,39 @@ void World::place_members(Clump& c, bool positions) {
   }
 }
 
-double World::move_clumps(double dt, bool first_half) {
-  // each clump moves only its own members' rows: the clumps run in parallel
-  return par_max(
-      clumps_.size(),
+// the phase after the first half: every clump's members go to its new pose, and their
+// displacement since the last build counts for the neighbour list (each clump writes only its
+// own members' rows: the clumps run in parallel)
+void World::place_members() {
+  if (cl_.clumps.empty()) return;
+  const double d2 = par_max(
+      cl_.clumps.size(),
       [&](std::size_t k) {
-        Clump& c = clumps_[k];
+        Clump& c = cl_.clumps[k];
         if (!c.alive()) return 0.0;
-        if (first_half) c.rb.first_half(dt, opt_.gravity);
-        else c.rb.second_half(dt, opt_.gravity);
-        place_members(c, first_half);
-        double d2 = 0;
-        if (first_half)
-          for (std::int32_t s : c.slots) {
-            const auto i = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(s)]);
-            d2 = std::max(d2, (balls_.pos[i] - balls_.pos0[i]).squaredNorm());
-          }
-        return d2;
+        place_members(c, true);
+        double m = 0;
+        for (std::int32_t s : c.slots) {
+          const auto i = static_cast<std::size_t>(balls_.row_of_slot(s));
+          m = std::max(m, (balls_.pos[i] - balls_.pos0[i]).squaredNorm());
+        }
+        return m;
       },
       false, kClumpParMin);
+  max_disp2_ = std::max(max_disp2_, d2);
 }
 
 // the members' contact forces (their force less their own weight: the clump carries the weight
 // of the union, not of the sum) and moments about the centroid
 void World::clump_loads() {
   const Vec3 g = opt_.gravity;
-  par_for(clumps_.size(), [&](std::size_t k) {
-    Clump& c = clumps_[k];
+  par_for(cl_.clumps.size(), [&](std::size_t k) {
+    Clump& c = cl_.clumps[k];
     if (!c.alive()) return;
     c.rb.clear_loads();
     const Vec3 x = c.rb.pos();
     for (std::int32_t s : c.slots) {
-      const auto i = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(s)]);
+      const auto i = static_cast<std::size_t>(balls_.row_of_slot(s));
       const Vec3 f = balls_.force[i] - balls_.mass[i] * g;
       c.rb.add_force(f);
       c.rb.add_torque((balls_.pos[i] - x).cross(f) + balls_.torque[i]);
@@ -144,11 +139,11 @@ void World::clump_loads() {
 void World::clump_damping(double dt_hist) {
   const Vec3 g = opt_.gravity;
   const double work = det_sum(
-      clumps_.size(),
+      cl_.clumps.size(),
       [&](std::size_t k) {
-        Clump& c = clumps_[k];
+        Clump& c = cl_.clumps[k];
         if (!c.alive()) return 0.0;
-        const auto i0 = static_cast<std::size_t>(row_of_slot_[static_cast<std::size_t>(c.slots[0])]);
+        const auto i0 = static_cast<std::size_t>(balls_.row_of_slot(c.slots[0]));
         const double a = mats_[balls_.material[i0]].local_damping;
         if (!(a > 0)) return 0.0;
         const Vec3 f = c.rb.force() + c.rb.mass() * g, t = c.rb.torque();
@@ -163,7 +158,7 @@ void World::clump_damping(double dt_hist) {
         return -(fd.dot(v) + td.dot(w)) * dt_hist;
       },
       kClumpParMin);
-  if (acc_.tracking) acc_.damping += work;
+  if (ledger_.acc.tracking) ledger_.acc.damping += work;
 }
 
 }  // namespace scree

@@ -409,7 +409,7 @@ const std::vector<CallSpec>& calls() {
        "Bulk figures of the balls: kinetic energies (J), centre of mass (m), highest centre (m), total mass (kg), "
        "ball-ball contacts per ball.",
        {}},
-      {"timers", "w:timers() -> { edits, integrate_positions, neighbors, contact_forces, gather, mesh_contacts, bonds, integrate_velocities, checks, callbacks }",
+      {"timers", "w:timers() -> { edits, move_walls, integrate_positions, place_members, neighbors, pair_forces, wall_forces, mesh_forces, bonds, loads, local_damping, integrate_velocities, checks, callbacks }",
        "Wall-clock seconds spent in each phase of the step so far (time-stamp counter, calibrated against the steady clock).", {}},
       {"clock", "scree.clock() -> seconds", "Wall-clock seconds (monotonic) for timing a script.", {}},
       {"vec3", "scree.vec3(x, y, z) -> vec3",

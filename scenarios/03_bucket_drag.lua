@@ -112,7 +112,7 @@ print(string.format("dragged %.3f m in %.2f s: peak drag %.1f N, pitch %.1f deg,
                     moved, distance / speed + RAMP / 2, fmax, math.deg(bucket_body.pitch), bucket_body.pos.z, cables[1].work + cables[2].work,
                     inside.mass, inside.count))
 local t = w:timers()
-print(string.format("mesh contacts %.2f s, measures %.2g s each", t.mesh_contacts, inside.seconds))
+print(string.format("mesh contacts %.2f s, measures %.2g s each", t.mesh_forces, inside.seconds))
 
 -- outcomes this scenario asserts
 assert(moved > 0.5 * distance, string.format("the bucket moved %.3f m of %.3f m", moved, distance))

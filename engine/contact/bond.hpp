@@ -53,6 +53,7 @@ struct Bond {
   std::int32_t slot_a = -1, slot_b = -1;
   std::uint32_t gen_a = 0, gen_b = 0;
   BondKind kind = BondKind::parallel;
+  std::uint8_t unused[7] = {};  ///< explicit padding: checkpoints and the state hash read every byte
   double kn = 0, ks = 0;    ///< as given
   double sn = 0, ss = 0;    ///< strengths, as given
   double R = 0;             ///< disk radius, m (parallel)
@@ -80,6 +81,7 @@ struct BondBreak {
   double time = 0;
   std::int64_t bond = 0, id_a = 0, id_b = 0;  ///< bond id and ball ids
   bool tension = true;                        ///< cause: tension (σ) or shear (τ); the larger σ/σ_c vs τ/τ_c
+  std::uint8_t unused[7] = {};                ///< explicit padding: checkpoints and the state hash read every byte
   double sigma = 0, tau = 0;                  ///< stresses at breakage (contact bond: forces)
   double energy = 0;                          ///< strain energy released, J
 };

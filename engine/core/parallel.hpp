@@ -10,6 +10,8 @@ namespace scree {
 /// Below this many items a loop over balls runs on one thread: fork/join would cost more than
 /// the work. A loop over heavier items (clumps, mesh rows) passes its own threshold.
 constexpr std::size_t kParMin = 2048;
+/// A clump's pass (a rigid-body step, its members' poses) costs tens of ball rows: fork sooner.
+constexpr std::size_t kClumpParMin = 64;
 
 // the loops stay out of OpenMP entirely for small n: even an if(false) region makes libgomp
 // resize its thread pool, which costs system calls on every step of a small world

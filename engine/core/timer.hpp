@@ -12,11 +12,28 @@
 namespace scree {
 
 /// The phases of one step, in order; each is timed.
-enum class Phase { edits, integrate_positions, neighbors, contact_forces, gather, mesh_contacts, bonds, integrate_velocities, checks, callbacks, count };
+enum class Phase {
+  edits,
+  move_walls,
+  integrate_positions,
+  place_members,
+  neighbors,
+  pair_forces,
+  wall_forces,
+  mesh_forces,
+  bonds,
+  loads,
+  local_damping,
+  integrate_velocities,
+  checks,
+  callbacks,
+  count
+};
 
 /// Human-readable phase names, indexed by Phase.
 inline constexpr std::array<std::string_view, static_cast<int>(Phase::count)> kPhaseNames = {
-    "edits", "integrate_positions", "neighbors", "contact_forces", "gather", "mesh_contacts", "bonds", "integrate_velocities", "checks", "callbacks"};
+    "edits",      "move_walls", "integrate_positions", "place_members",        "neighbors", "pair_forces", "wall_forces",
+    "mesh_forces", "bonds",     "loads",               "local_damping",        "integrate_velocities", "checks", "callbacks"};
 
 /// Accumulated ticks per phase, and the calibration that turns them into seconds.
 struct PhaseTimes {

@@ -103,6 +103,7 @@ class RigidBody {
   Vec3 omega_ = Vec3::Zero();     // principal frame
   Vec3 force_ = Vec3::Zero(), torque_ = Vec3::Zero();
   Locks locks_;
+  std::uint8_t unused_[2] = {};  // explicit padding: checkpoints and the state hash read every byte
 };
 
 }  // namespace scree

@@ -21,7 +21,7 @@ template <class T>
 inline constexpr bool kBlittable = std::is_trivially_copyable_v<T> || (std::is_standard_layout_v<T> && std::is_trivially_destructible_v<T>);
 
 /// Bumped whenever the byte layout changes; a file of another version is refused.
-inline constexpr std::int64_t kCheckpointVersion = 1;
+inline constexpr std::int64_t kCheckpointVersion = 2;
 
 class ByteWriter {
  public:

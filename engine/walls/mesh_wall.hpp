@@ -42,36 +42,4 @@ struct MeshWall {
   double moved() const { return (pivot - pivot0).norm() + (rot - rot0).norm() * reach; }
 };
 
-/// A virtual drag cable (thesis §3.2): from a hitch point on a body to a fixed anchor, reeled
-/// in at a constant speed; a spring that pulls only while stretched.
-struct Cable {
-  std::int32_t body = -1;
-  Vec3 hitch_local = Vec3::Zero();  ///< in the body's reference (mesh) frame
-  Vec3 anchor = Vec3::Zero();       ///< world
-  double stiffness = 0;             ///< N/m
-  double speed = 0;                 ///< reel-in speed, m/s
-  double damping = 0;               ///< dashpot coefficient c = 2 zeta sqrt(k m_body), N s/m (0: the thesis's spring)
-  double rest = 0;                  ///< unstretched length now, m
-  // state after the last force evaluation
-  Vec3 hitch = Vec3::Zero();        ///< hitch point, world
-  double length = 0;                ///< |anchor - hitch|, m
-  double tension = 0;               ///< N, >= 0
-  Vec3 force = Vec3::Zero();        ///< on the body, N
-  double work = 0;                  ///< work done on the body so far, J
-  std::int64_t id = 0;
-};
-
-/// A closed mesh that counts the balls inside it (thesis §3.3), moving with its body.
-struct Measure {
-  std::int32_t mesh = -1;           ///< index into the world's meshes
-  std::shared_ptr<const InsideTest> inside;
-  double volume = 0;                ///< of the closed mesh, m^3
-  // last evaluation
-  std::int64_t step = -1;
-  std::size_t count = 0;
-  double mass = 0;                  ///< kg
-  double ball_volume = 0;           ///< m^3 of the balls inside (by centre)
-  double seconds = 0;               ///< wall time of the last evaluation, s
-};
-
 }  // namespace scree

@@ -1,0 +1,164 @@
+#include "engine/collision/pair_contacts.hpp"
+
+#include <algorithm>
+
+#include "engine/core/parallel.hpp"
+#include "engine/io/checkpoint.hpp"
+
+namespace scree {
+
+static_assert(io::kBlittable<ContactHistory>);
+static_assert(io::kBlittable<ContactAux>);
+
+namespace {
+
+const KeyedHistory* find_key(const std::vector<KeyedHistory>& v, std::uint64_t key) {
+  auto it = std::lower_bound(v.begin(), v.end(), key, [](const KeyedHistory& x, std::uint64_t k) { return x.key < k; });
+  return (it != v.end() && it->key == key) ? &*it : nullptr;
+}
+
+}  // namespace
+
+std::size_t PairContacts::touching() const {
+  std::size_t c = 0;
+  for (auto t : touch) c += t;
+  return c;
+}
+
+void PairContacts::fold_dissipation(Energy& acc) const {
+  for (double v : e_damp) acc.damping += v;
+  for (double v : e_fric) acc.friction += v;
+}
+
+void PairContacts::collect_keyed() {
+  for (std::size_t i = 0; i + 1 < list.start.size() && i < old_ids.size(); ++i) {
+    for (std::int32_t k = list.start[i]; k < list.start[i + 1]; ++k) {
+      if (!touch[static_cast<std::size_t>(k)]) continue;
+      std::int64_t a = old_ids[i], b = old_ids[static_cast<std::size_t>(list.other[static_cast<std::size_t>(k)])];
+      ContactHistory h = hist[static_cast<std::size_t>(k)];
+      if (a > b) {  // store the force on the lower id
+        std::swap(a, b);
+        h.ft = -h.ft;
+      }
+      keyed.push_back({contact_key(a, b), h, aux.empty() ? ContactAux{} : aux[static_cast<std::size_t>(k)]});
+    }
+  }
+  std::sort(keyed.begin(), keyed.end(), [](const KeyedHistory& x, const KeyedHistory& y) { return x.key < y.key; });
+}
+
+void PairContacts::stash() {
+  std::swap(old_list, list);
+  std::swap(old_hist, hist);
+  std::swap(old_touch, touch);
+  std::swap(old_aux, aux);
+}
+
+void PairContacts::build(const Balls& balls, double skin, bool clumps, bool need_aux, bool tracking) {
+  const std::size_t n = balls.size();
+  build_pair_list(balls, grid, skin, list, clumps);
+  const std::size_t np = size();
+  // the row that halves the work of the pair-force loop: a touching pair costs about four apart
+  // ones (the weights are fixed numbers, so the split never depends on timing or threads)
+  split = 0;
+  if (n > 0) {
+    std::vector<std::uint32_t>& cost = row_cost;
+    cost.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t c = 0;
+      for (std::int32_t k = list.start[i]; k < list.start[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(list.other[static_cast<std::size_t>(k)]);
+        const double rs = balls.radius[i] + balls.radius[j];
+        c += (balls.pos[i] - balls.pos[j]).squaredNorm() < rs * rs ? 4u : 1u;
+      }
+      cost[i + 1] = cost[i] + c;
+    }
+    split = static_cast<std::size_t>(std::lower_bound(cost.begin(), cost.end(), cost[n] / 2) - cost.begin());
+    split = std::min(split, n);
+  }
+  hist.assign(np, ContactHistory{});
+  touch.assign(np, 0);
+  if (need_aux) aux.assign(np, ContactAux{});
+  else aux.clear();
+  // only cross pairs write these: untouched pages of a default-initialised buffer stay unmapped
+  if (pf.size() < np) {
+    pf = std::vector<Vec3, NoInitAllocator<Vec3>>(np);
+    ptj = std::vector<Vec3, NoInitAllocator<Vec3>>(np);
+  }
+  if (tracking) {
+    e_strain.assign(np, 0);
+    e_damp.assign(np, 0);
+    e_fric.assign(np, 0);
+  }
+}
+
+void PairContacts::carry_keyed(const std::vector<std::int64_t>& ids, bool need_aux) {
+  if (keyed.empty()) return;
+  par_for(ids.size(), [&](std::size_t i) {
+    for (std::int32_t k = list.start[i]; k < list.start[i + 1]; ++k) {
+      std::int64_t a = ids[i], b = ids[static_cast<std::size_t>(list.other[static_cast<std::size_t>(k)])];
+      const bool swapped = a > b;
+      if (swapped) std::swap(a, b);
+      if (const KeyedHistory* e = find_key(keyed, contact_key(a, b))) {
+        ContactHistory h = e->h;
+        if (swapped) h.ft = -h.ft;
+        hist[static_cast<std::size_t>(k)] = h;
+        touch[static_cast<std::size_t>(k)] = 1;
+        if (need_aux) aux[static_cast<std::size_t>(k)] = e->aux;
+      }
+    }
+  });
+}
+
+void PairContacts::merge_rows(bool need_aux) {
+  const std::size_t n = list.start.empty() ? 0 : list.start.size() - 1;
+  par_for(n, [&](std::size_t i) {
+    std::int32_t a = old_list.start[i];
+    const std::int32_t a_end = old_list.start[i + 1];
+    for (std::int32_t k = list.start[i]; k < list.start[i + 1] && a < a_end; ++k) {
+      const std::int32_t j = list.other[static_cast<std::size_t>(k)];
+      while (a < a_end && old_list.other[static_cast<std::size_t>(a)] < j) ++a;
+      if (a < a_end && old_list.other[static_cast<std::size_t>(a)] == j && old_touch[static_cast<std::size_t>(a)]) {
+        hist[static_cast<std::size_t>(k)] = old_hist[static_cast<std::size_t>(a)];
+        touch[static_cast<std::size_t>(k)] = 1;
+        if (need_aux && !old_aux.empty()) aux[static_cast<std::size_t>(k)] = old_aux[static_cast<std::size_t>(a)];
+      }
+    }
+  });
+}
+
+void PairContacts::save(io::ByteWriter& w) const {
+  w.put_vec(list.start);
+  w.put_vec(list.other);
+  w.put_vec(list.rstart);
+  w.put_vec(list.rpair);
+  w.put_vec(hist);
+  w.put_vec(touch);
+  w.put_vec(aux);
+  w.put_vec(row_fn);
+  w.put<std::uint64_t>(split);
+  w.put_vec(e_strain);
+  w.put_vec(e_damp);
+  w.put_vec(e_fric);
+  w.put_vec(old_ids);
+}
+
+void PairContacts::load(io::ByteReader& r) {
+  r.get_vec(list.start);
+  r.get_vec(list.other);
+  r.get_vec(list.rstart);
+  r.get_vec(list.rpair);
+  r.get_vec(hist);
+  r.get_vec(touch);
+  r.get_vec(aux);
+  r.get_vec(row_fn);
+  split = r.get<std::uint64_t>();
+  r.get_vec(e_strain);
+  r.get_vec(e_damp);
+  r.get_vec(e_fric);
+  r.get_vec(old_ids);
+  // scratch the force loop writes before it reads, sized for the list
+  pf.resize(size());
+  ptj.resize(size());
+}
+
+}  // namespace scree

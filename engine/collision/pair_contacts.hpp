@@ -1,0 +1,94 @@
+#pragma once
+// Ball-ball contacts: the neighbour list (a half list in compressed rows, neighbors.hpp), the
+// per-pair history and results, and the previous build's lists that carry histories over a
+// rebuild. The World's pair-forces phase reads and writes these arrays.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/collision/neighbors.hpp"
+#include "engine/contact/frame.hpp"
+#include "engine/core/energy.hpp"
+#include "engine/state/balls.hpp"
+
+namespace scree::io {
+class ByteWriter;
+class ByteReader;
+}  // namespace scree::io
+
+namespace scree {
+
+/// An allocator whose construct() default-initialises: Eigen vectors stay uninitialised, so the
+/// pages of a large buffer are only mapped where something is written.
+template <class T>
+struct NoInitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = NoInitAllocator<U>;
+  };
+  NoInitAllocator() = default;
+  template <class U>
+  NoInitAllocator(const NoInitAllocator<U>&) {}
+  template <class U>
+  void construct(U* p) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
+
+/// A touching contact's history under a key of stable ids, for the carry-over when rows moved.
+struct KeyedHistory {
+  std::uint64_t key;
+  ContactHistory h;
+  ContactAux aux;
+};
+
+/// The key of a contact between two stable ids (ball-ball: lower id first; ball-wall: ball, wall).
+inline std::uint64_t contact_key(std::int64_t a, std::int64_t b) {
+  return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
+}
+
+struct PairContacts {
+  CellGrid grid;
+  PairList list;
+  std::vector<ContactHistory> hist;  ///< per pair: shear history (model-defined, frame.hpp)
+  std::vector<std::uint8_t> touch;   ///< per pair: touching at the last evaluation
+  std::vector<ContactAux> aux;       ///< per pair: extra history, only while some pair's model needs it
+  std::vector<Vec3, NoInitAllocator<Vec3>> pf, ptj;  ///< per pair: force on i, torque on j (cross pairs only; scratch)
+  std::vector<double> row_fn;        ///< per ball: sum of |normal force| of its pairs as i and its walls
+  std::size_t split = 0;             ///< first row of the upper half of the force loop
+  std::vector<std::uint32_t> row_cost;  ///< prefix sums of the estimated pair work per row (scratch)
+  std::vector<double> e_strain, e_damp, e_fric;  ///< per pair energy terms, only while energy is tracked
+  std::vector<std::int64_t> old_ids;  ///< ball ids by row at the last build
+  // the previous build's lists, kept to carry histories over (and reuse their memory)
+  PairList old_list;
+  std::vector<ContactHistory> old_hist;
+  std::vector<std::uint8_t> old_touch;
+  std::vector<ContactAux> old_aux;
+  std::vector<KeyedHistory> keyed;   ///< scratch of the keyed carry-over
+
+  std::size_t size() const { return list.other.size(); }
+  std::size_t touching() const;
+
+  // the rebuild, in the order World::update_neighbors calls it
+  /// Add the per-pair dissipation to the ledger's totals (before the arrays are rebuilt).
+  void fold_dissipation(Energy& acc) const;
+  /// Keep the touching histories under stable keys (rows are about to move).
+  void collect_keyed();
+  /// Keep the current list and histories as the previous build's (no row moved: merge later).
+  void stash();
+  /// The new list from the grid, the split of the force loop, and fresh per-pair arrays.
+  void build(const Balls& balls, double skin, bool clumps, bool need_aux, bool tracking);
+  /// Histories from the keyed store (after collect_keyed).
+  void carry_keyed(const std::vector<std::int64_t>& ids, bool need_aux);
+  /// Histories by merging each row's old and new sorted partner lists (after stash).
+  void merge_rows(bool need_aux);
+  void save(io::ByteWriter& w) const;
+  /// Restores the list and histories; sizes the scratch buffers for it.
+  void load(io::ByteReader& r);
+};
+
+}  // namespace scree

@@ -1,0 +1,39 @@
+#include "engine/core/scheduler.hpp"
+
+#include "engine/core/error.hpp"
+
+namespace scree {
+
+int Scheduler::add(const Schedule& s, std::function<void()> fn, std::int64_t step, double time) {
+  if (s.steps <= 0 && !(s.time > 0)) throw Error("every: give a positive step count or { time = seconds }");
+  Callback c;
+  c.when = s;
+  c.fn = std::move(fn);
+  c.next_step = step + s.steps;
+  c.next_time = time + s.time;
+  callbacks_.push_back(std::move(c));
+  return static_cast<int>(callbacks_.size() - 1);
+}
+
+void Scheduler::run_due(std::int64_t step, double time, double dt) {
+  // callbacks may register new callbacks: iterate by index over the ones that existed
+  const std::size_t count = callbacks_.size();
+  for (std::size_t c = 0; c < count; ++c) {
+    bool due = false;
+    if (callbacks_[c].when.steps > 0) {
+      if (step >= callbacks_[c].next_step) {
+        due = true;
+        callbacks_[c].next_step = step + callbacks_[c].when.steps;
+      }
+    } else if (time >= callbacks_[c].next_time - 1e-9 * dt) {
+      due = true;
+      while (callbacks_[c].next_time <= time + 1e-9 * dt) callbacks_[c].next_time += callbacks_[c].when.time;
+    }
+    if (due) {
+      auto fn = callbacks_[c].fn;  // the callback may add callbacks (reallocating the vector)
+      fn();
+    }
+  }
+}
+
+}  // namespace scree

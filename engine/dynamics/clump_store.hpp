@@ -1,0 +1,40 @@
+#pragma once
+// Clumps: rigid bodies whose member spheres are ordinary ball rows (owner = the clump's index).
+// Collision sees the members; their forces reduce onto the clump, which places them after each
+// half step. The store owns the templates and the clumps.
+#include <cstdint>
+#include <vector>
+
+#include "engine/core/types.hpp"
+#include "engine/dynamics/clump.hpp"
+#include "engine/dynamics/rigid_body.hpp"
+
+namespace scree::io {
+class ByteWriter;
+class ByteReader;
+}  // namespace scree::io
+
+namespace scree {
+
+/// A clump in the world: a rigid body whose member spheres are ordinary ball rows (owner = its
+/// index). Collision sees the members; their forces reduce onto the clump.
+struct Clump {
+  RigidBody rb;
+  std::int32_t tmpl = -1;
+  std::vector<std::int32_t> slots;  ///< member ball slots (stable across reorders)
+  std::vector<Vec3> local;          ///< member centres relative to the centroid, template frame
+  std::int64_t id = 0;
+  Vec3 unbalanced = Vec3::Zero();   ///< resultant of contacts and weight in the last step (no damping), N
+  bool alive() const { return !slots.empty(); }  ///< false once deleted
+};
+
+struct ClumpStore {
+  std::vector<ClumpTemplate> templates;
+  std::vector<Clump> clumps;
+
+  bool empty() const { return clumps.empty(); }
+  void save(io::ByteWriter& w) const;
+  void load(io::ByteReader& r);
+};
+
+}  // namespace scree

@@ -1,0 +1,26 @@
+#include "engine/walls/mesh_contacts.hpp"
+
+#include "engine/io/checkpoint.hpp"
+
+namespace scree {
+
+static_assert(io::kBlittable<MeshContact>);
+static_assert(io::kBlittable<MeshCandidate>);
+
+void MeshContacts::save(io::ByteWriter& w) const {
+  w.put_vec(start);
+  w.put_vec(cand);
+  w.put_vec(rows);
+  w.put_vec(contacts);
+  w.put(strain);
+}
+
+void MeshContacts::load(io::ByteReader& r) {
+  r.get_vec(start);
+  r.get_vec(cand);
+  r.get_vec(rows);
+  r.get_vec(contacts);
+  strain = r.get<double>();
+}
+
+}  // namespace scree

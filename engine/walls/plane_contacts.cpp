@@ -1,0 +1,134 @@
+#include "engine/walls/plane_contacts.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/core/parallel.hpp"
+#include "engine/io/checkpoint.hpp"
+
+namespace scree {
+
+static_assert(io::kBlittable<Plane>);
+
+std::size_t PlaneContacts::touching() const {
+  std::size_t c = 0;
+  for (auto t : touch) c += t;
+  return c;
+}
+
+void PlaneContacts::fold_dissipation(Energy& acc) const {
+  for (double v : e_damp) acc.damping += v;
+  for (double v : e_fric) acc.friction += v;
+  for (double v : e_bound) acc.boundary += v;
+}
+
+void PlaneContacts::collect_keyed(const std::vector<std::int64_t>& old_ids) {
+  for (std::size_t i = 0; i + 1 < start.size() && i < old_ids.size(); ++i)
+    for (std::int32_t k = start[i]; k < start[i + 1]; ++k)
+      if (touch[static_cast<std::size_t>(k)])
+        keyed.push_back({contact_key(old_ids[i], planes[static_cast<std::size_t>(plane[static_cast<std::size_t>(k)])].id),
+                         hist[static_cast<std::size_t>(k)], aux.empty() ? ContactAux{} : aux[static_cast<std::size_t>(k)]});
+  std::sort(keyed.begin(), keyed.end(), [](const KeyedHistory& x, const KeyedHistory& y) { return x.key < y.key; });
+}
+
+void PlaneContacts::stash() {
+  std::swap(old_start, start);
+  std::swap(old_plane, plane);
+  std::swap(old_hist, hist);
+  std::swap(old_aux, aux);
+  std::swap(old_touch, touch);
+}
+
+void PlaneContacts::build(const Balls& balls, double skin, bool need_aux, bool tracking) {
+  const std::size_t n = balls.size();
+  start.assign(n + 1, 0);
+  plane.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t w = 0; w < planes.size(); ++w) {
+      const double d = (balls.pos[i] - planes[w].point).dot(planes[w].normal);
+      if (std::abs(d) < balls.radius[i] + skin) plane.push_back(static_cast<std::int32_t>(w));
+    }
+    start[i + 1] = static_cast<std::int32_t>(plane.size());
+  }
+  const std::size_t nw = plane.size();
+  hist.assign(nw, ContactHistory{});
+  touch.assign(nw, 0);
+  if (need_aux) aux.assign(nw, ContactAux{});
+  else aux.clear();
+  f.assign(nw, Vec3::Zero());
+  if (tracking) {
+    e_strain.assign(nw, 0);
+    e_damp.assign(nw, 0);
+    e_fric.assign(nw, 0);
+    e_bound.assign(nw, 0);
+  }
+}
+
+void PlaneContacts::carry_keyed(const std::vector<std::int64_t>& ids, bool need_aux) {
+  if (keyed.empty()) return;
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
+      const std::uint64_t key = contact_key(ids[i], planes[static_cast<std::size_t>(plane[static_cast<std::size_t>(k)])].id);
+      auto it = std::lower_bound(keyed.begin(), keyed.end(), key, [](const KeyedHistory& x, std::uint64_t q) { return x.key < q; });
+      if (it == keyed.end() || it->key != key) continue;
+      hist[static_cast<std::size_t>(k)] = it->h;
+      touch[static_cast<std::size_t>(k)] = 1;
+      if (need_aux) aux[static_cast<std::size_t>(k)] = it->aux;
+    }
+}
+
+void PlaneContacts::merge_rows(std::size_t n, bool need_aux) {
+  par_for(n, [&](std::size_t i) {
+    std::int32_t b = old_start[i];
+    const std::int32_t b_end = old_start[i + 1];
+    for (std::int32_t k = start[i]; k < start[i + 1] && b < b_end; ++k) {
+      const std::int32_t w = plane[static_cast<std::size_t>(k)];
+      while (b < b_end && old_plane[static_cast<std::size_t>(b)] < w) ++b;
+      if (b < b_end && old_plane[static_cast<std::size_t>(b)] == w && old_touch[static_cast<std::size_t>(b)]) {
+        hist[static_cast<std::size_t>(k)] = old_hist[static_cast<std::size_t>(b)];
+        touch[static_cast<std::size_t>(k)] = 1;
+        if (need_aux && !old_aux.empty()) aux[static_cast<std::size_t>(k)] = old_aux[static_cast<std::size_t>(b)];
+      }
+    }
+  });
+}
+
+double PlaneContacts::moved() const {
+  double d = 0;
+  for (const Plane& p : planes) d = std::max(d, (p.point - p.point0).norm());
+  return d;
+}
+
+void PlaneContacts::mark_built() {
+  for (Plane& p : planes) p.point0 = p.point;
+}
+
+void PlaneContacts::save(io::ByteWriter& w) const {
+  w.put_vec(planes);
+  w.put_vec(start);
+  w.put_vec(plane);
+  w.put_vec(hist);
+  w.put_vec(touch);
+  w.put_vec(aux);
+  w.put_vec(f);
+  w.put_vec(e_strain);
+  w.put_vec(e_damp);
+  w.put_vec(e_fric);
+  w.put_vec(e_bound);
+}
+
+void PlaneContacts::load(io::ByteReader& r) {
+  r.get_vec(planes);
+  r.get_vec(start);
+  r.get_vec(plane);
+  r.get_vec(hist);
+  r.get_vec(touch);
+  r.get_vec(aux);
+  r.get_vec(f);
+  r.get_vec(e_strain);
+  r.get_vec(e_damp);
+  r.get_vec(e_fric);
+  r.get_vec(e_bound);
+}
+
+}  // namespace scree
