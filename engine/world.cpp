@@ -316,13 +316,13 @@ void World::update_neighbors(bool force_rebuild) {
     pc_.stash();
     pw_.stash();
   }
-  double rmax = 0;
-  for (double r : balls_.radius) rmax = std::max(rmax, r);
-  pc_.grid.build(balls_.pos, 2 * rmax + skin_);
+  // cells sized by the largest radius, or by the small class when a few balls are much larger
+  const double rcell = grid_radius(balls_.radius);
+  pc_.grid.build(balls_.pos, 2 * rcell + skin_);
   if (permute) {
     std::vector<std::int32_t> perm(pc_.grid.order.begin(), pc_.grid.order.end());
     balls_.permute_rows(perm);
-    pc_.grid.build(balls_.pos, 2 * rmax + skin_);
+    pc_.grid.build(balls_.pos, 2 * rcell + skin_);
   }
   need_aux_ = false;
   for (const ContactSpec& cs : mats_.contacts()) need_aux_ = need_aux_ || cs.model == "walton_braun";

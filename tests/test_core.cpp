@@ -50,6 +50,38 @@ TEST_CASE("cell list finds exactly the brute-force pairs", "[core]") {
   REQUIRE(std::all_of(seen.begin(), seen.end(), [](int v) { return v == 1; }));
 }
 
+TEST_CASE("two-level search: a few large balls among small ones give the brute-force list", "[core]") {
+  Balls b;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  // 4000 grains of 1-1.5 mm in a 0.1 m box, and three balls of 20-50 mm among them (ratio up to 50)
+  for (int i = 0; i < 4000; ++i) {
+    const std::size_t r = b.push_back_default();
+    b.pos[r] = Vec3(0.1 * u(rng), 0.1 * u(rng), 0.05 * u(rng));
+    b.radius[r] = 0.001 + 0.0005 * u(rng);
+    b.id[r] = i + 1;
+  }
+  for (double big : {0.05, 0.02, 0.035}) {
+    const std::size_t r = b.push_back_default();
+    b.pos[r] = Vec3(0.1 * u(rng), 0.1 * u(rng), 0.05 * u(rng));
+    b.radius[r] = big;
+    b.id[r] = static_cast<std::int64_t>(r) + 1;
+  }
+  const double skin = 0.0002;
+  const double rcell = grid_radius(b.radius);
+  REQUIRE(rcell <= 0.0015);  // the grid is sized by the grains, not by the 50 mm ball
+  CellGrid g;
+  g.build(b.pos, 2 * rcell + skin);
+  PairList fast, brute;
+  build_pair_list(b, g, skin, fast);
+  build_pair_list_brute(b, skin, brute);
+  REQUIRE(fast.start == brute.start);
+  REQUIRE(fast.other == brute.other);  // the same rows, each ascending
+  REQUIRE(fast.rpair == brute.rpair);
+  // a monodisperse or mildly polydisperse set keeps the largest radius
+  REQUIRE(grid_radius({0.001, 0.002, 0.0029}) == 0.0029);
+}
+
 TEST_CASE("cell grid caps its cell count when one ball is far away", "[core]") {
   std::vector<Vec3> pos = {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(1e4, 1e4, 1e4)};
   CellGrid g;

@@ -59,14 +59,79 @@ void build_reverse(std::size_t n, PairList& out) {
 }
 }  // namespace
 
+double grid_radius(const std::vector<double>& radius) {
+  double rmax = 0;
+  for (double r : radius) rmax = std::max(rmax, r);
+  if (radius.size() < 2) return rmax;
+  // the median by selection on a copy (a build is rare next to the steps between builds)
+  std::vector<double> r(radius);
+  auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
+  std::nth_element(r.begin(), mid, r.end());
+  const double limit = kLargeRadius * *mid;
+  if (rmax <= limit) return rmax;
+  double cut = 0;
+  for (double q : radius)
+    if (q <= limit) cut = std::max(cut, q);
+  return cut;
+}
+
+namespace {
+
+// The cells a sphere of reach `reach` around p can touch, clamped to the grid.
+struct CellBox {
+  int x0, x1, y0, y1, z0, z1;
+};
+CellBox cells_within(const CellGrid& g, const Vec3& p, double reach) {
+  auto lo = [&](double v, double o, int n) { return std::clamp(static_cast<int>(std::floor((v - reach - o) / g.h)), 0, n - 1); };
+  auto hi = [&](double v, double o, int n) { return std::clamp(static_cast<int>(std::floor((v + reach - o) / g.h)), 0, n - 1); };
+  return {lo(p.x(), g.origin.x(), g.nx), hi(p.x(), g.origin.x(), g.nx), lo(p.y(), g.origin.y(), g.ny),
+          hi(p.y(), g.origin.y(), g.ny), lo(p.z(), g.origin.z(), g.nz), hi(p.z(), g.origin.z(), g.nz)};
+}
+
+}  // namespace
+
 void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, PairList& out, bool skip_same_owner) {
   const std::size_t n = balls.size();
   const std::int32_t* owner = skip_same_owner ? balls.owner.data() : nullptr;
   const auto& pos = balls.pos;
   const auto& rad = balls.radius;
   out.start.assign(n + 1, 0);
-  // each thread takes a contiguous block of rows; blocks are joined in order, so the list is
-  // the same for any thread count
+  // Two size classes. A pair of small balls (r <= (h - skin) / 2) is found in the 27 cells
+  // around the row's cell. A large ball searches every cell within its own reach, and hands the
+  // small partners with a lower row to those rows (`extra`), so every row still lists exactly
+  // its partners j > i, ascending. With the grid sized by the largest radius there are no
+  // large balls and this is the plain 27-cell search.
+  const double r_small = 0.5 * (grid.h - skin) * (1 + 1e-9);  // the tolerance keeps a grid sized by the largest radius one-level
+  double rmax = 0;
+  for (double r : rad) rmax = std::max(rmax, r);
+  std::vector<std::int32_t> large;
+  for (std::size_t i = 0; i < n; ++i)
+    if (rad[i] > r_small) large.push_back(static_cast<std::int32_t>(i));
+  auto partner = [&](std::size_t i, std::size_t j) {
+    if (owner && owner[i] >= 0 && owner[i] == owner[j]) return false;
+    const double reach = rad[i] + rad[j] + skin;
+    return (pos[i] - pos[j]).squaredNorm() < reach * reach;
+  };
+  // around a large ball: every ball within its reach, by cells
+  auto around = [&](std::size_t i, auto&& take) {
+    const CellBox b = cells_within(grid, pos[i], rad[i] + rmax + skin);
+    for (int z = b.z0; z <= b.z1; ++z)
+      for (int y = b.y0; y <= b.y1; ++y)
+        for (int x = b.x0; x <= b.x1; ++x) {
+          const auto cc = static_cast<std::size_t>(x + grid.nx * (y + grid.ny * z));
+          for (std::int32_t s = grid.start[cc]; s < grid.start[cc + 1]; ++s) {
+            const auto j = static_cast<std::size_t>(grid.order[static_cast<std::size_t>(s)]);
+            if (j != i && partner(i, j)) take(j);
+          }
+        }
+  };
+  // the large partners of small rows: (small row, large row) with small < large, by small row
+  std::vector<std::pair<std::int32_t, std::int32_t>> extra;
+  for (std::int32_t l : large)
+    around(static_cast<std::size_t>(l), [&](std::size_t j) {
+      if (static_cast<std::int32_t>(j) < l && rad[j] <= r_small) extra.emplace_back(static_cast<std::int32_t>(j), l);
+    });
+  std::sort(extra.begin(), extra.end());
   // contiguous blocks of rows are searched independently and joined in order, so the list is
   // the same for any thread count (and for any number of blocks)
   const std::size_t nb = n > 2048 ? static_cast<std::size_t>(std::max(1, omp_get_max_threads())) * 4 : 1;
@@ -78,29 +143,35 @@ void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, Pair
     auto& mine = part_other[blk];
     mine.clear();
     mine.reserve((hi - lo) * 8);
+    auto ex = std::lower_bound(extra.begin(), extra.end(), std::make_pair(static_cast<std::int32_t>(lo), std::int32_t{-1}));
     for (std::size_t i = lo; i < hi; ++i) {
-      const int c = grid.cell_of[i];
-      const int cx = c % grid.nx, cy = (c / grid.nx) % grid.ny, cz = c / (grid.nx * grid.ny);
       const std::size_t row_begin = mine.size();
-      for (int dz = -1; dz <= 1; ++dz) {
-        const int z = cz + dz;
-        if (z < 0 || z >= grid.nz) continue;
-        for (int dy = -1; dy <= 1; ++dy) {
-          const int y = cy + dy;
-          if (y < 0 || y >= grid.ny) continue;
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int x = cx + dx;
-            if (x < 0 || x >= grid.nx) continue;
-            const auto cc = static_cast<std::size_t>(x + grid.nx * (y + grid.ny * z));
-            for (std::int32_t s = grid.start[cc]; s < grid.start[cc + 1]; ++s) {
-              const std::int32_t j = grid.order[static_cast<std::size_t>(s)];
-              if (static_cast<std::size_t>(j) <= i) continue;
-              if (owner && owner[i] >= 0 && owner[i] == owner[j]) continue;
-              const double reach = rad[i] + rad[static_cast<std::size_t>(j)] + skin;
-              if ((pos[i] - pos[static_cast<std::size_t>(j)]).squaredNorm() < reach * reach) mine.push_back(j);
+      if (rad[i] > r_small) {
+        around(i, [&](std::size_t j) {
+          if (j > i) mine.push_back(static_cast<std::int32_t>(j));
+        });
+      } else {
+        const int c = grid.cell_of[i];
+        const int cx = c % grid.nx, cy = (c / grid.nx) % grid.ny, cz = c / (grid.nx * grid.ny);
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int z = cz + dz;
+          if (z < 0 || z >= grid.nz) continue;
+          for (int dy = -1; dy <= 1; ++dy) {
+            const int y = cy + dy;
+            if (y < 0 || y >= grid.ny) continue;
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int x = cx + dx;
+              if (x < 0 || x >= grid.nx) continue;
+              const auto cc = static_cast<std::size_t>(x + grid.nx * (y + grid.ny * z));
+              for (std::int32_t s = grid.start[cc]; s < grid.start[cc + 1]; ++s) {
+                const auto j = static_cast<std::size_t>(grid.order[static_cast<std::size_t>(s)]);
+                if (j <= i || rad[j] > r_small) continue;  // a large partner comes from `extra`
+                if (partner(i, j)) mine.push_back(static_cast<std::int32_t>(j));
+              }
             }
           }
         }
+        for (; ex != extra.end() && static_cast<std::size_t>(ex->first) == i; ++ex) mine.push_back(ex->second);
       }
       // ascending partners make the list independent of the cell traversal order
       std::sort(mine.begin() + static_cast<std::ptrdiff_t>(row_begin), mine.end());

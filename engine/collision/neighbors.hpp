@@ -35,7 +35,16 @@ struct PairList {
   std::size_t size() const { return other.size(); }
 };
 
-/// Build the half list from a binned grid: pairs with |xi - xj| < ri + rj + skin. With
+/// A ball larger than this many times the median radius is "large": the grid is sized by the
+/// others and each large ball searches the cells within its own reach (a two-level search).
+constexpr double kLargeRadius = 3.0;
+
+/// The radius the grid's cells are sized by (edge 2 r + skin): the largest radius, or, when some
+/// balls are larger than kLargeRadius times the median, the largest of the others.
+double grid_radius(const std::vector<double>& radius);
+
+/// Build the half list from a binned grid: pairs with |xi - xj| < ri + rj + skin. Balls whose
+/// radius exceeds (cell edge - skin) / 2 search the cells within their own reach. With
 /// `skip_same_owner`, members of one clump (same owner >= 0) are never paired.
 void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, PairList& out, bool skip_same_owner = false);
 
