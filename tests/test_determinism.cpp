@@ -1,4 +1,4 @@
-// Forces are gathered per ball in a fixed order, so 1 and 2 threads give the same bits; so do
+// Forces are gathered per ball in a fixed order, so any thread count gives the same bits; so do
 // the clump passes and the ball-mesh contacts (found in parallel, reduced in row order).
 #include <catch2/catch.hpp>
 #include <omp.h>
@@ -115,21 +115,26 @@ ClumpPrint run_clumps(int threads) {
 }
 }  // namespace
 
-TEST_CASE("one and two threads give bit-identical clumps on meshes", "[determinism]") {
+TEST_CASE("1, 2 and 3 threads give bit-identical clumps on meshes", "[determinism]") {
   const int saved = omp_get_max_threads();
   const ClumpPrint a = run_clumps(1);
   const ClumpPrint b = run_clumps(2);
+  const ClumpPrint c = run_clumps(3);
   omp_set_num_threads(saved);
   REQUIRE(a.damping > 0);
   REQUIRE(a == b);
+  REQUIRE(a == c);
 }
 
-TEST_CASE("one and two threads give bit-identical states", "[determinism]") {
+TEST_CASE("1, 2, 3, 4 and 8 threads give bit-identical states", "[determinism]") {
   const int saved = omp_get_max_threads();
   const std::uint64_t h1 = run_bed(1);
-  const std::uint64_t h2 = run_bed(2);
   const std::uint64_t h1b = run_bed(1);
-  omp_set_num_threads(saved);
   REQUIRE(h1 == h1b);
-  REQUIRE(h1 == h2);
+  for (int t : {2, 3, 4, 8}) {
+    INFO("threads " << t);
+    const std::uint64_t h = run_bed(t);
+    CHECK(h == h1);
+  }
+  omp_set_num_threads(saved);
 }
