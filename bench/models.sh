@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Cost of each contact model (issue 3): the settle scene's grains (../shared/peers/PEERS.md
+# Cost of each contact model: the settle scene's grains (../shared/peers/PEERS.md
 # §2.3 lattice and box) run by Scree with linear, hertz_mindlin and walton_braun, and by
 # LIGGGHTS and LAMMPS with their Hertz-Mindlin (the peers' in.settle), interleaved, REPS times.
 # Writes OUT/models.csv and OUT/models.md (medians, ratios to Scree's linear and to the peers).

@@ -60,7 +60,7 @@ TEST_CASE("types, materials and ranges are checked", "[lua]") {
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: damping viscous must be a critical-damping ratio in [0, 1] (got 1.5)"));
 }
 
-TEST_CASE("contact-model bad input is named with the script line (issue 3)", "[lua]") {
+TEST_CASE("contact-model bad input is named with the script line", "[lua]") {
   const std::string head(kHead);
   // Poisson's ratio outside [0, 0.5)
   Result r = run_script(head + "w:material{ name = 'g', density = 2500, young = 1e9, poisson = 0.5 }\n");
@@ -190,7 +190,7 @@ TEST_CASE("scree help documents every call from the schema; docs/lua-api.md matc
   REQUIRE(md.out == ss.str());
 }
 
-TEST_CASE("mesh, body, cable and measure bad input names the script line (issue 4)", "[lua]") {
+TEST_CASE("mesh, body, cable and measure bad input names the script line", "[lua]") {
   const std::string head(kHead);
   const std::string box =  // a closed unit cube as triangles, line 3
       "local c = { {0,0,0},{1,0,0},{1,1,0},{0,1,0},{0,0,1},{1,0,1},{1,1,1},{0,1,1} }\n"
@@ -250,7 +250,7 @@ TEST_CASE("mesh, body, cable and measure bad input names the script line (issue 
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:11: measure: mesh 'triangles'") && Catch::Contains("4 open edges"));
 }
 
-TEST_CASE("clump templates and clumps from Lua (issue 5)", "[lua]") {
+TEST_CASE("clump templates and clumps from Lua", "[lua]") {
   const std::string head(kHead);
   Result r = run_script(head +
                         "local t = w:clump_template{ name = 'pair', spheres = { {0,0,0,0.01}, {0.01,0,0,0.01} } }\n"
@@ -272,7 +272,7 @@ TEST_CASE("clump templates and clumps from Lua (issue 5)", "[lua]") {
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: ball 1 is a member of clump 1: delete the clump instead"));
 }
 
-TEST_CASE("generate from sieve data reports its distribution (issue 5)", "[lua]") {
+TEST_CASE("generate from sieve data reports its distribution", "[lua]") {
   const std::string head(kHead);
   Result r = run_script(head +
                         "local g = w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, count = 2000,\n"
@@ -289,7 +289,7 @@ TEST_CASE("generate from sieve data reports its distribution (issue 5)", "[lua]"
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: generate: give exactly one of radius and psd"));
 }
 
-TEST_CASE("checkpoint and restore from Lua (issue 5)", "[lua][io]") {
+TEST_CASE("checkpoint and restore from Lua", "[lua][io]") {
   const std::string head(kHead);
   Result r = run_script(head +
                         "w:box{ min = {0,0,0}, max = {0.1,0.1,1}, open = 'top' }\n"
@@ -307,7 +307,7 @@ TEST_CASE("checkpoint and restore from Lua (issue 5)", "[lua][io]") {
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: checkpoint 'out/missing.h5': no such file"));
 }
 
-TEST_CASE("groups: filters, count, mass, set_material, delete (issue 5)", "[lua]") {
+TEST_CASE("groups: filters, count, mass, set_material, delete", "[lua]") {
   const std::string head(kHead);
   const Result r = run_script(head +
                               "local heavy = w:material{ name = 'heavy', density = 5300, kn = 1e6 }\n"
@@ -328,7 +328,7 @@ TEST_CASE("groups: filters, count, mass, set_material, delete (issue 5)", "[lua]
   REQUIRE_THAT(r.out, Catch::Contains("left\t0\t0"));
 }
 
-TEST_CASE("the four rock shapes, generated as a mix by number fraction (issue 5)", "[lua]") {
+TEST_CASE("the four rock shapes, generated as a mix by number fraction", "[lua]") {
   const std::string head(kHead);
   Result r = run_script(head +
                         "local shapes = w:rock_shapes()\n"
@@ -353,7 +353,7 @@ TEST_CASE("the four rock shapes, generated as a mix by number fraction (issue 5)
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:4: generate: shape fractions must sum to 1 (they sum to 0.9)"));
 }
 
-TEST_CASE("a clump template filled from a mesh or an STL file (issue 5)", "[lua]") {
+TEST_CASE("a clump template filled from a mesh or an STL file", "[lua]") {
   const std::string head(kHead);
   const std::string cube =
       "local c = { {0,0,0},{1,0,0},{1,1,0},{0,1,0},{0,0,1},{1,0,1},{1,1,1},{0,1,1} }\n"
@@ -374,7 +374,7 @@ TEST_CASE("a clump template filled from a mesh or an STL file (issue 5)", "[lua]
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: clump_template: give spheres"));
 }
 
-TEST_CASE("clump members: fields, groups and measured mass (review)", "[lua]") {
+TEST_CASE("clump members: fields, groups and measured mass", "[lua]") {
   const std::string head(kHead);
   const std::string clumps =
       "local t = w:clump_template{ name = 'pair', spheres = { {0,0,0,0.01}, {0.01,0,0,0.01} } }\n"
@@ -395,7 +395,7 @@ TEST_CASE("clump members: fields, groups and measured mass (review)", "[lua]") {
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: body: the mesh belongs to another world"));
 }
 
-TEST_CASE("deleting a clump removes its members (issue 5)", "[lua]") {
+TEST_CASE("deleting a clump removes its members", "[lua]") {
   const std::string head(kHead);
   const Result r = run_script(head +
                               "w:plane{ point = {0,0,0}, normal = {0,0,1} }\n"

@@ -31,7 +31,7 @@ SECTIONS = [
     ("Rigid bodies: VALIDATION §6 (tests/test_bodies.cpp)", lambda c: c.startswith("body ")),
     ("Clumps: VALIDATION §7 (tests/test_clumps.cpp)", lambda c: c.startswith("clump ")),
     ("Bonds: VALIDATION §8 (tests/test_bonds.cpp)", lambda c: c.startswith("bond")),
-    ("Linear model, damping, integration, energy (tests/test_physics.cpp)", lambda c: True),
+    ("Linear model, damping, integration, energy (tests/test_contact_linear.cpp, tests/test_integration.cpp)", lambda c: True),
 ]
 
 
