@@ -263,8 +263,8 @@ def header(rows, scene):
                 "%H:%M" if da.date() == db.date() else "%Y-%m-%d %H:%M"), da.strftime("%z") or "?")
         except ValueError:
             when = "%s to %s" % (a["date"], b["date"])
-        out.append("* Run: %s, %d runs (the start times of the first and last run in the logs)." % (
-            when, len(rows)))
+        out.append("* Run: %s, %d run%s (the start times of the first and last run in the logs)." % (
+            when, len(rows), "" if len(rows) == 1 else "s"))
         hosts = sorted({r["host"] for r in rows if r["host"]})
         if hosts:
             out.append("* Machine: %s (from the logs)." % "; ".join(hosts))
