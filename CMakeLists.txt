@@ -42,7 +42,9 @@ target_compile_definitions(scree_engine PUBLIC SCREE_VERSION="${PROJECT_VERSION}
 # the renderer: scene -> OSMesa -> PNG, and plots through gnuplot; the engine never links GL
 file(GLOB SCREE_RENDER_SRC CONFIGURE_DEPENDS render/*.cpp)
 add_library(scree_render STATIC ${SCREE_RENDER_SRC})
-target_link_libraries(scree_render PUBLIC scree_engine PRIVATE PkgConfig::OSMESA PkgConfig::PNG)
+# OSMesa is opened with dlopen at the first picture (render/draw.cpp): only its headers are used here
+target_include_directories(scree_render PRIVATE $<TARGET_PROPERTY:PkgConfig::OSMESA,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(scree_render PUBLIC scree_engine PRIVATE PkgConfig::PNG ${CMAKE_DL_LIBS})
 target_compile_options(scree_render PRIVATE ${SCREE_WARN})
 
 # the Lua binding and CLI host

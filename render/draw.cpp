@@ -4,6 +4,7 @@
 #include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <array>
@@ -20,6 +21,48 @@ namespace {
 
 bool g_fail = false;
 constexpr int kMaxSide = 16384;
+
+// OSMesa, and llvmpipe with it (some 45 MB of libraries), is loaded at the first picture, not at
+// startup: a run that draws nothing never maps it. Every GL entry point goes through this table.
+#define SCREE_GL_FUNCTIONS(X) \
+  X(glAttachShader) X(glBindAttribLocation) X(glBlendFunc) X(glClear) X(glClearColor) \
+  X(glClearDepth) X(glCompileShader) X(glCreateProgram) X(glCreateShader) X(glDepthFunc) \
+  X(glDepthMask) X(glDisable) X(glDisableVertexAttribArray) X(glDrawArrays) X(glEnable) \
+  X(glEnableVertexAttribArray) X(glFinish) X(glGetError) X(glGetFloatv) X(glGetProgramInfoLog) \
+  X(glGetProgramiv) X(glGetShaderInfoLog) X(glGetShaderiv) X(glGetUniformLocation) X(glLineWidth) \
+  X(glLinkProgram) X(glPolygonOffset) X(glShaderSource) X(glUniform1f) X(glUniformMatrix4fv) \
+  X(glUseProgram) X(glVertexAttribPointer) X(glViewport)
+
+struct GlApi {
+#define SCREE_GL_POINTER(name) decltype(&::name) name = nullptr;
+  SCREE_GL_FUNCTIONS(SCREE_GL_POINTER)
+#undef SCREE_GL_POINTER
+  decltype(&::OSMesaCreateContextExt) OSMesaCreateContextExt = nullptr;
+  decltype(&::OSMesaMakeCurrent) OSMesaMakeCurrent = nullptr;
+  bool loaded = false;
+};
+GlApi G;
+
+void load_gl() {
+  if (G.loaded) return;
+  void* lib = nullptr;
+  for (const char* name : {"libOSMesa.so.8", "libOSMesa.so"})
+    if ((lib = dlopen(name, RTLD_NOW | RTLD_LOCAL))) break;
+  if (!lib) throw Error(std::string("cannot load libOSMesa (is libosmesa6 installed?): ") + dlerror());
+  auto get_proc = reinterpret_cast<decltype(&::OSMesaGetProcAddress)>(dlsym(lib, "OSMesaGetProcAddress"));
+  auto find = [&](const char* name) -> void* {
+    void* p = dlsym(lib, name);
+    if (!p && get_proc) p = reinterpret_cast<void*>(get_proc(name));
+    if (!p) throw Error(std::string("cannot load ") + name + " from libOSMesa");
+    return p;
+  };
+  G.OSMesaCreateContextExt = reinterpret_cast<decltype(G.OSMesaCreateContextExt)>(find("OSMesaCreateContextExt"));
+  G.OSMesaMakeCurrent = reinterpret_cast<decltype(G.OSMesaMakeCurrent)>(find("OSMesaMakeCurrent"));
+#define SCREE_GL_LOAD(name) G.name = reinterpret_cast<decltype(G.name)>(find(#name));
+  SCREE_GL_FUNCTIONS(SCREE_GL_LOAD)
+#undef SCREE_GL_LOAD
+  G.loaded = true;
+}
 
 const char* kSphereVS = R"(#version 120
 attribute vec3 a_pos;
@@ -113,32 +156,32 @@ Ctx& ctx() {
 }
 
 GLuint compile(GLenum kind, const std::string& src) {
-  const GLuint s = glCreateShader(kind);
+  const GLuint s = G.glCreateShader(kind);
   const char* p = src.c_str();
-  glShaderSource(s, 1, &p, nullptr);
-  glCompileShader(s);
+  G.glShaderSource(s, 1, &p, nullptr);
+  G.glCompileShader(s);
   GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  G.glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (!ok) {
     char log[2048] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    G.glGetShaderInfoLog(s, sizeof log, nullptr, log);
     throw Error(std::string("render: shader does not compile: ") + log);
   }
   return s;
 }
 
 GLuint program(const std::string& vs, const std::string& fs, std::initializer_list<const char*> attribs) {
-  const GLuint p = glCreateProgram();
-  glAttachShader(p, compile(GL_VERTEX_SHADER, vs));
-  glAttachShader(p, compile(GL_FRAGMENT_SHADER, fs));
+  const GLuint p = G.glCreateProgram();
+  G.glAttachShader(p, compile(GL_VERTEX_SHADER, vs));
+  G.glAttachShader(p, compile(GL_FRAGMENT_SHADER, fs));
   GLuint k = 0;
-  for (const char* a : attribs) glBindAttribLocation(p, k++, a);
-  glLinkProgram(p);
+  for (const char* a : attribs) G.glBindAttribLocation(p, k++, a);
+  G.glLinkProgram(p);
   GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  G.glGetProgramiv(p, GL_LINK_STATUS, &ok);
   if (!ok) {
     char log[2048] = {};
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    G.glGetProgramInfoLog(p, sizeof log, nullptr, log);
     throw Error(std::string("render: shaders do not link: ") + log);
   }
   return p;
@@ -149,13 +192,14 @@ void make_current(int w, int h) {
   if (g_fail) throw Error("cannot create an OSMesa context for a " + size + " image (simulated failure)");
   if (w < 1 || h < 1 || w > kMaxSide || h > kMaxSide)
     throw Error("cannot create an OSMesa context for a " + size + " image (each side must be 1 to " + std::to_string(kMaxSide) + " pixels)");
+  load_gl();
   Ctx& c = ctx();
   if (!c.ctx) {
-    c.ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+    c.ctx = G.OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
     if (!c.ctx) throw Error("cannot create an OSMesa context (is libosmesa6 installed and working?)");
   }
   c.buf.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4, 0);
-  if (!OSMesaMakeCurrent(c.ctx, c.buf.data(), GL_UNSIGNED_BYTE, w, h))
+  if (!G.OSMesaMakeCurrent(c.ctx, c.buf.data(), GL_UNSIGNED_BYTE, w, h))
     throw Error("cannot create an OSMesa context for a " + size + " image (OSMesaMakeCurrent failed)");
   if (!c.sphere) {
     const std::string light = std::string("#version 120\n") + kLight;
@@ -163,7 +207,7 @@ void make_current(int w, int h) {
     c.mesh = program(kMeshVS, light + kMeshFS, {"a_pos", "a_nrm", "a_col"});
     c.line = program(kLineVS, kLineFS, {"a_pos", "a_col"});
     GLfloat range[2] = {1, 64};
-    glGetFloatv(GL_ALIASED_POINT_SIZE_RANGE, range);
+    G.glGetFloatv(GL_ALIASED_POINT_SIZE_RANGE, range);
     c.max_point = range[1];
   }
 }
@@ -192,9 +236,9 @@ Eigen::Matrix4f perspective(double fovy_deg, double aspect, double n, double f) 
 }
 
 void uniforms(GLuint p, const Eigen::Matrix4f& mv, const Eigen::Matrix4f& proj) {
-  glUseProgram(p);
-  glUniformMatrix4fv(glGetUniformLocation(p, "u_mv"), 1, GL_FALSE, mv.data());
-  glUniformMatrix4fv(glGetUniformLocation(p, "u_proj"), 1, GL_FALSE, proj.data());
+  G.glUseProgram(p);
+  G.glUniformMatrix4fv(G.glGetUniformLocation(p, "u_mv"), 1, GL_FALSE, mv.data());
+  G.glUniformMatrix4fv(G.glGetUniformLocation(p, "u_proj"), 1, GL_FALSE, proj.data());
 }
 
 // draw interleaved float vertices whose attributes 0, 1, 2 have the given component counts
@@ -204,12 +248,12 @@ void draw_interleaved(GLenum mode, const std::vector<float>& v, const std::array
   const auto stride = static_cast<GLsizei>(per * static_cast<int>(sizeof(float)));
   int offset = 0;
   for (GLuint a = 0; a < 3; ++a) {
-    glEnableVertexAttribArray(a);
-    glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, stride, v.data() + offset);
+    G.glEnableVertexAttribArray(a);
+    G.glVertexAttribPointer(a, sizes[a], GL_FLOAT, GL_FALSE, stride, v.data() + offset);
     offset += sizes[a];
   }
-  glDrawArrays(mode, 0, static_cast<GLsizei>(v.size() / static_cast<std::size_t>(per)));
-  for (GLuint a = 0; a < 3; ++a) glDisableVertexAttribArray(a);
+  G.glDrawArrays(mode, 0, static_cast<GLsizei>(v.size() / static_cast<std::size_t>(per)));
+  for (GLuint a = 0; a < 3; ++a) G.glDisableVertexAttribArray(a);
 }
 
 // position, normal, colour with alpha
@@ -250,15 +294,15 @@ Image draw(const Scene& s) {
   const Eigen::Matrix4f proj = perspective(cam.fov_deg, static_cast<double>(VW) / H, znear, zfar);
   const float scale = static_cast<float>(0.5 * H / std::tan(cam.fov_deg * kPi / 360.0));
 
-  glViewport(0, 0, VW, H);
-  glClearColor(s.background.r, s.background.g, s.background.b, 1.0f);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
-  glDepthMask(GL_TRUE);
+  G.glViewport(0, 0, VW, H);
+  G.glClearColor(s.background.r, s.background.g, s.background.b, 1.0f);
+  G.glClearDepth(1.0);
+  G.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  G.glEnable(GL_DEPTH_TEST);
+  G.glDepthFunc(GL_LEQUAL);
+  G.glDisable(GL_CULL_FACE);
+  G.glDisable(GL_BLEND);
+  G.glDepthMask(GL_TRUE);
 
   // opaque triangles (pushed back a little so edges show) and spheres too big for a sprite
   std::vector<float> opaque, clear;
@@ -285,19 +329,19 @@ Image draw(const Scene& s) {
       }
   }
   uniforms(c.mesh, mv, proj);
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(1.0f, 2.0f);
+  G.glEnable(GL_POLYGON_OFFSET_FILL);
+  G.glPolygonOffset(1.0f, 2.0f);
   draw_mesh_vertices(opaque);
-  glDisable(GL_POLYGON_OFFSET_FILL);
+  G.glDisable(GL_POLYGON_OFFSET_FILL);
 
   if (!pts.empty()) {
     uniforms(c.sphere, mv, proj);
-    glUniform1f(glGetUniformLocation(c.sphere, "u_scale"), scale);
-    glEnable(GL_VERTEX_PROGRAM_POINT_SIZE);
-    glEnable(GL_POINT_SPRITE);
+    G.glUniform1f(G.glGetUniformLocation(c.sphere, "u_scale"), scale);
+    G.glEnable(GL_VERTEX_PROGRAM_POINT_SIZE);
+    G.glEnable(GL_POINT_SPRITE);
     draw_interleaved(GL_POINTS, pts, {3, 1, 3});  // centre, radius, colour
-    glDisable(GL_POINT_SPRITE);
-    glDisable(GL_VERTEX_PROGRAM_POINT_SIZE);
+    G.glDisable(GL_POINT_SPRITE);
+    G.glDisable(GL_VERTEX_PROGRAM_POINT_SIZE);
   }
 
   // lines, grouped by width
@@ -309,31 +353,31 @@ Image draw(const Scene& s) {
       v.insert(v.end(), {l.a.x(), l.a.y(), l.a.z(), l.col.r, l.col.g, l.col.b, l.b.x(), l.b.y(), l.b.z(), l.col.r, l.col.g, l.col.b});
     }
     for (const auto& [w, v] : by_width) {
-      glLineWidth(std::max(1.0f, w * static_cast<float>(H) / 720.0f));
+      G.glLineWidth(std::max(1.0f, w * static_cast<float>(H) / 720.0f));
       const GLsizei stride = 6 * sizeof(float);
-      glEnableVertexAttribArray(0);
-      glEnableVertexAttribArray(1);
-      glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, v.data());
-      glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, v.data() + 3);
-      glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(v.size() / 6));
-      glDisableVertexAttribArray(0);
-      glDisableVertexAttribArray(1);
+      G.glEnableVertexAttribArray(0);
+      G.glEnableVertexAttribArray(1);
+      G.glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, v.data());
+      G.glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, v.data() + 3);
+      G.glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(v.size() / 6));
+      G.glDisableVertexAttribArray(0);
+      G.glDisableVertexAttribArray(1);
     }
   }
 
   // translucent triangles last, without writing depth
   if (!clear.empty()) {
     uniforms(c.mesh, mv, proj);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
+    G.glEnable(GL_BLEND);
+    G.glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    G.glDepthMask(GL_FALSE);
     draw_mesh_vertices(clear);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_BLEND);
+    G.glDepthMask(GL_TRUE);
+    G.glDisable(GL_BLEND);
   }
-  glFinish();
-  const GLenum err = glGetError();
-  glUseProgram(0);
+  G.glFinish();
+  const GLenum err = G.glGetError();
+  G.glUseProgram(0);
   if (err != GL_NO_ERROR) {
     char b[64];
     std::snprintf(b, sizeof b, "render: GL error 0x%04x", err);
