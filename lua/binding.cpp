@@ -633,8 +633,8 @@ int w_contact(lua_State* L) {
     bool takes = false;
     std::string list;
     for (const auto& prm : row.params) {
-      takes = takes || prm.name == k;
-      list += (list.empty() ? "" : ", ") + std::string(prm.name);
+      takes = takes || prm.param->key == k;
+      list += (list.empty() ? "" : ", ") + std::string(prm.param->key);
     }
     if (!takes) fail("contact: model '" + s.model + "' does not take " + k + " (it takes: " + list + ")");
   }

@@ -427,25 +427,22 @@ const CallSpec* find_call(std::string_view name) {
 }
 
 namespace {
-std::string fmt(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
 std::string models_text(bool md) {
   std::ostringstream s;
   for (const auto& m : contact_models()) {
+    std::string reads;
+    for (const auto& r : m.reads) reads += (reads.empty() ? "" : ", ") + std::string(r.name);
     s << (md ? "### model `" : "model ") << m.name << (md ? "`\n\n" : "\n  ") << m.doc << "\n\n";
-    if (md) s << "| parameter | unit | range | when omitted | meaning |\n|---|---|---|---|---|\n";
+    if (md) s << "Reads the materials' " << reads << ".\n\n| parameter | unit | range | when omitted | meaning |\n|---|---|---|---|---|\n";
     for (const auto& p : m.params) {
+      const ContactParam& c = *p.param;
       if (md)
-        s << "| `" << p.name << "` | " << p.unit << " | "
-          << (p.lo == 0 && p.hi == 0 ? std::string("a name")
-                                      : "[" + fmt(p.lo) + ", " + (p.hi > 1e299 ? std::string("inf") : std::to_string(p.hi)) + "]")
-          << " | " << p.deflt << " | " << p.doc << " |\n";
+        s << "| `" << c.key << "` | " << c.unit << " | " << param_range_text(c) << " | " << p.deflt << " | " << p.doc << " |\n";
       else
-        s << "  " << p.name << (p.unit.empty() ? "" : " [" + std::string(p.unit) + "]") << ": " << p.doc << " (default: " << p.deflt << ")\n";
+        s << "  " << c.key << (c.unit.empty() ? "" : " [" + std::string(c.unit) + "]") << " " << param_range_text(c) << ": " << p.doc
+          << " (default: " << p.deflt << ")\n";
     }
+    if (!md) s << "  reads the materials' " << reads << "\n";
     s << "\n";
   }
   return s.str();

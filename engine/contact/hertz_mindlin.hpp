@@ -56,4 +56,11 @@ namespace scree {
   return r;
 }
 
+/// The critical step of a Hertzian ball of radius r made of m: the Rayleigh time
+/// pi R sqrt(rho/G) / (0.1631 nu + 0.8766).
+inline double hertz_mindlin_rayleigh_time(const Material& m, double r) {
+  const double g = m.young / (2 * (1 + m.poisson));
+  return kPi * r * std::sqrt(m.density / g) / (0.1631 * m.poisson + 0.8766);
+}
+
 }  // namespace scree

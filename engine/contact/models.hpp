@@ -1,20 +1,31 @@
 #pragma once
-// Dispatch from a pair's model index (its registry row) to the model's force function.
-#include "engine/contact/hertz_mindlin.hpp"
-#include "engine/contact/linear.hpp"
-#include "engine/contact/walton_braun.hpp"
+// Dispatch from a pair's model index (its row of the contact-model table) to the model's force
+// function.
+#include <cstddef>
+
+#include "engine/contact/model_table.hpp"
 
 namespace scree {
 
-/// Model indices, in registry order (engine/contact/registry.cpp).
+/// Model indices, in table order.
 enum ContactModelId : std::int32_t { kModelLinear = 0, kModelHertzMindlin = 1, kModelWaltonBraun = 2 };
 
+namespace table {
+// row I's force if the model is I, else the next row's; the last row takes what is left
+template <std::size_t I>
+[[gnu::always_inline]] inline ContactResult force_of_row(const ContactFrame& f, const PairParams& p, ContactHistory& h, ContactAux* aux) {
+  if constexpr (I + 1 < kContactModelCount) {
+    if (p.model != static_cast<std::int32_t>(I)) return force_of_row<I + 1>(f, p, h, aux);
+  }
+  constexpr auto force = kContactModels[I].force;
+  return force(f, p, h, aux);
+}
+}  // namespace table
+
 /// The force of one contact under its pair's model. `aux` is the contact's extra history,
-/// allocated only while some pair uses a model that needs it (walton_braun).
+/// allocated only while some pair uses a model that needs it (ContactModelInfo::needs_aux).
 [[gnu::always_inline]] inline ContactResult contact_force(const ContactFrame& f, const PairParams& p, ContactHistory& h, ContactAux* aux) {
-  if (p.model == kModelHertzMindlin) return hertz_mindlin_force(f, p, h);
-  if (p.model == kModelWaltonBraun) return walton_braun_force(f, p, h, *aux);
-  return linear_force(f, p, h);
+  return table::force_of_row<0>(f, p, h, aux);
 }
 
 /// Constant-torque rolling resistance (Ai et al. 2011, type A), usable with any model: a

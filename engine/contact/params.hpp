@@ -4,13 +4,17 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace scree {
+
+/// The model of a pair with no w:contact entry (row 0 of the contact-model table).
+inline constexpr std::string_view kDefaultContactModel = "linear";
 
 /// An explicit pair-table entry (w:contact). Unset values fall back to the materials' own.
 struct ContactSpec {
   std::int32_t a = -1, b = -1;        ///< material indices
-  std::string model = "linear";
+  std::string model = std::string(kDefaultContactModel);
   std::optional<double> kn, ks, friction;
   double damping_normal = 0;          ///< critical-damping ratio of the normal dashpot
   double damping_shear = 0;           ///< critical-damping ratio of the shear dashpot

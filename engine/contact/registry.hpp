@@ -1,34 +1,93 @@
 #pragma once
-// The contact-model registry: one row per model with its parameter schema. The Lua validator,
-// `scree help`, the HDF5 metadata and the docs all read these rows.
+// The contact-model registry: the row types of the contact-model table
+// (engine/contact/model_table.hpp, one row per model) and the functions generated from it. The
+// force dispatch, the Lua validator, `scree help`, the docs and the World all read these rows.
+#include <array>
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
-#include <vector>
+
+#include "engine/contact/params.hpp"
 
 namespace scree {
 
-/// One parameter a model takes in w:contact{...}.
-struct ParamSpec {
-  std::string_view name;
-  std::string_view unit;
-  double lo, hi;          ///< accepted range (inclusive)
-  std::string_view deflt;  ///< what happens when it is not given
-  std::string_view doc;
+struct Material;
+struct ContactFrame;
+struct ContactHistory;
+struct ContactAux;
+struct ContactResult;
+
+/// How a w:contact parameter is written.
+enum class ParamKind : std::uint8_t {
+  number,  ///< a number in the range
+  ratios,  ///< { viscous = z } or { viscous = { normal = zn, shear = zs } }: two numbers in the range
+  choice,  ///< one of two names; the first is the default
 };
 
-/// A registry row.
+/// One w:contact parameter, whichever models take it, and the ContactSpec field it sets: `opt`
+/// (a number that may be left unset) or `value` (a number), `value` and `value2` (ratios: the
+/// normal and the shear part) or `flag` (a choice: true for choices[1]); the others are nullptr.
+struct ContactParam {
+  std::string_view key;
+  std::string_view unit;
+  ParamKind kind;
+  double lo, hi;          ///< accepted range (numbers and ratios)
+  bool lo_open, hi_open;  ///< exclusive bounds
+  std::string_view doc;   ///< what it is; each model's row says what it does there
+  std::optional<double> ContactSpec::*opt;
+  double ContactSpec::*value;
+  double ContactSpec::*value2;
+  bool ContactSpec::*flag;
+  std::array<std::string_view, 2> choices;
+  void (*resolve)(const ContactSpec& s, PairParams& p);  ///< its effect on the resolved pair
+};
+
+/// A parameter as one model takes it.
+struct ParamSpec {
+  const ContactParam* param;
+  std::string_view deflt;  ///< what happens when it is not given
+  std::string_view doc;    ///< what it does in this model
+};
+
+/// A material property a model reads, with the check a pair's two materials must pass.
+struct MaterialInput {
+  std::string_view name;          ///< the Material field
+  std::string_view need;          ///< as the error names it, e.g. "poisson in [0, 0.5)"
+  bool (*ok)(const Material& m);  ///< nullptr: any value will do
+};
+
+/// A row of the contact-model table.
 struct ContactModelInfo {
   std::string_view name;
   std::string_view doc;
-  std::vector<ParamSpec> params;
-  std::vector<std::string_view> material_props;  ///< material properties the model reads
-  int history_size;                               ///< doubles of per-contact history
+  /// The force on body i. `aux` is the contact's ContactAux when `needs_aux`, else nullptr.
+  ContactResult (*force)(const ContactFrame& f, const PairParams& p, ContactHistory& h, ContactAux* aux);
+  std::span<const ParamSpec> params;      ///< what w:contact may give, in documentation order
+  bool needs_aux;                         ///< keeps a ContactAux per contact besides its ContactHistory
+  std::span<const MaterialInput> reads;   ///< the material properties it reads
+  bool needs_stiffness;                   ///< the pair must have kn > 0 and ks > 0 (from its materials or w:contact)
+  /// Critical step, spring rule sqrt(m/kn): nullptr, or how much stiffer than kn the normal
+  /// spring can get, as sqrt(k_max/kn); the step is divided by it.
+  double (*stiffening)(const PairParams& p);
+  /// nullptr, or the critical step of a ball of `radius` made of `m`; it replaces the spring rule
+  /// for the balls of every material that has a pair of this model.
+  double (*ball_step)(const Material& m, double radius);
+  /// nullptr, or a check across the parameters of a spec: what is wrong, or empty.
+  std::string_view (*conflict)(const ContactSpec& s);
 };
 
-/// All registered contact models, in registry order (the order is the model index).
-const std::vector<ContactModelInfo>& contact_models();
+/// All registered contact models, in table order: the order is the model index, and row 0 is the
+/// model of a pair that has no w:contact entry.
+std::span<const ContactModelInfo> contact_models();
 /// The index of a model by name; throws scree::Error listing the registered names if unknown.
 std::int32_t contact_model_index(const std::string& name);
+/// Every w:contact parameter of any model, in documentation order.
+std::span<const ContactParam* const> contact_params();
+/// A parameter by key; nullptr if no model takes it.
+const ContactParam* find_contact_param(std::string_view key);
+/// The range of a parameter as the docs write it: "> 0", "(0, 1]", "\"overlap\" or \"force\"".
+std::string param_range_text(const ContactParam& p);
 
 }  // namespace scree

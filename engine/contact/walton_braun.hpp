@@ -12,6 +12,7 @@
 // Walton & Braun's (F' - F) is used. In 3-D the force and F' are measured along the stored
 // force, and the whole increment is scaled (F' changes sign when the force passes through 0).
 #include <cmath>
+#include <string_view>
 
 #include "engine/contact/frame.hpp"
 
@@ -76,6 +77,16 @@ inline double walton_braun_tangential(Vec3& fs, const Vec3& ds, double ks0, doub
   r.normal = fn;
   r.strain = 0.5 * fn * fn / k2 + (p.ks > 0 ? 0.5 * fs.squaredNorm() / p.ks : 0.0);
   return r;
+}
+
+/// How much stiffer than k1 the normal spring gets, for the critical step: mode 1 unloads along
+/// k2 = k1/e^2, sqrt(k2/k1) = 1/e; mode 2's k2 grows with the load without bound, and the step
+/// uses k1 (wb_ratio stays 1).
+inline double walton_braun_stiffening(const PairParams& p) { return std::sqrt(p.wb_ratio); }
+
+/// The two modes exclude each other.
+inline std::string_view walton_braun_conflict(const ContactSpec& s) {
+  return s.unload_growth && s.restitution ? "give restitution (mode 1) or unload_growth (mode 2), not both" : "";
 }
 
 }  // namespace scree
