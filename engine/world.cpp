@@ -192,8 +192,7 @@ CriticalStep World::critical_step() {
       if (!present[static_cast<std::size_t>(b)]) continue;
       const PairParams& p = mats_.pair(a, b);
       // a dashpot of ratio zeta shortens the stable step by sqrt(1 + zeta^2) - zeta
-      const double fn = (std::sqrt(1 + p.zeta_n * p.zeta_n) - p.zeta_n) /
-                        (p.model == kModelWaltonBraun ? std::sqrt(p.wb_ratio) : 1.0);  // unloading is stiffer
+      const double fn = (std::sqrt(1 + p.zeta_n * p.zeta_n) - p.zeta_n) / normal_stiffening(p);  // unloading may be stiffer
       const double fs = std::sqrt(1 + p.zeta_s * p.zeta_s) - p.zeta_s;
       if (p.kn / (fn * fn) > kn_max[static_cast<std::size_t>(a)] / (damp_n[static_cast<std::size_t>(a)] * damp_n[static_cast<std::size_t>(a)])) {
         kn_max[static_cast<std::size_t>(a)] = p.kn;
@@ -208,39 +207,25 @@ CriticalStep World::critical_step() {
     }
   }
   // every pair that can occur must have what its model reads
-  std::vector<std::uint8_t> hertz(static_cast<std::size_t>(nm), 0);
+  // (and a model's own rule for the balls, e.g. a Rayleigh time, replaces the spring rule)
+  std::vector<std::uint32_t> ball_rules(static_cast<std::size_t>(nm), 0);
   for (std::int32_t a = 1; a < nm; ++a) {
     for (std::int32_t b = 0; b < nm; ++b) {
       if (!can_meet(a, b)) continue;
       const PairParams& p = mats_.pair(a, b);
-      const std::string pair = mats_[a].name + "-" + mats_[b].name;
-      if (p.model == kModelHertzMindlin) {
-        hertz[static_cast<std::size_t>(a)] = 1;
-        for (std::int32_t c : {a, b}) {
-          const Material& mc = mats_[c];
-          if (!(mc.young > 0)) throw Error("contact " + pair + " uses model 'hertz_mindlin', which needs young of material '" + mc.name + "'");
-          if (!(mc.poisson >= 0 && mc.poisson < 0.5))
-            throw Error("contact " + pair + " uses model 'hertz_mindlin', which needs poisson in [0, 0.5) of material '" + mc.name + "'");
-        }
-      } else if (!(p.kn > 0) || !(p.ks > 0)) {
-        throw Error("contact " + pair + " uses model '" + std::string(contact_models()[static_cast<std::size_t>(p.model)].name) +
-                    "', which needs kn and ks (give material '" +
-                    (mats_[a].kn > 0 ? mats_[b].name : mats_[a].name) + "' kn, or assign another model with w:contact)");
-      }
+      check_model_inputs(p, mats_[a], mats_[b]);
+      ball_rules[static_cast<std::size_t>(a)] |= ball_rule(p);
     }
   }
   CriticalStep best;
   for (std::size_t i = 0; i < balls_.size(); ++i) {
-    if (hertz[static_cast<std::size_t>(balls_.material[i])]) {
-      // Rayleigh time pi R sqrt(rho/G) / (0.1631 nu + 0.8766) of the ball's material
-      const Material& mm = mats_[balls_.material[i]];
-      const double g = mm.young / (2 * (1 + mm.poisson));
-      const double t = kPi * balls_.radius[i] * std::sqrt(mm.density / g) / (0.1631 * mm.poisson + 0.8766);
+    if (const std::uint32_t rules = ball_rules[static_cast<std::size_t>(balls_.material[i])]) {
+      const double t = ball_rule_step(rules, mats_[balls_.material[i]], balls_.radius[i]);
       if (t < best.dt) best = CriticalStep{t, balls_.id[i], balls_.material[i], balls_.material[i], false, 0.0};
     }
   }
   for (std::size_t i = 0; i < balls_.size(); ++i) {
-    if (hertz[static_cast<std::size_t>(balls_.material[i])]) continue;
+    if (ball_rules[static_cast<std::size_t>(balls_.material[i])]) continue;
     const auto a = static_cast<std::size_t>(balls_.material[i]);
     const double m = balls_.mass[i];
     const double r = balls_.radius[i];
@@ -444,7 +429,7 @@ void World::update_neighbors(bool force_rebuild) {
   hist_.assign(np, ContactHistory{});
   touch_.assign(np, 0);
   need_aux_ = false;
-  for (const ContactSpec& cs : mats_.contacts()) need_aux_ = need_aux_ || cs.model == "walton_braun";
+  for (const ContactSpec& cs : mats_.contacts()) need_aux_ = need_aux_ || model_needs_aux(cs.model);
   if (need_aux_) aux_.assign(np, ContactAux{});
   else aux_.clear();
   // only cross pairs write these: untouched pages of a default-initialised buffer stay unmapped

@@ -387,7 +387,7 @@ class World {
     ContactHistory h;
     ContactAux aux;
   };
-  // extra per-contact history (walton_braun's largest overlap), only while some pair needs it
+  // extra per-contact history (ContactAux), only while some pair's model needs it
   bool need_aux_ = false;
   std::vector<ContactAux> aux_, old_aux_, waux_, old_waux_;
   std::vector<KeyedHistory> keyed_, keyed_wall_;

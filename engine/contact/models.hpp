@@ -7,9 +7,6 @@
 
 namespace scree {
 
-/// Model indices, in table order.
-enum ContactModelId : std::int32_t { kModelLinear = 0, kModelHertzMindlin = 1, kModelWaltonBraun = 2 };
-
 namespace table {
 // row I's force if the model is I, else the next row's; the last row takes what is left
 template <std::size_t I>

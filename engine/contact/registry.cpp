@@ -1,5 +1,6 @@
 #include "engine/contact/registry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -36,6 +37,40 @@ std::string param_range_text(const ContactParam& p) {
   else
     s << (p.lo_open ? "> " : ">= ") << p.lo;
   return s.str();
+}
+
+namespace {
+const ContactModelInfo& row_of(const PairParams& p) { return kContactModels[static_cast<std::size_t>(p.model)]; }
+}  // namespace
+
+double normal_stiffening(const PairParams& p) {
+  const ContactModelInfo& m = row_of(p);
+  return m.stiffening ? m.stiffening(p) : 1.0;
+}
+
+void check_model_inputs(const PairParams& p, const Material& a, const Material& b) {
+  const ContactModelInfo& m = row_of(p);
+  const std::string uses = "contact " + a.name + "-" + b.name + " uses model '" + std::string(m.name) + "', which needs ";
+  for (const Material* c : {&a, &b})
+    for (const MaterialInput& in : m.reads)
+      if (in.ok && !in.ok(*c)) throw Error(uses + std::string(in.need) + " of material '" + c->name + "'");
+  if (m.needs_stiffness && (!(p.kn > 0) || !(p.ks > 0)))
+    throw Error(uses + "kn and ks (give material '" + (a.kn > 0 ? b.name : a.name) + "' kn, or assign another model with w:contact)");
+}
+
+std::uint32_t ball_rule(const PairParams& p) { return row_of(p).ball_step ? std::uint32_t{1} << p.model : 0; }
+
+double ball_rule_step(std::uint32_t rules, const Material& m, double radius) {
+  double t = kInf;
+  for (std::size_t i = 0; i < kContactModelCount; ++i)
+    if ((rules >> i) & 1u) t = std::min(t, kContactModels[i].ball_step(m, radius));
+  return t;
+}
+
+bool model_needs_aux(std::string_view model) {
+  for (const ContactModelInfo& m : kContactModels)
+    if (m.name == model) return m.needs_aux;
+  return false;
 }
 
 }  // namespace scree

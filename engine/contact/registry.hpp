@@ -90,4 +90,20 @@ const ContactParam* find_contact_param(std::string_view key);
 /// The range of a parameter as the docs write it: "> 0", "(0, 1]", "\"overlap\" or \"force\"".
 std::string param_range_text(const ContactParam& p);
 
+// ---- what the World asks of a pair's model (World::critical_step, the neighbour-list build)
+
+/// How much stiffer than kn the pair's normal spring can get, sqrt(k_max/kn): the spring rule's
+/// step sqrt(m/kn) is divided by it (1 for most models).
+double normal_stiffening(const PairParams& p);
+/// Throws scree::Error naming the pair, its model and what is missing unless materials a and b
+/// (and the pair's resolved kn and ks) have what the pair's model reads.
+void check_model_inputs(const PairParams& p, const Material& a, const Material& b);
+/// The ball rule of the pair's model as one bit (0: it has none). A material whose pairs have
+/// ball rules gives its balls the smallest of those steps instead of the spring rule's.
+std::uint32_t ball_rule(const PairParams& p);
+/// The critical step of a ball of `radius` made of `m` under the ball rules `rules` (not 0).
+double ball_rule_step(std::uint32_t rules, const Material& m, double radius);
+/// Whether the named model keeps a ContactAux per contact (false for an unknown name).
+bool model_needs_aux(std::string_view model);
+
 }  // namespace scree
