@@ -39,6 +39,11 @@ std::string param_range_text(const ContactParam& p) {
   return s.str();
 }
 
+void resolve_contact_spec(const ContactSpec& s, PairParams& p) {
+  p.model = contact_model_index(s.model);
+  for (const ContactParam* c : contact_params()) c->resolve(s, p);
+}
+
 namespace {
 const ContactModelInfo& row_of(const PairParams& p) { return kContactModels[static_cast<std::size_t>(p.model)]; }
 }  // namespace

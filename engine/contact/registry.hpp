@@ -89,6 +89,9 @@ std::span<const ContactParam* const> contact_params();
 const ContactParam* find_contact_param(std::string_view key);
 /// The range of a parameter as the docs write it: "> 0", "(0, 1]", "\"overlap\" or \"force\"".
 std::string param_range_text(const ContactParam& p);
+/// Resolve an explicit entry: `p` holds the materials' defaults; sets the model index, then
+/// every parameter's effect (all of them, whichever the model reads).
+void resolve_contact_spec(const ContactSpec& s, PairParams& p);
 
 // ---- what the World asks of a pair's model (World::critical_step, the neighbour-list build)
 

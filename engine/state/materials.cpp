@@ -66,7 +66,7 @@ void MaterialTable::resolve() {
       const Material& ma = materials_[a];
       const Material& mb = materials_[b];
       PairParams p;
-      p.model = 0;
+      p.model = 0;  // row 0 of the contact-model table
       p.kn = series(ma.kn, mb.kn);
       p.ks = series(ma.ks, mb.ks);
       p.mu = std::min(ma.friction, mb.friction);
@@ -78,21 +78,7 @@ void MaterialTable::resolve() {
   for (const ContactSpec& s : specs_) {
     const auto a = static_cast<std::size_t>(s.a), b = static_cast<std::size_t>(s.b);
     PairParams p = dense_[a * n_ + b];
-    p.model = contact_model_index(s.model);
-    if (s.kn) p.kn = *s.kn;
-    if (s.ks) p.ks = *s.ks;
-    if (s.friction) p.mu = *s.friction;
-    p.zeta_n = s.damping_normal;
-    p.zeta_s = s.damping_shear;
-    p.mu_roll = s.rolling;
-    p.clip_normal = s.end_at_zero_force;
-    if (s.restitution) p.wb_ratio = 1.0 / (*s.restitution * *s.restitution);
-    if (s.unload_growth) p.wb_growth = *s.unload_growth;
-    if (s.gamma) p.wb_gamma = *s.gamma;
-    if (s.restitution && *s.restitution < 1) {
-      const double le = std::log(*s.restitution);
-      p.beta = le / std::sqrt(le * le + kPi * kPi);
-    }
+    resolve_contact_spec(s, p);  // the model and its parameters, from the contact-model table
     dense_[a * n_ + b] = p;
     dense_[b * n_ + a] = p;
   }
