@@ -626,68 +626,62 @@ int w_contact(lua_State* L) {
   lua_rawgeti(L, -1, 2);
   s.b = to_material(L, -1, w, "contact: between[2]");
   lua_pop(L, 2);
-  s.model = opt_str(L, 2, "model", "linear");
-  const auto& row = contact_models()[static_cast<std::size_t>(contact_model_index(s.model))];  // names the registered ones if unknown
-  for (const char* k : {"kn", "ks", "friction", "damping", "restitution", "rolling", "unload_growth", "termination", "gamma"}) {
-    if (!has(L, 2, k)) continue;
-    bool takes = false;
-    std::string list;
-    for (const auto& prm : row.params) {
-      takes = takes || prm.param->key == k;
-      list += (list.empty() ? "" : ", ") + std::string(prm.param->key);
-    }
-    if (!takes) fail("contact: model '" + s.model + "' does not take " + k + " (it takes: " + list + ")");
+  s.model = opt_str(L, 2, "model", s.model);
+  contact_model_index(s.model);  // names the registered ones if unknown
+  // the model's parameters, from the contact-model table: numbers and names, the checks across
+  // them, then the ratio tables
+  for (const ContactParam* prm : contact_params())
+    if (has(L, 2, std::string(prm->key).c_str())) require_model_param(s.model, prm->key);
+  for (const ContactParam* prm : contact_params()) {
+    const std::string k(prm->key);
+    if (!has(L, 2, k.c_str())) continue;
+    if (prm->kind == ParamKind::number) apply_contact_param(s, k, opt_num(L, 2, k.c_str(), 0));
+    else if (prm->kind == ParamKind::choice) apply_contact_param(s, k, std::string_view(opt_str(L, 2, k.c_str(), "")));
   }
-  if (has(L, 2, "restitution")) s.restitution = opt_num(L, 2, "restitution", 1);
-  s.rolling = opt_num(L, 2, "rolling", 0);
-  if (has(L, 2, "unload_growth")) s.unload_growth = opt_num(L, 2, "unload_growth", 0);
-  if (has(L, 2, "gamma")) s.gamma = opt_num(L, 2, "gamma", 1.0 / 3.0);
-  if (has(L, 2, "termination")) {
-    const std::string t = opt_str(L, 2, "termination", "overlap");
-    if (t != "overlap" && t != "force") fail("contact: termination must be \"overlap\" or \"force\" (got \"" + t + "\")");
-    s.end_at_zero_force = t == "force";
-  }
-  if (s.unload_growth && s.restitution) fail("contact: give restitution (mode 1) or unload_growth (mode 2), not both");
-  if (has(L, 2, "kn")) s.kn = opt_num(L, 2, "kn", 0);
-  if (has(L, 2, "ks")) s.ks = opt_num(L, 2, "ks", 0);
-  if (has(L, 2, "friction")) s.friction = opt_num(L, 2, "friction", 0);
-  lua_getfield(L, 2, "damping");
-  if (!lua_isnil(L, -1)) {
-    const int d = lua_gettop(L);
-    lua_pushnil(L);
-    while (lua_next(L, d)) {
-      const char* k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
-      if (std::strcmp(k, "viscous") != 0) fail(std::string("contact: damping: unknown option '") + k + "' (accepted: viscous)");
-      lua_pop(L, 1);
-    }
-    lua_getfield(L, d, "viscous");
-    auto ratio = [&](int idx, const char* what) {
-      if (lua_type(L, idx) != LUA_TNUMBER) fail(std::string("contact: damping ") + what + " must be a number (got " + describe(L, idx) + ")");
-      const double z = lua_tonumber(L, idx);
-      if (!(z >= 0 && z <= 1)) fail(std::string("contact: damping ") + what + " must be a critical-damping ratio in [0, 1] (got " + fmt_num(z) + ")");
-      return z;
-    };
-    if (lua_type(L, -1) == LUA_TNUMBER) {
-      s.damping_normal = s.damping_shear = ratio(-1, "viscous");
-    } else if (lua_type(L, -1) == LUA_TTABLE) {
-      const int v = lua_gettop(L);
+  check_contact_spec(s);
+  for (const ContactParam* prm : contact_params()) {
+    if (prm->kind != ParamKind::ratios) continue;
+    const std::string k(prm->key);
+    lua_getfield(L, 2, k.c_str());
+    if (!lua_isnil(L, -1)) {
+      const int d = lua_gettop(L);
       lua_pushnil(L);
-      while (lua_next(L, v)) {
-        const char* k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
-        if (std::strcmp(k, "normal") && std::strcmp(k, "shear")) fail(std::string("contact: damping.viscous: unknown option '") + k + "' (accepted: normal, shear)");
+      while (lua_next(L, d)) {
+        const char* o = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
+        if (std::strcmp(o, "viscous") != 0) fail("contact: " + k + ": unknown option '" + o + "' (accepted: viscous)");
         lua_pop(L, 1);
       }
-      lua_getfield(L, v, "normal");
-      if (!lua_isnil(L, -1)) s.damping_normal = ratio(-1, "viscous.normal");
-      lua_getfield(L, v, "shear");
-      if (!lua_isnil(L, -1)) s.damping_shear = ratio(-1, "viscous.shear");
-      lua_pop(L, 2);
-    } else if (!lua_isnil(L, -1)) {
-      fail("contact: damping.viscous must be a number or { normal = , shear = } (got " + describe(L, -1) + ")");
+      lua_getfield(L, d, "viscous");
+      auto ratio = [&](int idx, const char* what) {
+        if (lua_type(L, idx) != LUA_TNUMBER) fail("contact: " + k + " " + what + " must be a number (got " + describe(L, idx) + ")");
+        const double z = lua_tonumber(L, idx);
+        if (!(z >= prm->lo && z <= prm->hi))
+          fail("contact: " + k + " " + what + " must be a critical-damping ratio in [" + fmt_num(prm->lo) + ", " + fmt_num(prm->hi) + "] (got " +
+               fmt_num(z) + ")");
+        return z;
+      };
+      if (lua_type(L, -1) == LUA_TNUMBER) {
+        apply_contact_param(s, k, ratio(-1, "viscous"));
+      } else if (lua_type(L, -1) == LUA_TTABLE) {
+        const int v = lua_gettop(L);
+        lua_pushnil(L);
+        while (lua_next(L, v)) {
+          const char* o = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
+          if (std::strcmp(o, "normal") && std::strcmp(o, "shear")) fail("contact: " + k + ".viscous: unknown option '" + o + "' (accepted: normal, shear)");
+          lua_pop(L, 1);
+        }
+        lua_getfield(L, v, "normal");
+        if (!lua_isnil(L, -1)) apply_contact_param(s, k, RatioPart::normal, ratio(-1, "viscous.normal"));
+        lua_getfield(L, v, "shear");
+        if (!lua_isnil(L, -1)) apply_contact_param(s, k, RatioPart::shear, ratio(-1, "viscous.shear"));
+        lua_pop(L, 2);
+      } else if (!lua_isnil(L, -1)) {
+        fail("contact: " + k + ".viscous must be a number or { normal = , shear = } (got " + describe(L, -1) + ")");
+      }
+      lua_pop(L, 1);
     }
     lua_pop(L, 1);
   }
-  lua_pop(L, 1);
   w.set_contact(s);
   return 0;
 }

@@ -1,6 +1,7 @@
 #include "lua/schema.hpp"
 
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <sstream>
 
@@ -28,6 +29,33 @@ std::string type_name(OptType t) {
   return "?";
 }
 
+// w:contact's options: the pair, the model and every model parameter of the contact-model table
+std::vector<OptSpec> contact_options() {
+  static const std::string model_doc = "a registered model name (default \"" + std::string(kDefaultContactModel) + "\")";
+  static std::deque<std::string> docs;  // the options' texts (a deque keeps them in place)
+  std::vector<OptSpec> opts = {
+      {"between", T::table, true, 0, 0, false, false, "two materials (handles or names)"},
+      {"model", T::string, false, 0, 0, false, false, model_doc},
+  };
+  for (const ContactParam* p : contact_params()) {
+    std::string doc(p->doc);
+    if (p->kind == ParamKind::ratios) doc += " in " + param_range_text(*p);
+    if (!p->unit.empty()) doc += ", " + std::string(p->unit);
+    std::string models;
+    std::size_t n = 0;
+    for (const auto& m : contact_models())
+      for (const auto& u : m.params)
+        if (u.param == p) models += (n++ ? ", " : "") + std::string(m.name);
+    doc += n == contact_models().size() ? " (any model)" : " (" + models + ")";
+    docs.push_back(doc);
+    if (p->kind == ParamKind::number)
+      opts.push_back({p->key, T::number, false, p->lo, p->hi, p->lo_open, p->hi_open, docs.back()});
+    else
+      opts.push_back({p->key, p->kind == ParamKind::ratios ? T::table : T::string, false, 0, 0, false, false, docs.back()});
+  }
+  return opts;
+}
+
 std::string range_text(const OptSpec& o) {
   if (o.type != T::number && o.type != T::integer && o.type != T::number_or_auto) return "";
   const bool has_lo = std::isfinite(o.lo), has_hi = std::isfinite(o.hi);
@@ -43,6 +71,12 @@ std::string range_text(const OptSpec& o) {
 }  // namespace
 
 const std::vector<CallSpec>& calls() {
+  // w:contact's model and parameters come from the contact-model table
+  static const std::string contact_signature = "w:contact{ between = {a, b}, model = \"" + std::string(kDefaultContactModel) + "\", ... }";
+  static const std::string contact_doc =
+      "Assign a contact model and its parameters to a material pair (PFC's contact-model table). A pair with "
+      "no entry uses \"" + std::string(kDefaultContactModel) + "\" with series-combined kn, ks and the smaller friction, and no dashpots. "
+      "`scree help models` lists the models and their parameters.";
   static const std::vector<CallSpec> rows = {
       {"world", "scree.world{ ... } -> world",
        "Create a world. Gravity in m/s^2 (z is up); dt \"auto\" is safety x the critical step of the stiffest "
@@ -70,25 +104,7 @@ const std::vector<CallSpec>& calls() {
            {"young", T::number, false, 0, kI, true, false, "Young's modulus, Pa (Hertzian models)"},
            {"poisson", T::number, false, 0, 0.5, false, true, "Poisson's ratio (Hertzian models)"},
        }},
-      {"contact", "w:contact{ between = {a, b}, model = \"linear\", ... }",
-       "Assign a contact model and its parameters to a material pair (PFC's contact-model table). A pair with "
-       "no entry uses \"linear\" with series-combined kn, ks and the smaller friction, and no dashpots. "
-       "`scree help models` lists the models and their parameters.",
-       {
-           {"between", T::table, true, 0, 0, false, false, "two materials (handles or names)"},
-           {"model", T::string, false, 0, 0, false, false, "a registered model name (default \"linear\")"},
-           {"kn", T::number, false, 0, kI, true, false, "normal contact stiffness, N/m"},
-           {"ks", T::number, false, 0, kI, true, false, "shear contact stiffness, N/m"},
-           {"friction", T::number, false, 0, kI, false, false, "Coulomb friction coefficient"},
-           {"damping", T::table, false, 0, 0, false, false,
-            "{ viscous = zeta } or { viscous = { normal = zeta_n, shear = zeta_s } }: critical-damping ratios in [0, 1]"},
-           {"restitution", T::number, false, 0, 1, true, false, "coefficient of restitution (hertz_mindlin; walton_braun mode 1)"},
-           {"rolling", T::number, false, 0, kI, false, false, "rolling-resistance coefficient mu_r (any model; constant torque mu_r R* |Fn|)"},
-           {"unload_growth", T::number, false, 0, kI, true, false, "walton_braun mode 2: S in k2 = k1 + S Fmax, 1/m"},
-           {"gamma", T::number, false, 0, 1, false, false, "walton_braun: exponent of the tangential stiffness law, thesis eq. 2.3.13 (default 1/3)"},
-           {"termination", T::string, false, 0, 0, false, false,
-            "\"overlap\" (default) or \"force\": a dashpot contact ends at zero overlap, or at zero normal force (clipped)"},
-       }},
+      {"contact", contact_signature, contact_doc, contact_options()},
       {"ball", "w:ball{ ... } -> ball",
        "Create one ball. Fields are properties: pos vel spin force torque radius mass id material; pos, vel, "
        "spin and radius are writable.",

@@ -57,10 +57,10 @@ inline constexpr ContactParam kRestitution{"restitution", "", ParamKind::number,
                                              }
                                            }};
 inline constexpr ContactParam kRolling{"rolling", "", ParamKind::number, 0, kInf, false, false,
-                                       "rolling-resistance coefficient mu_r (constant torque mu_r R* |Fn|, any model)",
+                                       "rolling-resistance coefficient mu_r: a constant torque mu_r R* |Fn| against rolling",
                                        nullptr, &ContactSpec::rolling, nullptr, nullptr, {},
                                        [](const ContactSpec& s, PairParams& p) { p.mu_roll = s.rolling; }};
-inline constexpr ContactParam kUnloadGrowth{"unload_growth", "1/m", ParamKind::number, 0, kInf, true, false, "S in k2 = k1 + S Fmax",
+inline constexpr ContactParam kUnloadGrowth{"unload_growth", "1/m", ParamKind::number, 0, kInf, true, false, "mode 2: S in k2 = k1 + S Fmax",
                                             &ContactSpec::unload_growth, nullptr, nullptr, nullptr, {},
                                             [](const ContactSpec& s, PairParams& p) { if (s.unload_growth) p.wb_growth = *s.unload_growth; }};
 inline constexpr ContactParam kGamma{"gamma", "", ParamKind::number, 0, 1, false, false,
@@ -68,7 +68,7 @@ inline constexpr ContactParam kGamma{"gamma", "", ParamKind::number, 0, 1, false
                                      &ContactSpec::gamma, nullptr, nullptr, nullptr, {},
                                      [](const ContactSpec& s, PairParams& p) { if (s.gamma) p.wb_gamma = *s.gamma; }};
 inline constexpr ContactParam kTermination{"termination", "", ParamKind::choice, 0, 0, false, false,
-                                           "\"overlap\": a dashpot contact ends at zero overlap; \"force\": at zero normal force (clipped)",
+                                           "\"overlap\" (default) or \"force\": a dashpot contact ends at zero overlap, or at zero normal force (clipped)",
                                            nullptr, nullptr, nullptr, &ContactSpec::end_at_zero_force, {"overlap", "force"},
                                            [](const ContactSpec& s, PairParams& p) { p.clip_normal = s.end_at_zero_force; }};
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "engine/contact/model_table.hpp"
@@ -37,6 +38,82 @@ std::string param_range_text(const ContactParam& p) {
   else
     s << (p.lo_open ? "> " : ">= ") << p.lo;
   return s.str();
+}
+
+namespace {
+std::string num_text(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+const ContactParam& param_of(std::string_view key, ParamKind kind) {
+  const ContactParam* p = find_contact_param(key);
+  if (!p) {
+    std::string known;
+    for (const ContactParam* c : contact_params()) known += (known.empty() ? "" : ", ") + std::string(c->key);
+    throw Error("contact: unknown parameter '" + std::string(key) + "' (accepted: " + known + ")");
+  }
+  if (p->kind != kind) {
+    auto what = [](ParamKind k) { return k == ParamKind::number ? "a number" : k == ParamKind::ratios ? "ratios" : "a name"; };
+    throw Error("contact: " + std::string(key) + " takes " + what(p->kind) + " (given " + what(kind) + ")");
+  }
+  return *p;
+}
+
+// the range check of the Lua validator, in its words
+void check_range(const ContactParam& p, std::string_view what, double v) {
+  const bool below = p.lo_open ? !(v > p.lo) : !(v >= p.lo);
+  const bool above = p.hi_open ? !(v < p.hi) : !(v <= p.hi);
+  if (!below && !above) return;
+  const std::string rule = below ? std::string(p.lo_open ? "> " : ">= ") + num_text(p.lo) : std::string(p.hi_open ? "< " : "<= ") + num_text(p.hi);
+  throw Error("contact: " + std::string(what) + " must be " + rule + " (got " + num_text(v) + ")");
+}
+}  // namespace
+
+void require_model_param(const std::string& model, std::string_view key) {
+  const ContactModelInfo& m = kContactModels[static_cast<std::size_t>(contact_model_index(model))];
+  std::string list;
+  bool takes = false;
+  for (const ParamSpec& p : m.params) {
+    takes = takes || p.param->key == key;
+    list += (list.empty() ? "" : ", ") + std::string(p.param->key);
+  }
+  if (!takes) throw Error("contact: model '" + model + "' does not take " + std::string(key) + " (it takes: " + list + ")");
+}
+
+void apply_contact_param(ContactSpec& s, std::string_view key, double value) {
+  const ContactParam* p = find_contact_param(key);
+  if (p && p->kind == ParamKind::ratios) {
+    apply_contact_param(s, key, RatioPart::normal, value);
+    apply_contact_param(s, key, RatioPart::shear, value);
+    return;
+  }
+  const ContactParam& c = param_of(key, ParamKind::number);
+  check_range(c, c.key, value);
+  if (c.opt) s.*c.opt = value;
+  else s.*c.value = value;
+}
+
+void apply_contact_param(ContactSpec& s, std::string_view key, RatioPart part, double value) {
+  const ContactParam& c = param_of(key, ParamKind::ratios);
+  check_range(c, std::string(c.key) + (part == RatioPart::normal ? " normal" : " shear"), value);
+  s.*(part == RatioPart::normal ? c.value : c.value2) = value;
+}
+
+void apply_contact_param(ContactSpec& s, std::string_view key, std::string_view value) {
+  const ContactParam& c = param_of(key, ParamKind::choice);
+  if (value != c.choices[0] && value != c.choices[1])
+    throw Error("contact: " + std::string(c.key) + " must be \"" + std::string(c.choices[0]) + "\" or \"" + std::string(c.choices[1]) +
+                "\" (got \"" + std::string(value) + "\")");
+  s.*c.flag = value == c.choices[1];
+}
+
+void check_contact_spec(const ContactSpec& s) {
+  const ContactModelInfo& m = kContactModels[static_cast<std::size_t>(contact_model_index(s.model))];
+  if (!m.conflict) return;
+  const std::string_view what = m.conflict(s);
+  if (!what.empty()) throw Error("contact: " + std::string(what));
 }
 
 void resolve_contact_spec(const ContactSpec& s, PairParams& p) {

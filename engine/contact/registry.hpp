@@ -89,6 +89,24 @@ std::span<const ContactParam* const> contact_params();
 const ContactParam* find_contact_param(std::string_view key);
 /// The range of a parameter as the docs write it: "> 0", "(0, 1]", "\"overlap\" or \"force\"".
 std::string param_range_text(const ContactParam& p);
+// ---- w:contact's parameters (the Lua binding loops over contact_params())
+
+/// The part of a ratios parameter.
+enum class RatioPart { normal, shear };
+
+/// Throws scree::Error ("contact: model 'M' does not take K (it takes: ...)") unless the model
+/// named `model` takes `key`; an unknown model is named like contact_model_index does.
+void require_model_param(const std::string& model, std::string_view key);
+/// Set a number parameter (a ratios one: both parts). Throws scree::Error, with the Lua
+/// validator's texts, on an unknown key, a key of another kind or a value out of range.
+void apply_contact_param(ContactSpec& s, std::string_view key, double value);
+/// Set one part of a ratios parameter.
+void apply_contact_param(ContactSpec& s, std::string_view key, RatioPart part, double value);
+/// Set a choice parameter by name.
+void apply_contact_param(ContactSpec& s, std::string_view key, std::string_view value);
+/// The checks across the parameters of the spec's model; throws scree::Error ("contact: ...").
+void check_contact_spec(const ContactSpec& s);
+
 /// Resolve an explicit entry: `p` holds the materials' defaults; sets the model index, then
 /// every parameter's effect (all of them, whichever the model reads).
 void resolve_contact_spec(const ContactSpec& s, PairParams& p);
