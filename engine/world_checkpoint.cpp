@@ -4,6 +4,7 @@
 // that a step rewrites before reading are not.
 #include <sstream>
 
+#include "engine/contact/registry.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
 #include "engine/io/checkpoint.hpp"
@@ -62,21 +63,7 @@ void World::save_state(std::vector<unsigned char>& out) const {
     w.put<std::uint8_t>(m.rigid);
   }
   w.put<std::uint64_t>(mats_.contacts().size());
-  for (const ContactSpec& c : mats_.contacts()) {
-    w.put(c.a);
-    w.put(c.b);
-    w.put_str(c.model);
-    w.put_opt(c.kn);
-    w.put_opt(c.ks);
-    w.put_opt(c.friction);
-    w.put(c.damping_normal);
-    w.put(c.damping_shear);
-    w.put_opt(c.restitution);
-    w.put(c.rolling);
-    w.put_opt(c.unload_growth);
-    w.put_opt(c.gamma);
-    w.put<std::uint8_t>(c.end_at_zero_force);
-  }
+  for (const ContactSpec& c : mats_.contacts()) save_contact_spec(w, c);
   // balls: every field of the table
 #define SCREE_SAVE_FIELD(name, type, comps, unit, flags, doc) w.put_vec(balls_.name);
   SCREE_BALL_FIELDS(SCREE_SAVE_FIELD)
@@ -215,23 +202,7 @@ void World::load_state(const std::vector<unsigned char>& in, const std::string& 
     mats_.add(m);
   }
   const auto nc = r.get<std::uint64_t>();
-  for (std::uint64_t k = 0; k < nc; ++k) {
-    ContactSpec c;
-    c.a = r.get<std::int32_t>();
-    c.b = r.get<std::int32_t>();
-    c.model = r.get_str();
-    c.kn = r.get_opt<double>();
-    c.ks = r.get_opt<double>();
-    c.friction = r.get_opt<double>();
-    c.damping_normal = r.get<double>();
-    c.damping_shear = r.get<double>();
-    c.restitution = r.get_opt<double>();
-    c.rolling = r.get<double>();
-    c.unload_growth = r.get_opt<double>();
-    c.gamma = r.get_opt<double>();
-    c.end_at_zero_force = r.get<std::uint8_t>() != 0;
-    mats_.set_contact(c);
-  }
+  for (std::uint64_t k = 0; k < nc; ++k) mats_.set_contact(load_contact_spec(r));
   mats_.resolve();
 #define SCREE_LOAD_FIELD(name, type, comps, unit, flags, doc) r.get_vec(balls_.name);
   SCREE_BALL_FIELDS(SCREE_LOAD_FIELD)

@@ -7,6 +7,7 @@
 
 #include "engine/contact/model_table.hpp"
 #include "engine/core/error.hpp"
+#include "engine/io/checkpoint.hpp"
 
 namespace scree {
 
@@ -119,6 +120,32 @@ void check_contact_spec(const ContactSpec& s) {
 void resolve_contact_spec(const ContactSpec& s, PairParams& p) {
   p.model = contact_model_index(s.model);
   for (const ContactParam* c : contact_params()) c->resolve(s, p);
+}
+
+void save_contact_spec(io::ByteWriter& w, const ContactSpec& s) {
+  w.put(s.a);
+  w.put(s.b);
+  w.put_str(s.model);
+  for (const ContactParam* p : contact_params()) {
+    if (p->opt) w.put_opt(s.*p->opt);
+    if (p->value) w.put(s.*p->value);
+    if (p->value2) w.put(s.*p->value2);
+    if (p->flag) w.put<std::uint8_t>(s.*p->flag);
+  }
+}
+
+ContactSpec load_contact_spec(io::ByteReader& r) {
+  ContactSpec s;
+  s.a = r.get<std::int32_t>();
+  s.b = r.get<std::int32_t>();
+  s.model = r.get_str();
+  for (const ContactParam* p : contact_params()) {
+    if (p->opt) s.*p->opt = r.get_opt<double>();
+    if (p->value) s.*p->value = r.get<double>();
+    if (p->value2) s.*p->value2 = r.get<double>();
+    if (p->flag) s.*p->flag = r.get<std::uint8_t>() != 0;
+  }
+  return s;
 }
 
 namespace {

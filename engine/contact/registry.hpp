@@ -18,6 +18,10 @@ struct ContactFrame;
 struct ContactHistory;
 struct ContactAux;
 struct ContactResult;
+namespace io {
+class ByteWriter;
+class ByteReader;
+}  // namespace io
 
 /// How a w:contact parameter is written.
 enum class ParamKind : std::uint8_t {
@@ -110,6 +114,14 @@ void check_contact_spec(const ContactSpec& s);
 /// Resolve an explicit entry: `p` holds the materials' defaults; sets the model index, then
 /// every parameter's effect (all of them, whichever the model reads).
 void resolve_contact_spec(const ContactSpec& s, PairParams& p);
+
+// ---- storage
+
+/// A pair-table entry into a checkpoint: the materials, the model, then every parameter's field
+/// in contact_params() order.
+void save_contact_spec(io::ByteWriter& w, const ContactSpec& s);
+/// The entry save_contact_spec wrote.
+ContactSpec load_contact_spec(io::ByteReader& r);
 
 // ---- what the World asks of a pair's model (World::critical_step, the neighbour-list build)
 
