@@ -581,13 +581,7 @@ void write_tables_meta(World& w, RunContext* ctx) {
     m << x.name << ": density=" << x.density << " kn=" << x.kn << " ks=" << x.ks << " friction=" << x.friction
       << " local_damping=" << x.local_damping << " young=" << x.young << " poisson=" << x.poisson << "\n";
   }
-  for (const ContactSpec& s : mt.contacts()) {
-    p << mt[s.a].name << "-" << mt[s.b].name << ": model=" << s.model;
-    if (s.kn) p << " kn=" << *s.kn;
-    if (s.ks) p << " ks=" << *s.ks;
-    if (s.friction) p << " friction=" << *s.friction;
-    p << " damping_normal=" << s.damping_normal << " damping_shear=" << s.damping_shear << "\n";
-  }
+  for (const ContactSpec& s : mt.contacts()) p << mt[s.a].name << "-" << mt[s.b].name << ": " << contact_spec_text(s) << "\n";
   ctx->file().meta_string("materials", m.str());
   ctx->file().meta_string("pairs", p.str());
   ctx->file().meta_number("dt", w.dt());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "engine/contact/model_table.hpp"
@@ -144,6 +145,66 @@ ContactSpec load_contact_spec(io::ByteReader& r) {
     if (p->value) s.*p->value = r.get<double>();
     if (p->value2) s.*p->value2 = r.get<double>();
     if (p->flag) s.*p->flag = r.get<std::uint8_t>() != 0;
+  }
+  return s;
+}
+
+namespace {
+// the shortest %g form that reads back exactly (%.6g, as an ostream writes, when that does)
+std::string exact_text(double v) {
+  char b[64];
+  for (int digits = 6; digits < 17; ++digits) {
+    std::snprintf(b, sizeof b, "%.*g", digits, v);
+    if (std::strtod(b, nullptr) == v) return b;
+  }
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+}  // namespace
+
+std::string contact_spec_text(const ContactSpec& s) {
+  std::string t = "model=" + s.model;
+  for (const ContactParam* p : contact_params()) {
+    const std::string k(p->key);
+    if (p->opt && s.*p->opt) t += " " + k + "=" + exact_text(*(s.*p->opt));
+    if (p->value && p->value2) t += " " + k + "_normal=" + exact_text(s.*p->value) + " " + k + "_shear=" + exact_text(s.*p->value2);
+    else if (p->value) t += " " + k + "=" + exact_text(s.*p->value);
+    if (p->flag) t += " " + k + "=" + std::string(p->choices[s.*p->flag ? 1 : 0]);
+  }
+  return t;
+}
+
+ContactSpec read_contact_spec_text(std::string_view text) {
+  ContactSpec s;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t end = std::min(text.find(' ', at), text.size());
+    const std::string_view item = text.substr(at, end - at);
+    at = end + 1;
+    if (item.empty()) continue;
+    const std::size_t eq = item.find('=');
+    if (eq == std::string_view::npos) throw Error("contact: '" + std::string(item) + "' is not key=value");
+    const std::string_view key = item.substr(0, eq);
+    const std::string value(item.substr(eq + 1));
+    if (key == "model") {
+      s.model = value;
+      continue;
+    }
+    bool known = false;
+    for (const ContactParam* p : contact_params()) {
+      const std::string k(p->key);
+      if (p->kind == ParamKind::choice && key == k) {
+        apply_contact_param(s, k, std::string_view(value));
+      } else if (p->kind == ParamKind::ratios && (key == k + "_normal" || key == k + "_shear")) {
+        apply_contact_param(s, k, key == k + "_normal" ? RatioPart::normal : RatioPart::shear, std::strtod(value.c_str(), nullptr));
+      } else if (p->kind == ParamKind::number && key == k) {
+        apply_contact_param(s, k, std::strtod(value.c_str(), nullptr));
+      } else {
+        continue;
+      }
+      known = true;
+    }
+    if (!known) throw Error("contact: unknown parameter '" + std::string(key) + "' in '" + std::string(text) + "'");
   }
   return s;
 }

@@ -122,6 +122,13 @@ void resolve_contact_spec(const ContactSpec& s, PairParams& p);
 void save_contact_spec(io::ByteWriter& w, const ContactSpec& s);
 /// The entry save_contact_spec wrote.
 ContactSpec load_contact_spec(io::ByteReader& r);
+/// A pair-table entry as the HDF5 `pairs` metadata writes it: "model=M", then every parameter
+/// as key=value in contact_params() order (a number left unset is left out, ratios are
+/// key_normal= key_shear=, a choice is its name); numbers read back exactly.
+std::string contact_spec_text(const ContactSpec& s);
+/// The entry of a contact_spec_text line (the materials stay -1); throws scree::Error on a key
+/// it does not know.
+ContactSpec read_contact_spec_text(std::string_view text);
 
 // ---- what the World asks of a pair's model (World::critical_step, the neighbour-list build)
 
