@@ -36,9 +36,9 @@ void PairContacts::collect_keyed() {
       if (!touch[static_cast<std::size_t>(k)]) continue;
       std::int64_t a = old_ids[i], b = old_ids[static_cast<std::size_t>(list.other[static_cast<std::size_t>(k)])];
       ContactHistory h = hist[static_cast<std::size_t>(k)];
-      if (a > b) {  // store the force on the lower id
+      if (a > b) {  // store the shear state as seen from the lower id
         std::swap(a, b);
-        h.ft = -h.ft;
+        h.shear = -h.shear;
       }
       keyed.push_back({contact_key(a, b), h, aux.empty() ? ContactAux{} : aux[static_cast<std::size_t>(k)]});
     }
@@ -100,7 +100,7 @@ void PairContacts::carry_keyed(const std::vector<std::int64_t>& ids, bool need_a
       if (swapped) std::swap(a, b);
       if (const KeyedHistory* e = find_key(keyed, contact_key(a, b))) {
         ContactHistory h = e->h;
-        if (swapped) h.ft = -h.ft;
+        if (swapped) h.shear = -h.shear;
         hist[static_cast<std::size_t>(k)] = h;
         touch[static_cast<std::size_t>(k)] = 1;
         if (need_aux) aux[static_cast<std::size_t>(k)] = e->aux;

@@ -20,7 +20,9 @@ struct ContactFrame {
 
 /// Per-contact history, kept between steps and reset on separation.
 struct ContactHistory {
-  Vec3 ft = Vec3::Zero();  ///< shear spring force on i, world frame, N
+  /// The tangential spring's state on i, world frame, as the model keeps it: its force in N
+  /// (linear, walton_braun) or its displacement xi in m (hertz_mindlin, F = -kt xi).
+  Vec3 shear = Vec3::Zero();
 };
 
 /// Extra per-contact history of walton_braun, kept only while some pair uses it.

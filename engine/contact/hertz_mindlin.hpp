@@ -25,7 +25,7 @@ namespace scree {
   // which makes e exact; "force": Fn is clipped at zero, the contact ends when the force does
   const double fn = p.clip_normal ? std::max(0.0, fn_spring - gn * f.vn) : fn_spring - gn * f.vn;
   // tangential displacement, kept in the contact plane with its length
-  Vec3 xi = rotate_into_plane(h.ft, f.n);
+  Vec3 xi = rotate_into_plane(h.shear, f.n);
   const Vec3 xi_old = xi;
   xi += f.vt * f.dt;
   const Vec3 trial = -kt * xi - gt * f.vt;
@@ -46,7 +46,7 @@ namespace scree {
     ft = trial;
     r.damping_work = gt * f.vt.squaredNorm() * f.dt;
   }
-  h.ft = xi;
+  h.shear = xi;
   r.damping_work += (fn_spring - fn) * f.vn * f.dt;  // the dashpot's share of Fn times the closing rate
   r.force = fn * f.n + ft;
   r.ft = ft;

@@ -16,7 +16,7 @@ namespace scree {
   // termination "force": the dashpot may not pull, the balls part with the overlap still open
   const double fn = p.clip_normal ? std::max(0.0, fn_spring - cn * f.vn) : fn_spring - cn * f.vn;
   // shear: rotate the stored force into the current contact plane, keeping its magnitude
-  Vec3 fs = rotate_into_plane(h.ft, f.n);
+  Vec3 fs = rotate_into_plane(h.shear, f.n);
   const Vec3 fs_old = fs;
   const Vec3 ds = f.vt * f.dt;  // relative shear displacement increment of i against j
   fs -= p.ks * ds;
@@ -39,7 +39,7 @@ namespace scree {
     ft_total = trial;
     r.damping_work = -fd.dot(f.vt) * f.dt;
   }
-  h.ft = fs;
+  h.shear = fs;
   r.damping_work += (fn_spring - fn) * f.vn * f.dt;  // the dashpot's share of Fn times the closing rate
   r.force = fn * f.n + ft_total;
   r.ft = ft_total;

@@ -69,9 +69,9 @@ inline double walton_braun_tangential(Vec3& fs, const Vec3& ds, double ks0, doub
   const double d0 = dmax * (1 - k1 / k2);
   const double fn = std::max(0.0, k2 * (f.overlap - d0));  // equals k1 d on the loading line
   // tangential: the Walton-Braun spring, rotated with the contact plane
-  Vec3 fs = rotate_into_plane(h.ft, f.n);
+  Vec3 fs = rotate_into_plane(h.shear, f.n);
   r.friction_work = walton_braun_tangential(fs, f.vt * f.dt, p.ks, p.wb_gamma, p.mu * fn, aux.turn);
-  h.ft = fs;
+  h.shear = fs;
   r.force = fn * f.n + fs;
   r.ft = fs;
   r.normal = fn;
