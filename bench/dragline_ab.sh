@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Wall time of the dragline drag (scenarios/dragline.lua) for two builds of Scree, interleaved
 # REPS times on one cached bed: the drag's own cost (wall s per simulated s, from each run's
-# report), its phases, and the medians side by side. The tile and bed are built once, by the
-# first run, and every run restores the same bed, so the runs differ only in the binary.
+# report), its phases, and the medians side by side. The tile and bed are built once per build,
+# by its first run, and every later run restores it, so the runs differ only in the binary.
 #   OLD=/path/to/old/scree bash bench/dragline_ab.sh               # size small, 0.1 s of drag, 3 reps
 #   OLD=... NEW=build/scree SIZE=full TIME=0.02 REPS=2 THREADS=2 bash bench/dragline_ab.sh
 # Writes OUT/dragline_ab.csv and OUT/dragline_ab.md. The machine should be otherwise idle.
@@ -16,6 +16,9 @@ TIME=${TIME:-0.1}
 REPS=${REPS:-3}
 THREADS=${THREADS:-2}
 if [ -z "${CACHE:-}" ]; then CACHE=$(mktemp -d -t scree-dragline-ab.XXXXXX); trap 'rm -rf "$CACHE"' EXIT; fi
+# one cache folder per build: two builds with different checkpoint formats cannot share a bed
+# (a build refuses the other's file); with the same physics both build the same bed
+mkdir -p "$CACHE/old" "$CACHE/new"
 mkdir -p "$OUT"
 CSV=$OUT/dragline_ab.csv
 echo "binary,rep,wall_per_second,load" > "$CSV"
@@ -25,7 +28,7 @@ run() {  # binary label rep
   local load
   load=$(cut -d' ' -f1 /proc/loadavg)
   "$1" run "$REPO/scenarios/dragline.lua" --quiet --threads "$THREADS" --set size="$SIZE" --set time="$TIME" --set pictures=0 \
-    --set cache="$CACHE" --out "$d" > "$d/log.txt" 2>&1 || { echo "$2 run $3 failed: $d/log.txt" >&2; exit 1; }
+    --set cache="$CACHE/$2" --out "$d" > "$d/log.txt" 2>&1 || { echo "$2 run $3 failed: $d/log.txt" >&2; exit 1; }
   local wps
   wps=$(awk '$1 == "wall_per_second" { print $2 }' "$d/dragline_report.txt")
   echo "$2,$3,$wps,$load" >> "$CSV"
