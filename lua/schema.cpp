@@ -30,6 +30,33 @@ std::string type_name(OptType t) {
   return "?";
 }
 
+// w:contact's options: the pair, the model and every model parameter of the contact-model table
+std::vector<OptSpec> contact_options() {
+  static const std::string model_doc = "a registered model name (default \"" + std::string(kDefaultContactModel) + "\")";
+  static std::deque<std::string> docs;  // the options' texts (a deque keeps them in place)
+  std::vector<OptSpec> opts = {
+      {"between", T::table, true, 0, 0, false, false, "two materials (handles or names)"},
+      {"model", T::string, false, 0, 0, false, false, model_doc},
+  };
+  for (const ContactParam* p : contact_params()) {
+    std::string doc(p->doc);
+    if (p->kind == ParamKind::ratios) doc += " in " + param_range_text(*p);
+    if (!p->unit.empty()) doc += ", " + std::string(p->unit);
+    std::string models;
+    std::size_t n = 0;
+    for (const auto& m : contact_models())
+      for (const auto& u : m.params)
+        if (u.param == p) models += (n++ ? ", " : "") + std::string(m.name);
+    doc += n == contact_models().size() ? " (any model)" : " (" + models + ")";
+    docs.push_back(doc);
+    if (p->kind == ParamKind::number)
+      opts.push_back({p->key, T::number, false, p->lo, p->hi, p->lo_open, p->hi_open, docs.back()});
+    else
+      opts.push_back({p->key, p->kind == ParamKind::ratios ? T::table : T::string, false, 0, 0, false, false, docs.back()});
+  }
+  return opts;
+}
+
 // a doc text that ends in an engine default, "... (default 0.5)"; the rows hold views, so the
 // texts are kept for the life of the program
 std::string_view with_default(std::string_view doc, double value) {
@@ -54,6 +81,12 @@ std::string range_text(const OptSpec& o) {
 }  // namespace
 
 const std::vector<CallSpec>& calls() {
+  // w:contact's model and parameters come from the contact-model table
+  static const std::string contact_signature = "w:contact{ between = {a, b}, model = \"" + std::string(kDefaultContactModel) + "\", ... }";
+  static const std::string contact_doc =
+      "Assign a contact model and its parameters to a material pair (PFC's contact-model table). A pair with "
+      "no entry uses \"" + std::string(kDefaultContactModel) + "\" with series-combined kn, ks and the smaller friction, and no dashpots. "
+      "`scree help models` lists the models and their parameters.";
   static const std::vector<CallSpec> rows = {
       {"world", "scree.world{ ... } -> world",
        "Create a world. Gravity in m/s^2 (z is up); dt \"auto\" is safety x the critical step of the stiffest "
@@ -82,25 +115,7 @@ const std::vector<CallSpec>& calls() {
            {"young", T::number, false, 0, kI, true, false, "Young's modulus, Pa (Hertzian models)"},
            {"poisson", T::number, false, 0, 0.5, false, true, "Poisson's ratio (Hertzian models)"},
        }},
-      {"contact", "w:contact{ between = {a, b}, model = \"linear\", ... }",
-       "Assign a contact model and its parameters to a material pair (PFC's contact-model table). A pair with "
-       "no entry uses \"linear\" with series-combined kn, ks and the smaller friction, and no dashpots. "
-       "`scree help models` lists the models and their parameters.",
-       {
-           {"between", T::table, true, 0, 0, false, false, "two materials (handles or names)"},
-           {"model", T::string, false, 0, 0, false, false, "a registered model name (default \"linear\")"},
-           {"kn", T::number, false, 0, kI, true, false, "normal contact stiffness, N/m"},
-           {"ks", T::number, false, 0, kI, true, false, "shear contact stiffness, N/m"},
-           {"friction", T::number, false, 0, kI, false, false, "Coulomb friction coefficient"},
-           {"damping", T::table, false, 0, 0, false, false,
-            "{ viscous = zeta } or { viscous = { normal = zeta_n, shear = zeta_s } }: critical-damping ratios in [0, 1]"},
-           {"restitution", T::number, false, 0, 1, true, false, "coefficient of restitution (hertz_mindlin; walton_braun mode 1)"},
-           {"rolling", T::number, false, 0, kI, false, false, "rolling-resistance coefficient mu_r (any model; constant torque mu_r R* |Fn|)"},
-           {"unload_growth", T::number, false, 0, kI, true, false, "walton_braun mode 2: S in k2 = k1 + S Fmax, 1/m"},
-           {"gamma", T::number, false, 0, 1, false, false, "walton_braun: exponent of the tangential stiffness law, thesis eq. 2.3.13 (default 1/3)"},
-           {"termination", T::string, false, 0, 0, false, false,
-            "\"overlap\" (default) or \"force\": a dashpot contact ends at zero overlap, or at zero normal force (clipped)"},
-       }},
+      {"contact", contact_signature, contact_doc, contact_options()},
       {"ball", "w:ball{ ... } -> ball",
        "Create one ball. Fields are properties: pos vel spin force torque radius mass id material; pos, vel, "
        "spin and radius are writable.",
@@ -421,7 +436,7 @@ const std::vector<CallSpec>& calls() {
        "Bulk figures of the balls: kinetic energies (J), centre of mass (m), highest centre (m), total mass (kg), "
        "ball-ball contacts per ball.",
        {}},
-      {"timers", "w:timers() -> { edits, integrate_positions, neighbors, contact_forces, gather, mesh_contacts, bonds, integrate_velocities, checks, callbacks }",
+      {"timers", "w:timers() -> { edits, move_walls, integrate_positions, place_members, neighbors, pair_forces, wall_forces, mesh_forces, bonds, loads, local_damping, integrate_velocities, checks, callbacks }",
        "Wall-clock seconds spent in each phase of the step so far (time-stamp counter, calibrated against the steady clock).", {}},
       {"clock", "scree.clock() -> seconds", "Wall-clock seconds (monotonic) for timing a script.", {}},
       {"vec3", "scree.vec3(x, y, z) -> vec3",
@@ -439,25 +454,22 @@ const CallSpec* find_call(std::string_view name) {
 }
 
 namespace {
-std::string fmt(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
 std::string models_text(bool md) {
   std::ostringstream s;
   for (const auto& m : contact_models()) {
+    std::string reads;
+    for (const auto& r : m.reads) reads += (reads.empty() ? "" : ", ") + std::string(r.name);
     s << (md ? "### model `" : "model ") << m.name << (md ? "`\n\n" : "\n  ") << m.doc << "\n\n";
-    if (md) s << "| parameter | unit | range | when omitted | meaning |\n|---|---|---|---|---|\n";
+    if (md) s << "Reads the materials' " << reads << ".\n\n| parameter | unit | range | when omitted | meaning |\n|---|---|---|---|---|\n";
     for (const auto& p : m.params) {
+      const ContactParam& c = *p.param;
       if (md)
-        s << "| `" << p.name << "` | " << p.unit << " | "
-          << (p.lo == 0 && p.hi == 0 ? std::string("a name")
-                                      : "[" + fmt(p.lo) + ", " + (p.hi > 1e299 ? std::string("inf") : std::to_string(p.hi)) + "]")
-          << " | " << p.deflt << " | " << p.doc << " |\n";
+        s << "| `" << c.key << "` | " << c.unit << " | " << param_range_text(c) << " | " << p.deflt << " | " << p.doc << " |\n";
       else
-        s << "  " << p.name << (p.unit.empty() ? "" : " [" + std::string(p.unit) + "]") << ": " << p.doc << " (default: " << p.deflt << ")\n";
+        s << "  " << c.key << (c.unit.empty() ? "" : " [" + std::string(c.unit) + "]") << " " << param_range_text(c) << ": " << p.doc
+          << " (default: " << p.deflt << ")\n";
     }
+    if (!md) s << "  reads the materials' " << reads << "\n";
     s << "\n";
   }
   return s.str();

@@ -42,59 +42,60 @@ void contact_between(lua_State* L, World& w, ContactSpec& s) {
   lua_pop(L, 2);
 }
 
-// an option the model does not take is an error naming those it takes
-void check_model_takes(lua_State* L, const std::string& model) {
-  const auto& row = contact_models()[static_cast<std::size_t>(contact_model_index(model))];  // names the registered ones if unknown
-  for (const char* k : {"kn", "ks", "friction", "damping", "restitution", "rolling", "unload_growth", "termination", "gamma"}) {
-    if (!has(L, 2, k)) continue;
-    bool takes = false;
-    std::string list;
-    for (const auto& prm : row.params) {
-      takes = takes || prm.name == k;
-      list += (list.empty() ? "" : ", ") + std::string(prm.name);
-    }
-    if (!takes) fail("contact: model '" + model + "' does not take " + k + " (it takes: " + list + ")");
+// the model's parameters, from the contact-model table: each given key must be one the model
+// takes, numbers and names go in first, then the checks across them
+void contact_params_from(lua_State* L, ContactSpec& s) {
+  for (const ContactParam* prm : contact_params())
+    if (has(L, 2, std::string(prm->key).c_str())) require_model_param(s.model, prm->key);
+  for (const ContactParam* prm : contact_params()) {
+    const std::string k(prm->key);
+    if (!has(L, 2, k.c_str())) continue;
+    if (prm->kind == ParamKind::number) apply_contact_param(s, k, opt_num(L, 2, k.c_str(), 0));
+    else if (prm->kind == ParamKind::choice) apply_contact_param(s, k, std::string_view(opt_str(L, 2, k.c_str(), "")));
   }
+  check_contact_spec(s);
 }
 
-// a critical-damping ratio in [0, 1]
-double damping_ratio(lua_State* L, int idx, const char* what) {
-  if (lua_type(L, idx) != LUA_TNUMBER) fail(std::string("contact: damping ") + what + " must be a number (got " + describe(L, idx) + ")");
+// a critical-damping ratio in the parameter's range
+double damping_ratio(lua_State* L, int idx, const ContactParam& prm, const char* what) {
+  const std::string k(prm.key);
+  if (lua_type(L, idx) != LUA_TNUMBER) fail("contact: " + k + " " + what + " must be a number (got " + describe(L, idx) + ")");
   const double z = lua_tonumber(L, idx);
-  if (!(z >= 0 && z <= 1)) fail(std::string("contact: damping ") + what + " must be a critical-damping ratio in [0, 1] (got " + fmt_num(z) + ")");
+  if (!(z >= prm.lo && z <= prm.hi))
+    fail("contact: " + k + " " + what + " must be a critical-damping ratio in [" + fmt_num(prm.lo) + ", " + fmt_num(prm.hi) + "] (got " + fmt_num(z) + ")");
   return z;
 }
 
 // unknown keys of a damping table, named with the accepted ones
-void damping_keys(lua_State* L, int t, const char* what, const char* a, const char* b, const char* accepted) {
+void damping_keys(lua_State* L, int t, const std::string& what, const char* a, const char* b, const char* accepted) {
   lua_pushnil(L);
   while (lua_next(L, t)) {
     const char* k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
-    if (std::strcmp(k, a) && (!b || std::strcmp(k, b)))
-      fail(std::string("contact: ") + what + ": unknown option '" + k + "' (accepted: " + accepted + ")");
+    if (std::strcmp(k, a) && (!b || std::strcmp(k, b))) fail("contact: " + what + ": unknown option '" + k + "' (accepted: " + accepted + ")");
     lua_pop(L, 1);
   }
 }
 
-// damping = { viscous = zeta } or { viscous = { normal = , shear = } }: the dashpot ratios
-void contact_damping(lua_State* L, ContactSpec& s) {
-  lua_getfield(L, 2, "damping");
+// a ratio table, { viscous = zeta } or { viscous = { normal = , shear = } } (the dashpots)
+void contact_ratios(lua_State* L, const ContactParam& prm, ContactSpec& s) {
+  const std::string k(prm.key);
+  lua_getfield(L, 2, k.c_str());
   if (!lua_isnil(L, -1)) {
     const int d = lua_gettop(L);
-    damping_keys(L, d, "damping", "viscous", nullptr, "viscous");
+    damping_keys(L, d, k, "viscous", nullptr, "viscous");
     lua_getfield(L, d, "viscous");
     if (lua_type(L, -1) == LUA_TNUMBER) {
-      s.damping_normal = s.damping_shear = damping_ratio(L, -1, "viscous");
+      apply_contact_param(s, k, damping_ratio(L, -1, prm, "viscous"));
     } else if (lua_type(L, -1) == LUA_TTABLE) {
       const int v = lua_gettop(L);
-      damping_keys(L, v, "damping.viscous", "normal", "shear", "normal, shear");
+      damping_keys(L, v, k + ".viscous", "normal", "shear", "normal, shear");
       lua_getfield(L, v, "normal");
-      if (!lua_isnil(L, -1)) s.damping_normal = damping_ratio(L, -1, "viscous.normal");
+      if (!lua_isnil(L, -1)) apply_contact_param(s, k, RatioPart::normal, damping_ratio(L, -1, prm, "viscous.normal"));
       lua_getfield(L, v, "shear");
-      if (!lua_isnil(L, -1)) s.damping_shear = damping_ratio(L, -1, "viscous.shear");
+      if (!lua_isnil(L, -1)) apply_contact_param(s, k, RatioPart::shear, damping_ratio(L, -1, prm, "viscous.shear"));
       lua_pop(L, 2);
     } else if (!lua_isnil(L, -1)) {
-      fail("contact: damping.viscous must be a number or { normal = , shear = } (got " + describe(L, -1) + ")");
+      fail("contact: " + k + ".viscous must be a number or { normal = , shear = } (got " + describe(L, -1) + ")");
     }
     lua_pop(L, 1);
   }
@@ -106,22 +107,11 @@ int w_contact(lua_State* L) {
   check_opts(L, 2, spec_of("contact"));
   ContactSpec s;
   contact_between(L, *lw->w, s);
-  s.model = opt_str(L, 2, "model", "linear");
-  check_model_takes(L, s.model);
-  if (has(L, 2, "restitution")) s.restitution = opt_num(L, 2, "restitution", 1);
-  s.rolling = opt_num(L, 2, "rolling", 0);
-  if (has(L, 2, "unload_growth")) s.unload_growth = opt_num(L, 2, "unload_growth", 0);
-  if (has(L, 2, "gamma")) s.gamma = opt_num(L, 2, "gamma", 1.0 / 3.0);
-  if (has(L, 2, "termination")) {
-    const std::string t = opt_str(L, 2, "termination", "overlap");
-    if (t != "overlap" && t != "force") fail("contact: termination must be \"overlap\" or \"force\" (got \"" + t + "\")");
-    s.end_at_zero_force = t == "force";
-  }
-  if (s.unload_growth && s.restitution) fail("contact: give restitution (mode 1) or unload_growth (mode 2), not both");
-  if (has(L, 2, "kn")) s.kn = opt_num(L, 2, "kn", 0);
-  if (has(L, 2, "ks")) s.ks = opt_num(L, 2, "ks", 0);
-  if (has(L, 2, "friction")) s.friction = opt_num(L, 2, "friction", 0);
-  contact_damping(L, s);
+  s.model = opt_str(L, 2, "model", s.model);
+  contact_model_index(s.model);  // names the registered ones if unknown
+  contact_params_from(L, s);
+  for (const ContactParam* prm : contact_params())
+    if (prm->kind == ParamKind::ratios) contact_ratios(L, *prm, s);
   lw->w->set_contact(s);
   return 0;
 }

@@ -25,7 +25,7 @@ namespace scree {
   // which makes e exact; "force": Fn is clipped at zero, the contact ends when the force does
   const double fn = p.clip_normal ? std::max(0.0, fn_spring - gn * f.vn) : fn_spring - gn * f.vn;
   // tangential displacement, kept in the contact plane with its length
-  Vec3 xi = rotate_into_plane(h.ft, f.n);
+  Vec3 xi = rotate_into_plane(h.shear, f.n);
   const Vec3 xi_old = xi;
   xi += f.vt * f.dt;
   const Vec3 trial = -kt * xi - gt * f.vt;
@@ -46,7 +46,7 @@ namespace scree {
     ft = trial;
     r.damping_work = gt * f.vt.squaredNorm() * f.dt;
   }
-  h.ft = xi;
+  h.shear = xi;
   r.damping_work += (fn_spring - fn) * f.vn * f.dt;  // the dashpot's share of Fn times the closing rate
   r.force = fn * f.n + ft;
   r.ft = ft;
@@ -54,6 +54,13 @@ namespace scree {
   // Hertz: the spring energy is (2/5) F d; tangential (1/2) kt |xi|^2
   r.strain = 0.4 * fn_spring * f.overlap + 0.5 * kt * xi.squaredNorm();
   return r;
+}
+
+/// The critical step of a Hertzian ball of radius r made of m: the Rayleigh time
+/// pi R sqrt(rho/G) / (0.1631 nu + 0.8766).
+inline double hertz_mindlin_rayleigh_time(const Material& m, double r) {
+  const double g = m.young / (2 * (1 + m.poisson));
+  return kPi * r * std::sqrt(m.density / g) / (0.1631 * m.poisson + 0.8766);
 }
 
 }  // namespace scree

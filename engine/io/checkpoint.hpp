@@ -21,26 +21,24 @@ template <class T>
 inline constexpr bool kBlittable = std::is_trivially_copyable_v<T> || (std::is_standard_layout_v<T> && std::is_trivially_destructible_v<T>);
 
 /// Bumped whenever the byte layout changes; a file of another version is refused.
-inline constexpr std::int64_t kCheckpointVersion = 1;
+inline constexpr std::int64_t kCheckpointVersion = 2;
 
 class ByteWriter {
  public:
   template <class T>
   void put(const T& v) {
     static_assert(kBlittable<T>, "put: not plain data");
-    const auto* p = reinterpret_cast<const unsigned char*>(&v);
-    buf_.insert(buf_.end(), p, p + sizeof(T));
+    append(&v, sizeof(T));
   }
   template <class T, class A>
   void put_vec(const std::vector<T, A>& v) {
     static_assert(kBlittable<T>, "put_vec: not plain data");
     put<std::uint64_t>(v.size());
-    const auto* p = reinterpret_cast<const unsigned char*>(v.data());
-    buf_.insert(buf_.end(), p, p + v.size() * sizeof(T));
+    append(v.data(), v.size() * sizeof(T));
   }
   void put_str(const std::string& s) {
     put<std::uint64_t>(s.size());
-    buf_.insert(buf_.end(), s.begin(), s.end());
+    append(s.data(), s.size());
   }
   template <class T>
   void put_opt(const std::optional<T>& o) {
@@ -50,6 +48,13 @@ class ByteWriter {
   const std::vector<unsigned char>& bytes() const { return buf_; }
 
  private:
+  // resize and copy (GCC 12 misreads vector::insert into an empty buffer as an overflow)
+  void append(const void* p, std::size_t n) {
+    if (n == 0) return;
+    const std::size_t at = buf_.size();
+    buf_.resize(at + n);
+    std::memcpy(buf_.data() + at, p, n);
+  }
   std::vector<unsigned char> buf_;
 };
 

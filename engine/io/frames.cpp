@@ -4,6 +4,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "engine/contact/registry.hpp"
 #include "engine/world.hpp"
 
 namespace scree::io {
@@ -44,13 +45,7 @@ void write_tables_meta(H5Run& f, World& w) {
     m << x.name << ": density=" << x.density << " kn=" << x.kn << " ks=" << x.ks << " friction=" << x.friction
       << " local_damping=" << x.local_damping << " young=" << x.young << " poisson=" << x.poisson << "\n";
   }
-  for (const ContactSpec& s : mt.contacts()) {
-    p << mt[s.a].name << "-" << mt[s.b].name << ": model=" << s.model;
-    if (s.kn) p << " kn=" << *s.kn;
-    if (s.ks) p << " ks=" << *s.ks;
-    if (s.friction) p << " friction=" << *s.friction;
-    p << " damping_normal=" << s.damping_normal << " damping_shear=" << s.damping_shear << "\n";
-  }
+  for (const ContactSpec& s : mt.contacts()) p << mt[s.a].name << "-" << mt[s.b].name << ": " << contact_spec_text(s) << "\n";
   f.meta_string("materials", m.str());
   f.meta_string("pairs", p.str());
   f.meta_number("dt", w.dt());
