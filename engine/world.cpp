@@ -60,7 +60,8 @@ Handle World::handle_of_row(std::size_t r) const { return balls_.handle_of_row(r
 void World::set_ball_material(Handle h, std::int32_t material) {
   const std::size_t i = row(h);
   if (material <= 0 || material >= mats_.size()) throw Error("set_material: a ball needs a material (not 'rigid')");
-  if (balls_.owner[i] >= 0) throw Error(strf("ball %lld is a member of clump %d: its material is the clump's", static_cast<long long>(balls_.id[i]), balls_.owner[i] + 1));
+  if (balls_.owner[i] >= 0)
+    throw Error(strf("ball %lld is a member of clump %d: its material is the clump's", static_cast<long long>(balls_.id[i]), balls_.owner[i] + 1));
   const double r = balls_.radius[i];
   const double mass = 4.0 / 3.0 * kPi * r * r * r * mats_[material].density;
   if (!(mass > 0)) throw Error("set_material: material '" + mats_[material].name + "' needs a density > 0");
@@ -132,7 +133,8 @@ CriticalStep World::critical_step() {
   // a pair can occur between two present materials, and within one only if two objects have it
   auto can_meet = [&](std::int32_t a, std::int32_t b) {
     return present[static_cast<std::size_t>(a)] && present[static_cast<std::size_t>(b)] &&
-           (a != b || count[static_cast<std::size_t>(a)] >= 2 || std::any_of(pw_.planes.begin(), pw_.planes.end(), [&](const Plane& p) { return p.material == a; }) ||
+           (a != b || count[static_cast<std::size_t>(a)] >= 2 ||
+            std::any_of(pw_.planes.begin(), pw_.planes.end(), [&](const Plane& p) { return p.material == a; }) ||
             std::any_of(bo_.meshes.begin(), bo_.meshes.end(), [&](const MeshWall& m) { return m.contact && m.material == a; }));
   };
   // stiffest contact each material can make, with the dashpot's reduction of the stable step
@@ -232,18 +234,17 @@ void World::recompute_dt() {
       log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by the cables of body %d (%.4g N/m in all)", nd,
                                     opt_.safety, c.dt, c.body + 1, c.stiffness));
     else if (nd != dt_ && c.bond >= 0)
-      log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by ball %lld (%s) and its bond %lld, %s stiffness %.4g %s",
-                                    nd, opt_.safety, c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
-                                    static_cast<long long>(c.bond), c.rotational ? "rotational" : "translational", c.stiffness,
-                                    c.rotational ? "N m/rad" : "N/m"));
+      log_line(LogLevel::info,
+               strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by ball %lld (%s) and its bond %lld, %s stiffness %.4g %s", nd, opt_.safety,
+                    c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(), static_cast<long long>(c.bond),
+                    c.rotational ? "rotational" : "translational", c.stiffness, c.rotational ? "N m/rad" : "N/m"));
     else if (nd != dt_ && c.stiffness == 0)
       log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): the Rayleigh time of ball %lld (%s)", nd, opt_.safety, c.dt,
                                     static_cast<long long>(c.ball_id), mats_[c.material].name.c_str()));
     else if (nd != dt_)
-      log_line(LogLevel::info,
-               strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by ball %lld (%s) against %s, %s stiffness %.4g N/m",
-                    nd, opt_.safety, c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
-                    mats_[c.other].name.c_str(), c.rotational ? "shear" : "normal", c.stiffness));
+      log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by ball %lld (%s) against %s, %s stiffness %.4g N/m", nd,
+                                    opt_.safety, c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(), mats_[c.other].name.c_str(),
+                                    c.rotational ? "shear" : "normal", c.stiffness));
     dt_ = nd;
   } else {
     dt_ = opt_.dt;
@@ -251,9 +252,9 @@ void World::recompute_dt() {
       log_line(LogLevel::warn, strf("fixed dt = %.4g s is %.3g x the critical step %.4g s of the cables of body %d: the run may diverge", dt_,
                                     dt_ / c.dt, c.dt, c.body + 1));
     else if (std::isfinite(c.dt) && dt_ > c.dt)
-      log_line(LogLevel::warn, strf("fixed dt = %.4g s is %.3g x the critical step %.4g s (ball %lld, %s against %s): the run may diverge",
-                                    dt_, dt_ / c.dt, c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
-                                    mats_[c.other].name.c_str()));
+      log_line(LogLevel::warn,
+               strf("fixed dt = %.4g s is %.3g x the critical step %.4g s (ball %lld, %s against %s): the run may diverge", dt_, dt_ / c.dt, c.dt,
+                    static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(), mats_[c.other].name.c_str()));
   }
 }
 
@@ -347,10 +348,13 @@ void World::integrate_positions(double dt) {
   });
   // clumps: the rigid-body first half (each clump alone: in parallel)
   if (clumps)
-    par_for(cl_.clumps.size(), [&](std::size_t k) {
-      Clump& c = cl_.clumps[k];
-      if (c.alive()) c.rb.first_half(dt, opt_.gravity);
-    }, kClumpParMin);
+    par_for(
+        cl_.clumps.size(),
+        [&](std::size_t k) {
+          Clump& c = cl_.clumps[k];
+          if (c.alive()) c.rb.first_half(dt, opt_.gravity);
+        },
+        kClumpParMin);
   // bodies: the rigid-body first half; their meshes follow; the cables reel in
   if (!bo_.bodies.empty()) {
     for (Body& b : bo_.bodies) b.rb.first_half(dt, opt_.gravity);
@@ -366,19 +370,21 @@ void World::integrate_velocities(double dt) {
   const bool clumps = !cl_.clumps.empty();
   // clumps first: their members' velocities are then checked with the free balls
   if (clumps)
-    par_for(cl_.clumps.size(), [&](std::size_t k) {
-      Clump& c = cl_.clumps[k];
-      if (!c.alive()) return;
-      c.rb.second_half(dt, opt_.gravity);
-      place_members(c, false);
-    }, kClumpParMin);
+    par_for(
+        cl_.clumps.size(),
+        [&](std::size_t k) {
+          Clump& c = cl_.clumps[k];
+          if (!c.alive()) return;
+          c.rb.second_half(dt, opt_.gravity);
+          place_members(c, false);
+        },
+        kClumpParMin);
   // the first row with a non-finite state (as a max of -row, to reuse the reduction)
   const double neg_bad = par_max(n, [&](std::size_t i) -> double {
     Vec3 f = balls_.force[i], t = balls_.torque[i];
     if (clumps && balls_.owner[i] >= 0) {
       // its velocity was set by its clump: check it, change nothing
-      if (!std::isfinite(balls_.vel[i].squaredNorm() + balls_.spin[i].squaredNorm() + balls_.pos[i].squaredNorm()))
-        return static_cast<double>(n - i);
+      if (!std::isfinite(balls_.vel[i].squaredNorm() + balls_.spin[i].squaredNorm() + balls_.pos[i].squaredNorm())) return static_cast<double>(n - i);
       return 0.0;
     }
     if (damp) {
@@ -388,8 +394,7 @@ void World::integrate_velocities(double dt) {
     balls_.vel[i] += h * balls_.inv_mass[i] * f;
     balls_.spin[i] += h * balls_.inv_inertia[i] * t;
     // NaN/inf anywhere in the state shows up in the velocity or the force
-    if (!std::isfinite(balls_.vel[i].squaredNorm() + balls_.spin[i].squaredNorm() + balls_.pos[i].squaredNorm()))
-      return static_cast<double>(n - i);
+    if (!std::isfinite(balls_.vel[i].squaredNorm() + balls_.spin[i].squaredNorm() + balls_.pos[i].squaredNorm())) return static_cast<double>(n - i);
     return 0.0;
   });
   first_bad_ = neg_bad > 0 ? n - static_cast<std::size_t>(neg_bad) : n;
@@ -403,11 +408,11 @@ void World::check_state() {
   const std::size_t n = balls_.size();
   const std::size_t bad = first_bad_;
   if (bad < n) {
-    throw Error(strf("step %lld: ball %lld has a non-finite position or velocity (pos %g %g %g, vel %g %g %g). "
-                     "Likely fix: a smaller time step (safety), or check the stiffness, density and radius of material '%s'",
-                     static_cast<long long>(step_), static_cast<long long>(balls_.id[bad]), balls_.pos[bad].x(), balls_.pos[bad].y(),
-                     balls_.pos[bad].z(), balls_.vel[bad].x(), balls_.vel[bad].y(), balls_.vel[bad].z(),
-                     mats_[balls_.material[bad]].name.c_str()));
+    throw Error(
+        strf("step %lld: ball %lld has a non-finite position or velocity (pos %g %g %g, vel %g %g %g). "
+             "Likely fix: a smaller time step (safety), or check the stiffness, density and radius of material '%s'",
+             static_cast<long long>(step_), static_cast<long long>(balls_.id[bad]), balls_.pos[bad].x(), balls_.pos[bad].y(), balls_.pos[bad].z(),
+             balls_.vel[bad].x(), balls_.vel[bad].y(), balls_.vel[bad].z(), mats_[balls_.material[bad]].name.c_str()));
   }
   if (max_rel_overlap_ > opt_.max_overlap) {
     // find the offending contact (rare path: sequential)
@@ -416,19 +421,21 @@ void World::check_state() {
         const auto j = static_cast<std::size_t>(pc_.list.other[static_cast<std::size_t>(k)]);
         const double ov = balls_.radius[i] + balls_.radius[j] - (balls_.pos[i] - balls_.pos[j]).norm();
         if (ov / std::min(balls_.radius[i], balls_.radius[j]) > opt_.max_overlap)
-          throw Error(strf("step %lld: runaway overlap between balls %lld and %lld: %.3g m, %.0f%% of the smaller radius (limit %.0f%%). "
-                           "Likely fix: stiffer contacts, a smaller time step (safety), or slower impacts",
-                           static_cast<long long>(step_), static_cast<long long>(balls_.id[i]), static_cast<long long>(balls_.id[j]), ov,
-                           100 * ov / std::min(balls_.radius[i], balls_.radius[j]), 100 * opt_.max_overlap));
+          throw Error(
+              strf("step %lld: runaway overlap between balls %lld and %lld: %.3g m, %.0f%% of the smaller radius (limit %.0f%%). "
+                   "Likely fix: stiffer contacts, a smaller time step (safety), or slower impacts",
+                   static_cast<long long>(step_), static_cast<long long>(balls_.id[i]), static_cast<long long>(balls_.id[j]), ov,
+                   100 * ov / std::min(balls_.radius[i], balls_.radius[j]), 100 * opt_.max_overlap));
       }
       for (std::int32_t k = pw_.start[i]; k < pw_.start[i + 1]; ++k) {
         const Plane& pl = pw_.planes[static_cast<std::size_t>(pw_.plane[static_cast<std::size_t>(k)])];
         const double ov = balls_.radius[i] - std::abs((balls_.pos[i] - pl.point).dot(pl.normal));
         if (ov / balls_.radius[i] > opt_.max_overlap)
-          throw Error(strf("step %lld: runaway overlap between ball %lld and wall %lld: %.3g m, %.0f%% of its radius (limit %.0f%%). "
-                           "Likely fix: stiffer contacts, a smaller time step (safety), or slower impacts",
-                           static_cast<long long>(step_), static_cast<long long>(balls_.id[i]), static_cast<long long>(pl.id), ov,
-                           100 * ov / balls_.radius[i], 100 * opt_.max_overlap));
+          throw Error(
+              strf("step %lld: runaway overlap between ball %lld and wall %lld: %.3g m, %.0f%% of its radius (limit %.0f%%). "
+                   "Likely fix: stiffer contacts, a smaller time step (safety), or slower impacts",
+                   static_cast<long long>(step_), static_cast<long long>(balls_.id[i]), static_cast<long long>(pl.id), ov,
+                   100 * ov / balls_.radius[i], 100 * opt_.max_overlap));
       }
     }
     for (const MeshContact& c : mc_.contacts) {
@@ -437,13 +444,15 @@ void World::check_state() {
       const Vec3 p = m.to_local(balls_.pos[i]);
       double d2 = kInf;
       for (std::int32_t k = mc_.start[i]; k < mc_.start[i + 1]; ++k)
-        if (mc_.cand[static_cast<std::size_t>(k)].mesh == c.mesh) d2 = std::min(d2, closest_on_triangle(*m.mesh, mc_.cand[static_cast<std::size_t>(k)].tri, p).dist2);
+        if (mc_.cand[static_cast<std::size_t>(k)].mesh == c.mesh)
+          d2 = std::min(d2, closest_on_triangle(*m.mesh, mc_.cand[static_cast<std::size_t>(k)].tri, p).dist2);
       const double ov = balls_.radius[i] - std::sqrt(d2);
       if (ov / balls_.radius[i] > opt_.max_overlap)
-        throw Error(strf("step %lld: runaway overlap between ball %lld and mesh wall %lld (%s): %.3g m, %.0f%% of its radius (limit %.0f%%). "
-                         "Likely fix: stiffer contacts, a smaller time step (safety), or slower impacts",
-                         static_cast<long long>(step_), static_cast<long long>(balls_.id[i]), static_cast<long long>(m.id), m.name.c_str(), ov,
-                         100 * ov / balls_.radius[i], 100 * opt_.max_overlap));
+        throw Error(
+            strf("step %lld: runaway overlap between ball %lld and mesh wall %lld (%s): %.3g m, %.0f%% of its radius (limit %.0f%%). "
+                 "Likely fix: stiffer contacts, a smaller time step (safety), or slower impacts",
+                 static_cast<long long>(step_), static_cast<long long>(balls_.id[i]), static_cast<long long>(m.id), m.name.c_str(), ov,
+                 100 * ov / balls_.radius[i], 100 * opt_.max_overlap));
     }
   }
 }
@@ -501,8 +510,10 @@ std::int64_t World::advance(const Until& u) {
   auto last = std::chrono::steady_clock::now();
   std::int64_t s = 0;
   auto report = [&] {
-    if (by_steps) progress(s, u.steps);
-    else if (by_ratio) progress(s, u.max_steps);
+    if (by_steps)
+      progress(s, u.steps);
+    else if (by_ratio)
+      progress(s, u.max_steps);
     else {
       const double frac = duration > 0 ? 1.0 - (u.time - time_) / duration : 1.0;
       progress(s, frac > 0 ? static_cast<std::int64_t>(static_cast<double>(s) / frac) : s);
@@ -599,7 +610,7 @@ Energy World::energy() {
     // fold the per-contact accumulators into the totals (histories of separated contacts were
     // already folded when the list was rebuilt)
     e.strain += det_sum(pc_.e_strain.size(), [&](std::size_t k) { return pc_.e_strain[k]; }) +
-               det_sum(pw_.e_strain.size(), [&](std::size_t k) { return pw_.e_strain[k]; });
+                det_sum(pw_.e_strain.size(), [&](std::size_t k) { return pw_.e_strain[k]; });
     e.damping += det_sum(pc_.e_damp.size(), [&](std::size_t k) { return pc_.e_damp[k]; }) +
                  det_sum(pw_.e_damp.size(), [&](std::size_t k) { return pw_.e_damp[k]; });
     e.friction += det_sum(pc_.e_fric.size(), [&](std::size_t k) { return pc_.e_fric[k]; }) +
@@ -632,6 +643,5 @@ double World::unbalanced_ratio() const {
 std::size_t World::contact_count() const { return pc_.touching() + pw_.touching() + mc_.contacts.size(); }
 
 std::size_t World::ball_contact_count() const { return pc_.touching(); }
-
 
 }  // namespace scree

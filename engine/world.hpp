@@ -5,9 +5,9 @@
 #include <functional>
 #include <memory>
 #include <optional>
-#include <utility>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/collision/pair_contacts.hpp"
@@ -30,13 +30,13 @@ namespace scree {
 /// Options of scree.world{...}.
 struct WorldOptions {
   Vec3 gravity{0, 0, -9.81};
-  double dt = 0;             ///< fixed step when !dt_auto, s
-  double safety = 0.8;       ///< safety factor on the critical step
-  std::uint64_t seed = 1;    ///< seed of the world's random generator
-  double skin = -1;          ///< Verlet skin, m; < 0: 0.1 x the mean ball diameter at the first build
-  double max_overlap = 0.5;  ///< stop when an overlap exceeds this fraction of the smaller radius
-  bool dt_auto = true;       ///< dt = safety * critical step
-  bool energy = false;       ///< track the dissipated-energy terms from step 0
+  double dt = 0;                ///< fixed step when !dt_auto, s
+  double safety = 0.8;          ///< safety factor on the critical step
+  std::uint64_t seed = 1;       ///< seed of the world's random generator
+  double skin = -1;             ///< Verlet skin, m; < 0: 0.1 x the mean ball diameter at the first build
+  double max_overlap = 0.5;     ///< stop when an overlap exceeds this fraction of the smaller radius
+  bool dt_auto = true;          ///< dt = safety * critical step
+  bool energy = false;          ///< track the dissipated-energy terms from step 0
   std::uint8_t unused[6] = {};  ///< explicit padding: checkpoints and the state hash read every byte
 };
 
@@ -54,12 +54,12 @@ struct MeshSpec {
   std::shared_ptr<const TriMesh> mesh;
   std::string name = "triangles";
   std::int32_t material = 0;
-  Vec3 pos = Vec3::Zero();               ///< world position of the mesh frame's origin, m
-  Quat orientation = Quat::Identity();   ///< mesh frame -> world
-  Vec3 vel = Vec3::Zero();               ///< prescribed velocity, m/s
-  Vec3 spin = Vec3::Zero();              ///< prescribed angular velocity, rad/s (world)
-  std::optional<Vec3> center;            ///< world point the spin turns about (default: bounding-box centre)
-  bool contact = true;                   ///< false: a virtual mesh (no contacts), e.g. a measure's volume
+  Vec3 pos = Vec3::Zero();              ///< world position of the mesh frame's origin, m
+  Quat orientation = Quat::Identity();  ///< mesh frame -> world
+  Vec3 vel = Vec3::Zero();              ///< prescribed velocity, m/s
+  Vec3 spin = Vec3::Zero();             ///< prescribed angular velocity, rad/s (world)
+  std::optional<Vec3> center;           ///< world point the spin turns about (default: bounding-box centre)
+  bool contact = true;                  ///< false: a virtual mesh (no contacts), e.g. a measure's volume
 };
 
 /// Arguments of w:body{...}.
@@ -81,8 +81,8 @@ struct ClumpSpec {
   Quat orientation = Quat::Identity();  ///< template frame -> world
   std::int32_t material = -1;
   Vec3 vel = Vec3::Zero();
-  Vec3 spin = Vec3::Zero();             ///< world frame, rad/s
-  double scale = 1;                     ///< the template's lengths times this
+  Vec3 spin = Vec3::Zero();  ///< world frame, rad/s
+  double scale = 1;          ///< the template's lengths times this
 };
 
 /// Arguments of w:cable{...}.
@@ -287,8 +287,8 @@ class World {
   double mesh_displacement() const;
   // bonds (world_bonds.cpp)
   void remove_dead_bonds();
-  void bond_critical_step(CriticalStep& best, const std::vector<double>& kn_max, const std::vector<double>& ks_max,
-                          const std::vector<double>& damp_n, const std::vector<double>& damp_s) const;
+  void bond_critical_step(CriticalStep& best, const std::vector<double>& kn_max, const std::vector<double>& ks_max, const std::vector<double>& damp_n,
+                          const std::vector<double>& damp_s) const;
   double bond_strain() const;
   // clumps (world_clumps.cpp)
   void place_members(Clump& c, bool positions);

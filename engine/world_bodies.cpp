@@ -152,7 +152,8 @@ std::size_t World::add_cable(const CableSpec& s) {
   c.id = static_cast<std::int64_t>(bo_.cables.size()) + 1;
   // a hitch far from the body is likely a unit or frame mistake
   double size = 0;
-  for (std::int32_t wi : b.walls) size = std::max(size, (bo_.meshes[static_cast<std::size_t>(wi)].mesh->hi - bo_.meshes[static_cast<std::size_t>(wi)].mesh->lo).norm());
+  for (std::int32_t wi : b.walls)
+    size = std::max(size, (bo_.meshes[static_cast<std::size_t>(wi)].mesh->hi - bo_.meshes[static_cast<std::size_t>(wi)].mesh->lo).norm());
   const double dist = (s.hitch - b.cg_local).norm();
   if (size > 0 && dist > 2 * size)
     log_line(LogLevel::warn, strf("cable %lld: the hitch point is %.3g m from the body's centre of gravity, %.3g x the size of its meshes (%.3g m); "
@@ -321,8 +322,10 @@ void World::mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out) 
     bool drop = false;
     for (const Hit& k : kept) {
       if (k.mesh != h.mesh) continue;
-      if (k.cp.feature == h.cp.feature && k.cp.index == h.cp.index) drop = true;
-      else if (k.n.dot(h.n) > 0.8660254037844386) drop = true;
+      if (k.cp.feature == h.cp.feature && k.cp.index == h.cp.index)
+        drop = true;
+      else if (k.n.dot(h.n) > 0.8660254037844386)
+        drop = true;
       else if (k.cp.feature == Feature::Face) {
         const auto& te = mm.tri_edges[static_cast<std::size_t>(k.cp.index)];
         const auto& tv = mm.tris[static_cast<std::size_t>(k.cp.index)];
@@ -337,15 +340,22 @@ void World::mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out) 
     if (!drop) kept.push_back(h);
   }
   // the previous contacts of this ball
-  const auto lo = std::lower_bound(old.begin(), old.end(), static_cast<std::int32_t>(i),
-                                   [](const MeshContact& c, std::int32_t row) { return c.row < row; });
+  const auto lo =
+      std::lower_bound(old.begin(), old.end(), static_cast<std::int32_t>(i), [](const MeshContact& c, std::int32_t row) { return c.row < row; });
   auto hi_it = lo;
   while (hi_it != old.end() && hi_it->row == static_cast<std::int32_t>(i)) ++hi_it;
   claimed.assign(static_cast<std::size_t>(hi_it - lo), 0);
   for (const Hit& h : kept) {
     const MeshWall& m = bo_.meshes[static_cast<std::size_t>(h.mesh)];
-    MeshContact mc{static_cast<std::int32_t>(i), balls_.slot[i], balls_.gen_of_slot(balls_.slot[i]), h.mesh,
-                   feature_key(h.cp.feature, h.cp.index), 0, h.n, ContactHistory{}, ContactAux{}};
+    MeshContact mc{static_cast<std::int32_t>(i),
+                   balls_.slot[i],
+                   balls_.gen_of_slot(balls_.slot[i]),
+                   h.mesh,
+                   feature_key(h.cp.feature, h.cp.index),
+                   0,
+                   h.n,
+                   ContactHistory{},
+                   ContactAux{}};
     // carry the history of the same feature, else of the closest normal on the same mesh
     std::ptrdiff_t best = -1;
     double best_dot = 0.7;

@@ -31,9 +31,10 @@ std::int64_t World::add_bond(Handle ha, Handle hb, const BondSpec& spec) {
   const double ra = balls_.radius[ia], rb = balls_.radius[ib];
   const double d = (balls_.pos[ia] - balls_.pos[ib]).norm();
   if (d > (ra + rb) * (1 + kTouchSlack) + spec.gap)
-    throw Error(strf("bond: balls %lld and %lld do not touch: their surfaces are %.4g m apart (gap %g m); bonds join touching balls, "
-                     "or give a larger gap",
-                     static_cast<long long>(balls_.id[ia]), static_cast<long long>(balls_.id[ib]), d - ra - rb, spec.gap));
+    throw Error(
+        strf("bond: balls %lld and %lld do not touch: their surfaces are %.4g m apart (gap %g m); bonds join touching balls, "
+             "or give a larger gap",
+             static_cast<long long>(balls_.id[ia]), static_cast<long long>(balls_.id[ib]), d - ra - rb, spec.gap));
   const std::uint64_t key = slot_key(ha.slot, hb.slot);
   for (const Bond& b : bd_.bonds)
     if (slot_key(b.slot_a, b.slot_b) == key)
@@ -109,9 +110,7 @@ const Bond* World::find_bond(std::int64_t id) const {
 
 // after deletions: a bond whose ball is gone goes with it (no break event: nothing broke)
 void World::remove_dead_bonds() {
-  auto dead = [&](const Bond& b) {
-    return balls_.gen_of_slot(b.slot_a) != b.gen_a || balls_.gen_of_slot(b.slot_b) != b.gen_b;
-  };
+  auto dead = [&](const Bond& b) { return balls_.gen_of_slot(b.slot_a) != b.gen_a || balls_.gen_of_slot(b.slot_b) != b.gen_b; };
   bd_.bonds.erase(std::remove_if(bd_.bonds.begin(), bd_.bonds.end(), dead), bd_.bonds.end());
 }
 

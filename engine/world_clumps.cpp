@@ -119,19 +119,22 @@ void World::place_members() {
 // of the union, not of the sum) and moments about the centroid
 void World::clump_loads() {
   const Vec3 g = opt_.gravity;
-  par_for(cl_.clumps.size(), [&](std::size_t k) {
-    Clump& c = cl_.clumps[k];
-    if (!c.alive()) return;
-    c.rb.clear_loads();
-    const Vec3 x = c.rb.pos();
-    for (std::int32_t s : c.slots) {
-      const auto i = static_cast<std::size_t>(balls_.row_of_slot(s));
-      const Vec3 f = balls_.force[i] - balls_.mass[i] * g;
-      c.rb.add_force(f);
-      c.rb.add_torque((balls_.pos[i] - x).cross(f) + balls_.torque[i]);
-    }
-    c.unbalanced = c.rb.force() + c.rb.mass() * g;
-  }, kClumpParMin);
+  par_for(
+      cl_.clumps.size(),
+      [&](std::size_t k) {
+        Clump& c = cl_.clumps[k];
+        if (!c.alive()) return;
+        c.rb.clear_loads();
+        const Vec3 x = c.rb.pos();
+        for (std::int32_t s : c.slots) {
+          const auto i = static_cast<std::size_t>(balls_.row_of_slot(s));
+          const Vec3 f = balls_.force[i] - balls_.mass[i] * g;
+          c.rb.add_force(f);
+          c.rb.add_torque((balls_.pos[i] - x).cross(f) + balls_.torque[i]);
+        }
+        c.unbalanced = c.rb.force() + c.rb.mass() * g;
+      },
+      kClumpParMin);
 }
 
 // PFC local damping on the clump's resultant (weight included), per component, with the

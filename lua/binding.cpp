@@ -29,8 +29,10 @@ void push_args(lua_State* L, const RunContext* ctx) {
     char* end = nullptr;
     const double d = std::strtod(v.c_str(), &end);
     if (!v.empty() && end && *end == '\0') {
-      if (std::floor(d) == d && std::abs(d) < 9e15) lua_pushinteger(L, static_cast<lua_Integer>(d));
-      else lua_pushnumber(L, d);
+      if (std::floor(d) == d && std::abs(d) < 9e15)
+        lua_pushinteger(L, static_cast<lua_Integer>(d));
+      else
+        lua_pushnumber(L, d);
     } else if (v == "true" || v == "false") {
       lua_pushboolean(L, v == "true");
     } else {

@@ -12,20 +12,21 @@
 
 #include "engine/core/error.hpp"
 #include "engine/io/h5file.hpp"
-#include "render/draw.hpp"
-#include "render/scene.hpp"
 #include "lua/binding.hpp"
 #include "lua/schema.hpp"
+#include "render/draw.hpp"
+#include "render/scene.hpp"
 
 namespace {
 
 int usage(FILE* f) {
-  std::fputs("usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet]\n"
-             "       scree render run.h5 [--frame K] [--out file.png] [--camera iso] [--color speed] [--colormap viridis]\n"
-             "                    [--size 1280x720]   draw a saved frame (default: the last) without rerunning\n"
-             "       scree help [topic]        documentation of every call (scree help --markdown: the API reference)\n"
-             "       scree --version\n",
-             f);
+  std::fputs(
+      "usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet]\n"
+      "       scree render run.h5 [--frame K] [--out file.png] [--camera iso] [--color speed] [--colormap viridis]\n"
+      "                    [--size 1280x720]   draw a saved frame (default: the last) without rerunning\n"
+      "       scree help [topic]        documentation of every call (scree help --markdown: the API reference)\n"
+      "       scree --version\n",
+      f);
   return f == stderr ? 2 : 0;
 }
 

@@ -34,11 +34,16 @@ std::string fmt_num(double v) {
 
 std::string describe(lua_State* L, int idx) {
   switch (lua_type(L, idx)) {
-    case LUA_TNUMBER: return fmt_num(lua_tonumber(L, idx));
-    case LUA_TSTRING: return std::string("\"") + lua_tostring(L, idx) + "\"";
-    case LUA_TNIL: return "nil";
-    case LUA_TBOOLEAN: return lua_toboolean(L, idx) ? "true" : "false";
-    default: return luaL_typename(L, idx);
+    case LUA_TNUMBER:
+      return fmt_num(lua_tonumber(L, idx));
+    case LUA_TSTRING:
+      return std::string("\"") + lua_tostring(L, idx) + "\"";
+    case LUA_TNIL:
+      return "nil";
+    case LUA_TBOOLEAN:
+      return lua_toboolean(L, idx) ? "true" : "false";
+    default:
+      return luaL_typename(L, idx);
   }
 }
 
@@ -217,22 +222,37 @@ namespace {
 bool type_ok(lua_State* L, OptType type, std::string& want) {
   const int t = lua_type(L, -1);
   switch (type) {
-    case OptType::number: want = "a number"; return t == LUA_TNUMBER;
-    case OptType::integer: want = "an integer"; return t == LUA_TNUMBER && std::floor(lua_tonumber(L, -1)) == lua_tonumber(L, -1);
-    case OptType::string: want = "a string"; return t == LUA_TSTRING;
-    case OptType::boolean: want = "true or false"; return t == LUA_TBOOLEAN;
-    case OptType::table: want = "a table"; return t == LUA_TTABLE;
-    case OptType::function: want = "a function"; return t == LUA_TFUNCTION;
+    case OptType::number:
+      want = "a number";
+      return t == LUA_TNUMBER;
+    case OptType::integer:
+      want = "an integer";
+      return t == LUA_TNUMBER && std::floor(lua_tonumber(L, -1)) == lua_tonumber(L, -1);
+    case OptType::string:
+      want = "a string";
+      return t == LUA_TSTRING;
+    case OptType::boolean:
+      want = "true or false";
+      return t == LUA_TBOOLEAN;
+    case OptType::table:
+      want = "a table";
+      return t == LUA_TTABLE;
+    case OptType::function:
+      want = "a function";
+      return t == LUA_TFUNCTION;
     case OptType::vec3: {
       Vec3 v;
       want = "a vector {x, y, z}";
       return to_vec(L, -1, v);
     }
-    case OptType::material: want = "a material or material name"; return t == LUA_TSTRING || luaL_testudata(L, -1, kMatMT);
+    case OptType::material:
+      want = "a material or material name";
+      return t == LUA_TSTRING || luaL_testudata(L, -1, kMatMT);
     case OptType::number_or_auto:
       want = "a number or \"auto\"";
       return t == LUA_TNUMBER || (t == LUA_TSTRING && std::strcmp(lua_tostring(L, -1), "auto") == 0);
-    case OptType::any: break;
+    case OptType::any:
+      break;
   }
   return true;
 }

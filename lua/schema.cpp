@@ -16,16 +16,26 @@ using T = OptType;
 
 std::string type_name(OptType t) {
   switch (t) {
-    case T::number: return "number";
-    case T::integer: return "integer";
-    case T::string: return "string";
-    case T::boolean: return "boolean";
-    case T::vec3: return "vec3";
-    case T::table: return "table";
-    case T::function: return "function";
-    case T::material: return "material or name";
-    case T::number_or_auto: return "number or \"auto\"";
-    case T::any: return "any";
+    case T::number:
+      return "number";
+    case T::integer:
+      return "integer";
+    case T::string:
+      return "string";
+    case T::boolean:
+      return "boolean";
+    case T::vec3:
+      return "vec3";
+    case T::table:
+      return "table";
+    case T::function:
+      return "function";
+    case T::material:
+      return "material or name";
+    case T::number_or_auto:
+      return "number or \"auto\"";
+    case T::any:
+      return "any";
   }
   return "?";
 }
@@ -85,10 +95,13 @@ const std::vector<CallSpec>& calls() {
   static const std::string contact_signature = "w:contact{ between = {a, b}, model = \"" + std::string(kDefaultContactModel) + "\", ... }";
   static const std::string contact_doc =
       "Assign a contact model and its parameters to a material pair (PFC's contact-model table). A pair with "
-      "no entry uses \"" + std::string(kDefaultContactModel) + "\" with series-combined kn, ks and the smaller friction, and no dashpots. "
+      "no entry uses \"" +
+      std::string(kDefaultContactModel) +
+      "\" with series-combined kn, ks and the smaller friction, and no dashpots. "
       "`scree help models` lists the models and their parameters.";
   static const std::vector<CallSpec> rows = {
-      {"world", "scree.world{ ... } -> world",
+      {"world",
+       "scree.world{ ... } -> world",
        "Create a world. Gravity in m/s^2 (z is up); dt \"auto\" is safety x the critical step of the stiffest "
        "contact each ball can make (thesis eq. 2.2.1).",
        {
@@ -101,7 +114,8 @@ const std::vector<CallSpec>& calls() {
             "stop the run when an overlap exceeds this fraction of the smaller radius (default 0.5)"},
            {"energy", T::boolean, false, 0, 0, false, false, "track dissipated energy from step 0 (default false: from the first w:energy())"},
        }},
-      {"material", "w:material{ ... } -> material",
+      {"material",
+       "w:material{ ... } -> material",
        "Define a material. kn and ks are the material's stiffnesses; a contact uses their series combination "
        "(thesis eq. 2.3.4). Walls given no material are rigid.",
        {
@@ -110,13 +124,13 @@ const std::vector<CallSpec>& calls() {
            {"kn", T::number, false, 0, kI, true, false, "normal stiffness, N/m (the linear model; give kn or young)"},
            {"ks", T::number, false, 0, kI, true, false, "shear stiffness, N/m (default: kn)"},
            {"friction", T::number, false, 0, kI, false, false, with_default("Coulomb friction coefficient", kDefaultFriction)},
-           {"local_damping", T::number, false, 0, 1, false, true,
-            with_default("PFC local damping alpha, thesis eq. 2.4.1", kDefaultLocalDamping)},
+           {"local_damping", T::number, false, 0, 1, false, true, with_default("PFC local damping alpha, thesis eq. 2.4.1", kDefaultLocalDamping)},
            {"young", T::number, false, 0, kI, true, false, "Young's modulus, Pa (Hertzian models)"},
            {"poisson", T::number, false, 0, 0.5, false, true, "Poisson's ratio (Hertzian models)"},
        }},
       {"contact", contact_signature, contact_doc, contact_options()},
-      {"ball", "w:ball{ ... } -> ball",
+      {"ball",
+       "w:ball{ ... } -> ball",
        "Create one ball. Fields are properties: pos vel spin force torque radius mass id material; pos, vel, "
        "spin and radius are writable.",
        {
@@ -126,7 +140,8 @@ const std::vector<CallSpec>& calls() {
            {"vel", T::vec3, false, 0, 0, false, false, "velocity, m/s (default 0)"},
            {"spin", T::vec3, false, 0, 0, false, false, "angular velocity, rad/s (default 0)"},
        }},
-      {"generate", "w:generate{ ... } -> group",
+      {"generate",
+       "w:generate{ ... } -> group",
        "Place balls at random without overlap, each wholly inside a box region, seeded by the world's seed. "
        "Give count or porosity. Random placement jams near porosity 0.62: make denser beds by settling.",
        {
@@ -147,7 +162,8 @@ const std::vector<CallSpec>& calls() {
            {"vel", T::vec3, false, 0, 0, false, false, "initial velocity, m/s (default 0)"},
            {"attempts", T::integer, false, 1, 1e12, false, false, "placement tries (default 200 per ball + 10000)"},
        }},
-      {"plane", "w:plane{ ... } -> wall",
+      {"plane",
+       "w:plane{ ... } -> wall",
        "An infinite plane wall acting on both sides. Wall fields: point, normal, vel (writable), force.",
        {
            {"point", T::vec3, true, 0, 0, false, false, "a point on the plane, m"},
@@ -155,13 +171,15 @@ const std::vector<CallSpec>& calls() {
            {"material", T::material, false, 0, 0, false, false, "material (default: rigid)"},
            {"vel", T::vec3, false, 0, 0, false, false, "prescribed velocity, m/s (default 0)"},
        }},
-      {"mesh", "w:mesh{ ... } -> mesh",
+      {"mesh",
+       "w:mesh{ ... } -> mesh",
        "A triangle-mesh wall from an ASCII or binary STL file or from triangles given in Lua. Corners are welded, "
        "degenerate triangles dropped (counted in mesh.dropped), non-manifold edges reported. A ball touches each "
        "connected surface patch once (face, edge or vertex), with the pair's contact model. The mesh frame is the "
        "file's; pos and orientation place it (x_world = pos + R x_mesh). Mesh fields: id, triangles, vertices, "
        "dropped, open_edges, nonmanifold_edges, closed, pos, orientation, vel, spin (pos, vel and spin writable unless "
-       "the mesh belongs to a body; writing pos moves it in one jump), force, torque (on the mesh, about its pivot), lo, hi (mesh-frame bounding box).",
+       "the mesh belongs to a body; writing pos moves it in one jump), force, torque (on the mesh, about its pivot), lo, hi (mesh-frame bounding "
+       "box).",
        {
            {"file", T::string, false, 0, 0, false, false, "STL file (relative names: next to the script first)"},
            {"triangles", T::table, false, 0, 0, false, false, "{ {a, b, c}, ... }: corners counter-clockwise seen from outside, m"},
@@ -174,7 +192,8 @@ const std::vector<CallSpec>& calls() {
            {"center", T::vec3, false, 0, 0, false, false, "world point the spin turns about (default: bounding-box centre)"},
            {"contact", T::boolean, false, 0, 0, false, false, "false: a virtual mesh that touches nothing (a measure's volume; default true)"},
        }},
-      {"body", "w:body{ ... } -> body",
+      {"body",
+       "w:body{ ... } -> body",
        "A free rigid body (thesis §3.1): Newton for its centre of gravity, Euler's equations in principal axes with "
        "the quaternion update of eq. 3.1.9 for its rotation, second order as a whole. Its walls move with it and "
        "the balls' contact forces on them act on it, with gravity and cables. Its reference frame is its meshes' "
@@ -194,7 +213,8 @@ const std::vector<CallSpec>& calls() {
             "degrees of freedom held fixed: any of \"x\", \"y\", \"z\", \"roll\", \"pitch\", \"yaw\" (world axes); "
             "{ \"y\", \"roll\", \"yaw\" } keeps a body in the x-z plane (a symmetry plane)"},
        }},
-      {"cable", "w:cable{ ... } -> cable",
+      {"cable",
+       "w:cable{ ... } -> cable",
        "A virtual drag cable (thesis §3.2): a spring from a hitch point on a body to a fixed anchor, reeled in at a "
        "constant speed. It starts taut at zero tension; its rest length shrinks by speed x dt each step and it "
        "pulls with stiffness x (length - rest) along the hitch-anchor line only while stretched. Its stiffness "
@@ -209,7 +229,8 @@ const std::vector<CallSpec>& calls() {
            {"damping", T::number, false, 0, kI, false, false,
             "critical-damping ratio of a dashpot beside the spring, c = 2 zeta sqrt(k m_body) (default 0: the thesis's pure spring)"},
        }},
-      {"measure", "w:measure{ mesh = m } -> measure",
+      {"measure",
+       "w:measure{ mesh = m } -> measure",
        "Count the balls whose centres lie inside a closed mesh (thesis §3.3), moving with it. Reading a field "
        "evaluates it for the current step (a winding-number test behind a bounding-box filter). Measure fields: "
        "count, mass (kg), volume (of the mesh, m^3), ball_volume (of the balls inside, m^3), seconds (cost of "
@@ -217,7 +238,8 @@ const std::vector<CallSpec>& calls() {
        {
            {"mesh", T::any, true, 0, 0, false, false, "a closed mesh (an open one is an error naming its open edges)"},
        }},
-      {"clump_template", "w:clump_template{ name = ..., spheres = { {x, y, z, r}, ... } } -> template",
+      {"clump_template",
+       "w:clump_template{ name = ..., spheres = { {x, y, z, r}, ... } } -> template",
        "A rigid set of spheres in its own frame. Its volume, centroid and inertia are those of the union (an "
        "overlap counts once): exact for disjoint spheres, otherwise by exact chords over a 512 x 512 grid of "
        "columns (the error estimate compares 256 columns; about 1e-6 for two spheres). Template fields: name, "
@@ -230,7 +252,8 @@ const std::vector<CallSpec>& calls() {
             "resolution = 24 }: the deepest uncovered point of a resolution^3 grid inside the shape becomes a sphere touching its "
             "surface, until count spheres or coverage of the grid points; the log gives the union's share of the shape's volume"},
        }},
-      {"clump", "w:clump{ template = t, pos = ..., material = ... } -> clump",
+      {"clump",
+       "w:clump{ template = t, pos = ..., material = ... } -> clump",
        "A clump: a rigid body of the template's union (mass = density x union volume), its centroid at pos. Its "
        "members are ordinary balls of the material that collide as spheres (members of one clump never touch "
        "each other); their forces, less their own weight, reduce onto the clump, which carries the weight of "
@@ -246,9 +269,12 @@ const std::vector<CallSpec>& calls() {
            {"spin", T::vec3, false, 0, 0, false, false, "initial angular velocity, world frame, rad/s"},
            {"scale", T::number, false, 0, kI, true, false, "the template's lengths times this (default 1)"},
        }},
-      {"meshes", "w:meshes() -> { mesh, ... }",
-       "Every mesh wall in creation order (virtual ones too): the handles of a restored world's meshes.", {}},
-      {"clumps", "w:clumps{ ... } -> { clump, ... }",
+      {"meshes",
+       "w:meshes() -> { mesh, ... }",
+       "Every mesh wall in creation order (virtual ones too): the handles of a restored world's meshes.",
+       {}},
+      {"clumps",
+       "w:clumps{ ... } -> { clump, ... }",
        "The live clumps (deleted ones left out, also those w:delete took this step): all, or "
        "those passing the filters, in creation order. Copy a settled clump with w:clump{ template = c.template, "
        "pos = c.pos, orientation = c.orientation, scale = c.scale, material = c.material }.",
@@ -256,12 +282,14 @@ const std::vector<CallSpec>& calls() {
            {"region", T::table, false, 0, 0, false, false, "{ min = vec3, max = vec3 }: centroids inside the box"},
            {"template", T::string, false, 0, 0, false, false, "clumps of this template (by name)"},
        }},
-      {"rock_shapes", "w:rock_shapes() -> { elongated, pyramid, flat, round }",
+      {"rock_shapes",
+       "w:rock_shapes() -> { elongated, pyramid, flat, round }",
        "Define the four crushed-rock shapes of thesis §5.1 as clump templates (named elongated, pyramid, flat and "
        "round), each with a bounding diameter of 1 m so that a size from w:generate or a clump's scale is its "
        "bounding diameter.",
        {}},
-      {"checkpoint", "w:checkpoint(file [, scene]) -> path",
+      {"checkpoint",
+       "w:checkpoint(file [, scene]) -> path",
        "Save the complete state: balls, materials and the pair table, planes, meshes, bodies, cables, measures, "
        "clumps, bonds, the neighbour list with every contact history, the energy terms and the random generator, so that "
        "scree.restore(file) continues bit for bit. Callbacks (w:every) are not saved: register them again. A "
@@ -269,13 +297,15 @@ const std::vector<CallSpec>& calls() {
        "is replaced only by a complete one. scene = { key = string | number | boolean, ... } tags what the "
        "state holds (bed shape, size, material, seed, ...) for scree.restore to check.",
        {}},
-      {"restore", "scree.restore(file [, scene]) -> world",
+      {"restore",
+       "scree.restore(file [, scene]) -> world",
        "A world from a checkpoint (a relative name: as given, else in the output folder). A file of another "
        "checkpoint format, a truncated or damaged one is an error naming it, and nothing is overwritten. With "
        "scene, the file's scene tags must equal it: a checkpoint saved from a different scene is an error "
        "naming each key that differs (\"bed = rect in the file, parabolic here\").",
        {}},
-      {"bond", "w:bond{ a = ball, b = ball, kind = \"parallel\"|\"contact\", kn = , ks = , strength = { normal = , shear = }, radius = } -> bond",
+      {"bond",
+       "w:bond{ a = ball, b = ball, kind = \"parallel\"|\"contact\", kn = , ks = , strength = { normal = , shear = }, radius = } -> bond",
        "Bond two touching balls (thesis §2.5.2, PFC style). The bond starts unloaded and acts alongside the contact "
        "model. Its forces grow incrementally with the relative motion of the contact point: normal force += -K_n "
        "v_n dt, shear force += -K_s v_t dt; a parallel bond (a cement disk of radius R = radius x the smaller ball "
@@ -297,7 +327,8 @@ const std::vector<CallSpec>& calls() {
            {"radius", T::number, false, 0, kI, true, false, "parallel: disk radius as a multiple of the smaller ball radius (default 1)"},
            {"gap", T::number, false, 0, kI, false, false, "the balls may be this far from touching, m (default 0)"},
        }},
-      {"bond_all", "w:bond_all{ gap = 0, balls = group, kn = , ks = , ... } -> count",
+      {"bond_all",
+       "w:bond_all{ gap = 0, balls = group, kn = , ks = , ... } -> count",
        "Bond every pair of balls (of the group, when given) that touch within the gap and are not bonded yet, "
        "with the options of w:bond; members of one clump are skipped. Returns the number of new bonds. "
        "w.bonds counts the intact bonds, w.broken_bonds the broken ones.",
@@ -311,13 +342,15 @@ const std::vector<CallSpec>& calls() {
            {"radius", T::number, false, 0, kI, true, false, "parallel: disk radius as a multiple of the smaller ball radius (default 1)"},
            {"gap", T::number, false, 0, kI, false, false, "the balls may be this far from touching, m (default 0)"},
        }},
-      {"bond_breaks", "w:bond_breaks() -> { { step, time, bond, a, b, cause, sigma, tau, energy }, ... }",
+      {"bond_breaks",
+       "w:bond_breaks() -> { { step, time, bond, a, b, cause, sigma, tau, energy }, ... }",
        "The broken bonds in the order they broke: step and time, bond id, ball ids a and b, cause (\"tension\" "
        "or \"shear\": the larger of sigma / strength.normal and tau / strength.shear), the stresses at breakage "
        "(contact bond: forces) and the strain energy released (J; counted in w:energy().damping while energy is "
        "tracked).",
        {}},
-      {"box", "w:box{ ... } -> { walls }",
+      {"box",
+       "w:box{ ... } -> { walls }",
        "Six planes bounding a box (x-, x+, y-, y+, z-, z+), with any faces left open.",
        {
            {"min", T::vec3, true, 0, 0, false, false, "lower corner, m"},
@@ -325,29 +358,35 @@ const std::vector<CallSpec>& calls() {
            {"material", T::material, false, 0, 0, false, false, "material (default: rigid)"},
            {"open", T::any, false, 0, 0, false, false, "a face or list of faces left open: \"top\", \"bottom\", \"x-\", \"x+\", \"y-\", \"y+\""},
        }},
-      {"run", "w:run{ steps = N } or w:run{ time = T }", "Advance the world, running callbacks between steps.",
+      {"run",
+       "w:run{ steps = N } or w:run{ time = T }",
+       "Advance the world, running callbacks between steps.",
        {
            {"steps", T::integer, false, 0, 1e15, false, false, "number of steps"},
            {"time", T::number, false, 0, kI, false, false, "simulated seconds"},
        }},
-      {"solve", "w:solve{ ratio = 1e-5 } -> steps",
+      {"solve",
+       "w:solve{ ratio = 1e-5 } -> steps",
        "Run until the mean unbalanced-force ratio (mean |resultant| / mean |normal contact force|) falls below ratio.",
        {
            {"ratio", T::number, true, 0, 1, true, false, "target ratio"},
            {"max_steps", T::integer, false, 1, 1e15, false, false, "give up after this many steps (default 1e7); a warning says so"},
        }},
-      {"every", "w:every(N, fn) or w:every({ steps = N } | { time = T }, fn) -> nil",
+      {"every",
+       "w:every(N, fn) or w:every({ steps = N } | { time = T }, fn) -> nil",
        "Call fn(w) every N steps or every T seconds of simulated time, between steps. Adding or deleting "
        "objects from fn is allowed and takes effect at the next step.",
        {
            {"steps", T::integer, false, 1, 1e15, false, false, "interval in steps"},
            {"time", T::number, false, 0, kI, true, false, "interval in simulated seconds"},
        }},
-      {"series", "w:series(name) -> series; series:row{ col = value, ... }",
+      {"series",
+       "w:series(name) -> series; series:row{ col = value, ... }",
        "An HDF5 time-series table /series/<name>. The first row fixes the columns (stored in alphabetical order).",
        {}},
       {"frame", "w:frame() -> k", "Write a ball snapshot /frames/<k> (pos, vel, spin, force, radius, material, id) into the run file.", {}},
-      {"snapshot", "w:snapshot{ file = \"fill_%04d.png\", ... } -> path",
+      {"snapshot",
+       "w:snapshot{ file = \"fill_%04d.png\", ... } -> path",
        "Render the world to a PNG off screen (OSMesa): balls as shaded spheres, meshes flat-shaded with their feature "
        "edges, planes as patches seen from the balls' side (the near walls of a box stay open), cables as lines, a "
        "legend and a caption with the time and step. A relative file goes into the run's output folder, beside the "
@@ -376,7 +415,8 @@ const std::vector<CallSpec>& calls() {
            {"edges", T::boolean, false, 0, 0, false, false, "draw the meshes' feature edges (default true)"},
            {"background", T::any, false, 0, 0, false, false, "background colour (default white)"},
        }},
-      {"plot", "scree.plot{ file = \"drag.png\", x = {...}, y = {...} | series = { {x =, y =, label =}, ... }, ... } -> path",
+      {"plot",
+       "scree.plot{ file = \"drag.png\", x = {...}, y = {...} | series = { {x =, y =, label =}, ... }, ... } -> path",
        "A line plot to PNG through gnuplot (Debian's gnuplot-nox, run as a child process; SCREE_GNUPLOT names another "
        "executable). A relative file goes into the run's output folder.",
        {
@@ -393,7 +433,8 @@ const std::vector<CallSpec>& calls() {
            {"points", T::boolean, false, 0, 0, false, false, "mark the data points too (default false)"},
            {"logy", T::boolean, false, 0, 0, false, false, "logarithmic y axis (default false)"},
        }},
-      {"plot_series", "w:plot{ series = \"bucket\", x = \"x\", y = { \"force1\", \"force2\" }, file = ... } -> path",
+      {"plot_series",
+       "w:plot{ series = \"bucket\", x = \"x\", y = { \"force1\", \"force2\" }, file = ... } -> path",
        "Plot columns of one of the run's series (w:series, /series/<name> in the .h5 file) against another, through "
        "gnuplot as scree.plot does. Rows logged so far are flushed first.",
        {
@@ -409,17 +450,22 @@ const std::vector<CallSpec>& calls() {
            {"points", T::boolean, false, 0, 0, false, false, "mark the data points too (default false)"},
            {"logy", T::boolean, false, 0, 0, false, false, "logarithmic y axis (default false)"},
        }},
-      {"energy", "w:energy() -> { kinetic, gravity, strain, friction, damping, boundary }",
+      {"energy",
+       "w:energy() -> { kinetic, gravity, strain, friction, damping, boundary }",
        "Energy budget in J. friction, damping and boundary accumulate from the first call (or from step 0 with "
        "scree.world{ energy = true }); kinetic + gravity + strain + friction + damping - boundary stays constant.",
        {}},
-      {"critical_dt", "w:critical_dt() -> dt, info",
-       "Critical step without the safety factor; info = { ball = id, material, other, mode = \"normal\"|\"shear\", stiffness }.", {}},
-      {"delete", "w:delete(ball | group | clump)",
+      {"critical_dt",
+       "w:critical_dt() -> dt, info",
+       "Critical step without the safety factor; info = { ball = id, material, other, mode = \"normal\"|\"shear\", stiffness }.",
+       {}},
+      {"delete",
+       "w:delete(ball | group | clump)",
        "Remove balls, or a clump with its members, at the start of the next step. A group that holds clump members "
        "is refused before anything changes (delete their clumps).",
        {}},
-      {"balls", "w:balls{ ... } -> group",
+      {"balls",
+       "w:balls{ ... } -> group",
        "A group of balls: every ball, or those passing the filters. A group is a sequence of ball handles "
        "(#g, g[i], ipairs) with methods g:count(), g:mass() (kg, live balls), g:delete() (at the next step), "
        "g:set_material(m) (the mass follows the new density). w:generate returns the group it made, so a "
@@ -432,14 +478,19 @@ const std::vector<CallSpec>& calls() {
            {"template", T::string, false, 0, 0, false, false, "members of clumps of this template (by name)"},
        }},
       {"unbalanced", "w:unbalanced() -> ratio", "The mean unbalanced-force ratio of the last step.", {}},
-      {"summary", "w:summary() -> { kinetic_translation, kinetic_rotation, com, max_z, mass, coordination }",
+      {"summary",
+       "w:summary() -> { kinetic_translation, kinetic_rotation, com, max_z, mass, coordination }",
        "Bulk figures of the balls: kinetic energies (J), centre of mass (m), highest centre (m), total mass (kg), "
        "ball-ball contacts per ball.",
        {}},
-      {"timers", "w:timers() -> { edits, move_walls, integrate_positions, place_members, neighbors, pair_forces, wall_forces, mesh_forces, bonds, loads, local_damping, integrate_velocities, checks, callbacks }",
-       "Wall-clock seconds spent in each phase of the step so far (time-stamp counter, calibrated against the steady clock).", {}},
+      {"timers",
+       "w:timers() -> { edits, move_walls, integrate_positions, place_members, neighbors, pair_forces, wall_forces, mesh_forces, bonds, loads, "
+       "local_damping, integrate_velocities, checks, callbacks }",
+       "Wall-clock seconds spent in each phase of the step so far (time-stamp counter, calibrated against the steady clock).",
+       {}},
       {"clock", "scree.clock() -> seconds", "Wall-clock seconds (monotonic) for timing a script.", {}},
-      {"vec3", "scree.vec3(x, y, z) -> vec3",
+      {"vec3",
+       "scree.vec3(x, y, z) -> vec3",
        "A 3-vector: v.x, v[1], + - * /, -v, v:norm(), v:dot(u), v:cross(u), tostring(v). A table {x, y, z} works "
        "wherever a vector is taken.",
        {}},

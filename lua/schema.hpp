@@ -15,8 +15,8 @@ struct OptSpec {
   std::string_view key;
   OptType type;
   bool required;
-  double lo, hi;         ///< accepted range for numbers
-  bool lo_open, hi_open; ///< exclusive bounds
+  double lo, hi;          ///< accepted range for numbers
+  bool lo_open, hi_open;  ///< exclusive bounds
   std::string_view doc;
 };
 

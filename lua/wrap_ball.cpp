@@ -118,9 +118,9 @@ int ball_index(lua_State* L) {
     return 1;
   }
 #define SCREE_READ(name, type, comps, unit, flags, doc) \
-  if (((flags) & kFieldLuaRead) && key == #name) {       \
-    push_field(L, bs.name[r]);                           \
-    return 1;                                            \
+  if (((flags)&kFieldLuaRead) && key == #name) {        \
+    push_field(L, bs.name[r]);                          \
+    return 1;                                           \
   }
   SCREE_BALL_FIELDS(SCREE_READ)
 #undef SCREE_READ
@@ -153,12 +153,12 @@ int ball_newindex(lua_State* L) {
   // the fields flagged Lua-write are the settable ones
   const std::size_t r = b->w->row(b->h);
   Balls& bs = b->w->balls();
-#define SCREE_WRITE(name, type, comps, unit, flags, doc)                                                            \
-  static_assert(!((flags) & kFieldLuaWrite) || std::is_same_v<type, Vec3> || std::string_view(#name) == "radius", \
-                "a Lua-writable ball field is a Vec3 state or has a setter of its own");                           \
-  if (((flags) & kFieldLuaWrite) && key == #name && write_vec_field(L, bs.name, r, "ball." + key)) {              \
-    b->w->touch_balls(key == "pos");                                                                               \
-    return 0;                                                                                                      \
+#define SCREE_WRITE(name, type, comps, unit, flags, doc)                                                        \
+  static_assert(!((flags)&kFieldLuaWrite) || std::is_same_v<type, Vec3> || std::string_view(#name) == "radius", \
+                "a Lua-writable ball field is a Vec3 state or has a setter of its own");                        \
+  if (((flags)&kFieldLuaWrite) && key == #name && write_vec_field(L, bs.name, r, "ball." + key)) {              \
+    b->w->touch_balls(key == "pos");                                                                            \
+    return 0;                                                                                                   \
   }
   SCREE_BALL_FIELDS(SCREE_WRITE)
 #undef SCREE_WRITE
@@ -219,9 +219,12 @@ int group_set_material(lua_State* L) {
 }  // namespace
 
 void open_ball(lua_State* L, int) {
-  make_meta(L, kBallMT, {{"__index", guarded<ball_index>}, {"__newindex", guarded<ball_newindex>}, {"__tostring", guarded<ball_tostring>}, {"__eq", ball_eq}}, {});
-  make_meta(L, kGroupMT, {}, {{"count", group_count}, {"mass", guarded<group_mass>}, {"delete", guarded<group_delete>},
-                              {"set_material", guarded<group_set_material>}});
+  make_meta(L, kBallMT,
+            {{"__index", guarded<ball_index>}, {"__newindex", guarded<ball_newindex>}, {"__tostring", guarded<ball_tostring>}, {"__eq", ball_eq}},
+            {});
+  make_meta(
+      L, kGroupMT, {},
+      {{"count", group_count}, {"mass", guarded<group_mass>}, {"delete", guarded<group_delete>}, {"set_material", guarded<group_set_material>}});
   luaL_getmetatable(L, kGroupMT);
   lua_getfield(L, -1, "methods");
   lua_setfield(L, -2, "__index");

@@ -57,7 +57,8 @@ void log_mesh_repairs(const TriMesh& mesh, const std::string& name) {
   if (mesh.nonmanifold_edges > 0)
     log_line(LogLevel::warn, strf("mesh '%s': %zu non-manifold edges (shared by more than two triangles)", name.c_str(), mesh.nonmanifold_edges));
   if (mesh.inconsistent_edges > 0)
-    log_line(LogLevel::warn, strf("mesh '%s': %zu edges where neighbouring triangles disagree on orientation", name.c_str(), mesh.inconsistent_edges));
+    log_line(LogLevel::warn,
+             strf("mesh '%s': %zu edges where neighbouring triangles disagree on orientation", name.c_str(), mesh.inconsistent_edges));
 }
 
 int w_mesh(lua_State* L) {
@@ -102,21 +103,36 @@ int mesh_index(lua_State* L) {
   LMesh* h = check_mesh(L, 1, "mesh");
   const MeshWall& m = h->w->meshes()[h->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k == "id") lua_pushinteger(L, m.id);
-  else if (k == "triangles") lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->tris.size()));
-  else if (k == "vertices") lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->verts.size()));
-  else if (k == "dropped") lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->dropped_degenerate));
-  else if (k == "open_edges") lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->open_edges));
-  else if (k == "nonmanifold_edges") lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->nonmanifold_edges));
-  else if (k == "closed") lua_pushboolean(L, m.mesh->closed());
-  else if (k == "pos") push_vec(L, m.to_world(Vec3::Zero()));
-  else if (k == "orientation") push_quat(L, Quat(m.rot).normalized());
-  else if (k == "vel") push_vec(L, m.vel);
-  else if (k == "spin") push_vec(L, m.spin);
-  else if (k == "force") push_vec(L, m.force);
-  else if (k == "torque") push_vec(L, m.torque);
-  else if (k == "lo") push_vec(L, m.mesh->lo);
-  else if (k == "hi") push_vec(L, m.mesh->hi);
+  if (k == "id")
+    lua_pushinteger(L, m.id);
+  else if (k == "triangles")
+    lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->tris.size()));
+  else if (k == "vertices")
+    lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->verts.size()));
+  else if (k == "dropped")
+    lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->dropped_degenerate));
+  else if (k == "open_edges")
+    lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->open_edges));
+  else if (k == "nonmanifold_edges")
+    lua_pushinteger(L, static_cast<lua_Integer>(m.mesh->nonmanifold_edges));
+  else if (k == "closed")
+    lua_pushboolean(L, m.mesh->closed());
+  else if (k == "pos")
+    push_vec(L, m.to_world(Vec3::Zero()));
+  else if (k == "orientation")
+    push_quat(L, Quat(m.rot).normalized());
+  else if (k == "vel")
+    push_vec(L, m.vel);
+  else if (k == "spin")
+    push_vec(L, m.spin);
+  else if (k == "force")
+    push_vec(L, m.force);
+  else if (k == "torque")
+    push_vec(L, m.torque);
+  else if (k == "lo")
+    push_vec(L, m.mesh->lo);
+  else if (k == "hi")
+    push_vec(L, m.mesh->hi);
   else
     fail("mesh has no field '" + k +
          "' (fields: id, triangles, vertices, dropped, open_edges, nonmanifold_edges, closed, pos, orientation, vel, spin, force, torque, lo, hi)");
@@ -128,10 +144,14 @@ int mesh_newindex(lua_State* L) {
   MeshWall& m = h->w->meshes()[h->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
   if (m.body >= 0) fail("mesh field '" + k + "' cannot be set: the mesh moves with body " + std::to_string(m.body + 1));
-  if (k == "vel") m.vel = check_vec(L, 3, "mesh.vel");
-  else if (k == "spin") m.spin = check_vec(L, 3, "mesh.spin");
-  else if (k == "pos") m.pivot = check_vec(L, 3, "mesh.pos") + m.rot * m.pivot_local;  // a jump: contacts re-found at the next step
-  else fail("mesh field '" + k + "' cannot be set (settable: pos, vel, spin)");
+  if (k == "vel")
+    m.vel = check_vec(L, 3, "mesh.vel");
+  else if (k == "spin")
+    m.spin = check_vec(L, 3, "mesh.spin");
+  else if (k == "pos")
+    m.pivot = check_vec(L, 3, "mesh.pos") + m.rot * m.pivot_local;  // a jump: contacts re-found at the next step
+  else
+    fail("mesh field '" + k + "' cannot be set (settable: pos, vel, spin)");
   h->w->touch_bodies();
   return 0;
 }
@@ -169,8 +189,8 @@ void body_locks(lua_State* L, Locks& locks) {
         (k < 3 ? locks.move : locks.turn)[static_cast<std::size_t>(k % 3)] = true;
         return;
       }
-    fail("body: lock names degrees of freedom: x, y, z (translation), roll, pitch, yaw (rotation about world x, y, z) (got " +
-         describe(L, idx) + ")");
+    fail("body: lock names degrees of freedom: x, y, z (translation), roll, pitch, yaw (rotation about world x, y, z) (got " + describe(L, idx) +
+         ")");
   });
   lua_pop(L, 1);
 }
@@ -199,22 +219,38 @@ int body_index(lua_State* L) {
   LBody* h = check_body(L, 1, "body");
   const Body& b = h->w->bodies()[h->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k == "pos") push_vec(L, b.rb.pos());
-  else if (k == "vel") push_vec(L, b.rb.vel());
-  else if (k == "spin") push_vec(L, b.rb.spin());
-  else if (k == "orientation") push_quat(L, b.rb.orientation());
-  else if (k == "force") push_vec(L, b.rb.force());
-  else if (k == "torque") push_vec(L, b.rb.torque());
-  else if (k == "contact_force") push_vec(L, b.contact_force);
-  else if (k == "yaw") lua_pushnumber(L, yaw_pitch_roll(b.rb.orientation())[0]);
-  else if (k == "pitch") lua_pushnumber(L, yaw_pitch_roll(b.rb.orientation())[1]);
-  else if (k == "roll") lua_pushnumber(L, yaw_pitch_roll(b.rb.orientation())[2]);
-  else if (k == "mass") lua_pushnumber(L, b.rb.mass());
-  else if (k == "inertia") push_mat3(L, b.rb.inertia_world());
-  else if (k == "moments") push_vec(L, b.rb.moments());
-  else if (k == "cg") push_vec(L, b.cg_local);
-  else if (k == "id") lua_pushinteger(L, b.id);
-  else if (k == "kinetic") lua_pushnumber(L, b.rb.kinetic_energy());
+  if (k == "pos")
+    push_vec(L, b.rb.pos());
+  else if (k == "vel")
+    push_vec(L, b.rb.vel());
+  else if (k == "spin")
+    push_vec(L, b.rb.spin());
+  else if (k == "orientation")
+    push_quat(L, b.rb.orientation());
+  else if (k == "force")
+    push_vec(L, b.rb.force());
+  else if (k == "torque")
+    push_vec(L, b.rb.torque());
+  else if (k == "contact_force")
+    push_vec(L, b.contact_force);
+  else if (k == "yaw")
+    lua_pushnumber(L, yaw_pitch_roll(b.rb.orientation())[0]);
+  else if (k == "pitch")
+    lua_pushnumber(L, yaw_pitch_roll(b.rb.orientation())[1]);
+  else if (k == "roll")
+    lua_pushnumber(L, yaw_pitch_roll(b.rb.orientation())[2]);
+  else if (k == "mass")
+    lua_pushnumber(L, b.rb.mass());
+  else if (k == "inertia")
+    push_mat3(L, b.rb.inertia_world());
+  else if (k == "moments")
+    push_vec(L, b.rb.moments());
+  else if (k == "cg")
+    push_vec(L, b.cg_local);
+  else if (k == "id")
+    lua_pushinteger(L, b.id);
+  else if (k == "kinetic")
+    lua_pushnumber(L, b.rb.kinetic_energy());
   else
     fail("body has no field '" + k +
          "' (fields: pos, vel, spin, orientation, force, torque, contact_force, pitch, roll, yaw, mass, inertia, moments, cg, id, kinetic)");
@@ -225,11 +261,16 @@ int body_newindex(lua_State* L) {
   LBody* h = check_body(L, 1, "body");
   Body& b = h->w->bodies()[h->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k == "vel") b.rb.set_vel(check_vec(L, 3, "body.vel"));
-  else if (k == "spin") b.rb.set_spin(check_vec(L, 3, "body.spin"));
-  else if (k == "pos") b.rb.set_pos(check_vec(L, 3, "body.pos"));
-  else if (k == "orientation") b.rb.set_orientation(check_quat(L, 3, "body.orientation"));
-  else fail("body field '" + k + "' cannot be set (settable: pos, vel, spin, orientation)");
+  if (k == "vel")
+    b.rb.set_vel(check_vec(L, 3, "body.vel"));
+  else if (k == "spin")
+    b.rb.set_spin(check_vec(L, 3, "body.spin"));
+  else if (k == "pos")
+    b.rb.set_pos(check_vec(L, 3, "body.pos"));
+  else if (k == "orientation")
+    b.rb.set_orientation(check_quat(L, 3, "body.orientation"));
+  else
+    fail("body field '" + k + "' cannot be set (settable: pos, vel, spin, orientation)");
   h->w->touch_bodies();
   return 0;
 }
@@ -258,18 +299,30 @@ int cable_index(lua_State* L) {
   if (!h) fail("expected a cable");
   const Cable& c = h->w->cables()[h->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k == "force") push_vec(L, c.force);
-  else if (k == "tension") lua_pushnumber(L, c.tension);
-  else if (k == "length") lua_pushnumber(L, c.length);
-  else if (k == "rest") lua_pushnumber(L, c.rest);
-  else if (k == "taut") lua_pushboolean(L, c.tension > 0);
-  else if (k == "work") lua_pushnumber(L, c.work);
-  else if (k == "hitch") push_vec(L, c.hitch);
-  else if (k == "anchor") push_vec(L, c.anchor);
-  else if (k == "speed") lua_pushnumber(L, c.speed);
-  else if (k == "stiffness") lua_pushnumber(L, c.stiffness);
-  else if (k == "id") lua_pushinteger(L, c.id);
-  else fail("cable has no field '" + k + "' (fields: force, tension, length, rest, taut, work, hitch, anchor, speed, stiffness, id)");
+  if (k == "force")
+    push_vec(L, c.force);
+  else if (k == "tension")
+    lua_pushnumber(L, c.tension);
+  else if (k == "length")
+    lua_pushnumber(L, c.length);
+  else if (k == "rest")
+    lua_pushnumber(L, c.rest);
+  else if (k == "taut")
+    lua_pushboolean(L, c.tension > 0);
+  else if (k == "work")
+    lua_pushnumber(L, c.work);
+  else if (k == "hitch")
+    push_vec(L, c.hitch);
+  else if (k == "anchor")
+    push_vec(L, c.anchor);
+  else if (k == "speed")
+    lua_pushnumber(L, c.speed);
+  else if (k == "stiffness")
+    lua_pushnumber(L, c.stiffness);
+  else if (k == "id")
+    lua_pushinteger(L, c.id);
+  else
+    fail("cable has no field '" + k + "' (fields: force, tension, length, rest, taut, work, hitch, anchor, speed, stiffness, id)");
   return 1;
 }
 
@@ -304,12 +357,18 @@ int measure_index(lua_State* L) {
   if (!h) fail("expected a measure");
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
   const Measure& q = h->w->measure(h->idx);
-  if (k == "count") lua_pushinteger(L, static_cast<lua_Integer>(q.count));
-  else if (k == "mass") lua_pushnumber(L, q.mass);
-  else if (k == "volume") lua_pushnumber(L, q.volume);
-  else if (k == "ball_volume") lua_pushnumber(L, q.ball_volume);
-  else if (k == "seconds") lua_pushnumber(L, q.seconds);
-  else fail("measure has no field '" + k + "' (fields: count, mass, volume, ball_volume, seconds)");
+  if (k == "count")
+    lua_pushinteger(L, static_cast<lua_Integer>(q.count));
+  else if (k == "mass")
+    lua_pushnumber(L, q.mass);
+  else if (k == "volume")
+    lua_pushnumber(L, q.volume);
+  else if (k == "ball_volume")
+    lua_pushnumber(L, q.ball_volume);
+  else if (k == "seconds")
+    lua_pushnumber(L, q.seconds);
+  else
+    fail("measure has no field '" + k + "' (fields: count, mass, volume, ball_volume, seconds)");
   return 1;
 }
 

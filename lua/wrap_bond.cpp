@@ -12,9 +12,12 @@ namespace {
 BondSpec bond_spec(lua_State* L, int idx, const char* call) {
   BondSpec s;
   const std::string kind = opt_str(L, idx, "kind", "parallel");
-  if (kind == "parallel") s.kind = BondKind::parallel;
-  else if (kind == "contact") s.kind = BondKind::contact;
-  else fail(std::string(call) + ": kind must be \"parallel\" or \"contact\" (got \"" + kind + "\")");
+  if (kind == "parallel")
+    s.kind = BondKind::parallel;
+  else if (kind == "contact")
+    s.kind = BondKind::contact;
+  else
+    fail(std::string(call) + ": kind must be \"parallel\" or \"contact\" (got \"" + kind + "\")");
   s.kn = opt_num(L, idx, "kn", 0);
   s.ks = opt_num(L, idx, "ks", 0);
   s.radius = opt_num(L, idx, "radius", 1);
@@ -129,23 +132,36 @@ int bond_index(lua_State* L) {
   }
   if (!b) {
     for (const BondBreak& e : h->w->bond_breaks())
-      if (e.bond == h->id) fail(strf("bond %lld broke at step %lld (%s)", static_cast<long long>(h->id), static_cast<long long>(e.step), e.tension ? "tension" : "shear"));
+      if (e.bond == h->id)
+        fail(strf("bond %lld broke at step %lld (%s)", static_cast<long long>(h->id), static_cast<long long>(e.step),
+                  e.tension ? "tension" : "shear"));
     fail(strf("bond %lld was removed with one of its balls", static_cast<long long>(h->id)));
   }
   if (k == "a" || k == "b") {
     lua_getiuservalue(L, 1, 1);
     push_ball(L, -1, h->w, k == "a" ? Handle{b->slot_a, b->gen_a} : Handle{b->slot_b, b->gen_b});
-  } else if (k == "kind") lua_pushstring(L, b->kind == BondKind::parallel ? "parallel" : "contact");
-  else if (k == "kn") lua_pushnumber(L, b->kn);
-  else if (k == "ks") lua_pushnumber(L, b->ks);
-  else if (k == "radius") lua_pushnumber(L, b->R);
-  else if (k == "normal_force") lua_pushnumber(L, b->fn);
-  else if (k == "shear_force") push_vec(L, b->fs);
-  else if (k == "twist") lua_pushnumber(L, b->mt);
-  else if (k == "bending") push_vec(L, b->mb);
-  else if (k == "sigma") lua_pushnumber(L, b->sigma);
-  else if (k == "tau") lua_pushnumber(L, b->tau);
-  else if (k == "strain") lua_pushnumber(L, b->strain());
+  } else if (k == "kind")
+    lua_pushstring(L, b->kind == BondKind::parallel ? "parallel" : "contact");
+  else if (k == "kn")
+    lua_pushnumber(L, b->kn);
+  else if (k == "ks")
+    lua_pushnumber(L, b->ks);
+  else if (k == "radius")
+    lua_pushnumber(L, b->R);
+  else if (k == "normal_force")
+    lua_pushnumber(L, b->fn);
+  else if (k == "shear_force")
+    push_vec(L, b->fs);
+  else if (k == "twist")
+    lua_pushnumber(L, b->mt);
+  else if (k == "bending")
+    push_vec(L, b->mb);
+  else if (k == "sigma")
+    lua_pushnumber(L, b->sigma);
+  else if (k == "tau")
+    lua_pushnumber(L, b->tau);
+  else if (k == "strain")
+    lua_pushnumber(L, b->strain());
   else
     fail("bond has no field '" + k +
          "' (fields: id, intact, a, b, kind, kn, ks, radius, normal_force, shear_force, twist, bending, sigma, tau, strain)");

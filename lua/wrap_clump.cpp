@@ -17,7 +17,8 @@ namespace {
 // fill = { mesh = m | file = "rock.stl", ... }: spheres that fill a closed shape (a w:mesh, or an STL file read here)
 std::shared_ptr<const TriMesh> fill_spheres(lua_State* L, ClumpTemplate& t) {
   lua_getfield(L, 2, "fill");
-  if (lua_type(L, -1) != LUA_TTABLE) fail("clump_template: fill must be a table { mesh = m | file = \"rock.stl\", count =, coverage =, resolution =, scale = }");
+  if (lua_type(L, -1) != LUA_TTABLE)
+    fail("clump_template: fill must be a table { mesh = m | file = \"rock.stl\", count =, coverage =, resolution =, scale = }");
   check_keys(L, -1, "clump_template: fill", {"mesh", "file", "scale", "count", "coverage", "resolution"});
   std::shared_ptr<const TriMesh> mesh;
   if (has(L, -1, "mesh")) {
@@ -69,7 +70,8 @@ int w_clump_template(lua_State* L) {
   check_opts(L, 2, spec_of("clump_template"));
   ClumpTemplate t;
   t.name = opt_str(L, 2, "name", "");
-  if (has(L, 2, "fill") == has(L, 2, "spheres")) fail("clump_template: give spheres = { ... } or fill = { mesh = m | file = ..., ... } (one of them)");
+  if (has(L, 2, "fill") == has(L, 2, "spheres"))
+    fail("clump_template: give spheres = { ... } or fill = { mesh = m | file = ..., ... } (one of them)");
   if (!has(L, 2, "fill")) {
     sphere_list(L, t);
     push_child(L, kTemplateMT, 1, LTemplate{lw->w, lw->w->add_clump_template(t)});
@@ -90,15 +92,24 @@ int template_index(lua_State* L) {
   if (!h) fail("expected a clump template");
   const ClumpTemplate& t = h->w->clump_templates()[h->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k == "name") lua_pushstring(L, t.name.c_str());
-  else if (k == "count") lua_pushinteger(L, static_cast<lua_Integer>(t.spheres.size()));
-  else if (k == "volume") lua_pushnumber(L, t.props.volume);
-  else if (k == "centroid") push_vec(L, t.props.centroid);
-  else if (k == "inertia") push_mat3(L, t.props.inertia);
-  else if (k == "error") lua_pushnumber(L, t.props.error);
-  else if (k == "method") lua_pushstring(L, t.props.method.c_str());
-  else if (k == "bound") lua_pushnumber(L, t.bound);
-  else fail("clump template has no field '" + k + "' (fields: name, count, volume, centroid, inertia (unit density), error, method)");
+  if (k == "name")
+    lua_pushstring(L, t.name.c_str());
+  else if (k == "count")
+    lua_pushinteger(L, static_cast<lua_Integer>(t.spheres.size()));
+  else if (k == "volume")
+    lua_pushnumber(L, t.props.volume);
+  else if (k == "centroid")
+    push_vec(L, t.props.centroid);
+  else if (k == "inertia")
+    push_mat3(L, t.props.inertia);
+  else if (k == "error")
+    lua_pushnumber(L, t.props.error);
+  else if (k == "method")
+    lua_pushstring(L, t.props.method.c_str());
+  else if (k == "bound")
+    lua_pushnumber(L, t.bound);
+  else
+    fail("clump template has no field '" + k + "' (fields: name, count, volume, centroid, inertia (unit density), error, method)");
   return 1;
 }
 
@@ -157,22 +168,37 @@ int clump_index(lua_State* L) {
   if (!h) fail("expected a clump");
   const Clump& c = h->w->clumps()[h->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k == "pos") push_vec(L, c.rb.pos());
-  else if (k == "vel") push_vec(L, c.rb.vel());
-  else if (k == "spin") push_vec(L, c.rb.spin());
-  else if (k == "orientation") push_quat(L, c.rb.orientation());
-  else if (k == "mass") lua_pushnumber(L, c.rb.mass());
-  else if (k == "inertia") push_mat3(L, c.rb.inertia_world());
-  else if (k == "moments") push_vec(L, c.rb.moments());
-  else if (k == "force") push_vec(L, c.unbalanced);
-  else if (k == "id") lua_pushinteger(L, c.id);
-  else if (k == "count") lua_pushinteger(L, static_cast<lua_Integer>(c.slots.size()));
-  else if (k == "template") lua_pushstring(L, h->w->clump_templates()[static_cast<std::size_t>(c.tmpl)].name.c_str());
-  else if (k == "alive") lua_pushboolean(L, c.alive());
-  else if (k == "scale") lua_pushnumber(L, clump_scale(*h->w, h->idx));
-  else if (k == "material") push_child(L, kMatMT, 1, LMat{h->w, clump_material(*h->w, h->idx)});
+  if (k == "pos")
+    push_vec(L, c.rb.pos());
+  else if (k == "vel")
+    push_vec(L, c.rb.vel());
+  else if (k == "spin")
+    push_vec(L, c.rb.spin());
+  else if (k == "orientation")
+    push_quat(L, c.rb.orientation());
+  else if (k == "mass")
+    lua_pushnumber(L, c.rb.mass());
+  else if (k == "inertia")
+    push_mat3(L, c.rb.inertia_world());
+  else if (k == "moments")
+    push_vec(L, c.rb.moments());
+  else if (k == "force")
+    push_vec(L, c.unbalanced);
+  else if (k == "id")
+    lua_pushinteger(L, c.id);
+  else if (k == "count")
+    lua_pushinteger(L, static_cast<lua_Integer>(c.slots.size()));
+  else if (k == "template")
+    lua_pushstring(L, h->w->clump_templates()[static_cast<std::size_t>(c.tmpl)].name.c_str());
+  else if (k == "alive")
+    lua_pushboolean(L, c.alive());
+  else if (k == "scale")
+    lua_pushnumber(L, clump_scale(*h->w, h->idx));
+  else if (k == "material")
+    push_child(L, kMatMT, 1, LMat{h->w, clump_material(*h->w, h->idx)});
   else
-    fail("clump has no field '" + k + "' (fields: pos, vel, spin, orientation, mass, inertia, moments, force, id, count, template, scale, material, alive)");
+    fail("clump has no field '" + k +
+         "' (fields: pos, vel, spin, orientation, mass, inertia, moments, force, id, count, template, scale, material, alive)");
   return 1;
 }
 
@@ -182,11 +208,16 @@ int clump_newindex(lua_State* L) {
   Clump& c = h->w->clumps()[h->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
   if (!c.alive()) fail(strf("clump %lld was deleted", static_cast<long long>(c.id)));
-  if (k == "vel") c.rb.set_vel(check_vec(L, 3, "clump.vel"));
-  else if (k == "spin") c.rb.set_spin(check_vec(L, 3, "clump.spin"));
-  else if (k == "pos") c.rb.set_pos(check_vec(L, 3, "clump.pos"));
-  else if (k == "orientation") c.rb.set_orientation(check_quat(L, 3, "clump.orientation"));
-  else fail("clump field '" + k + "' cannot be set (settable: pos, vel, spin, orientation)");
+  if (k == "vel")
+    c.rb.set_vel(check_vec(L, 3, "clump.vel"));
+  else if (k == "spin")
+    c.rb.set_spin(check_vec(L, 3, "clump.spin"));
+  else if (k == "pos")
+    c.rb.set_pos(check_vec(L, 3, "clump.pos"));
+  else if (k == "orientation")
+    c.rb.set_orientation(check_quat(L, 3, "clump.orientation"));
+  else
+    fail("clump field '" + k + "' cannot be set (settable: pos, vel, spin, orientation)");
   h->w->touch_clumps();
   return 0;
 }

@@ -21,11 +21,11 @@ void generate_shapes(lua_State* L, const World* w, GenerateSpec& s) {
     if (auto* tp = static_cast<LTemplate*>(luaL_testudata(L, -1, kTemplateMT))) {
       if (tp->w != w) fail("generate: a shapes template belongs to another world");
       t = static_cast<std::int32_t>(tp->idx);
-    }
-    else if (lua_type(L, -1) == LUA_TSTRING)
+    } else if (lua_type(L, -1) == LUA_TSTRING)
       for (std::size_t q = 0; q < w->clump_templates().size(); ++q)
         if (w->clump_templates()[q].name == lua_tostring(L, -1)) t = static_cast<std::int32_t>(q);
-    if (t < 0) fail(strf("generate: shapes[%lld][1] must be a clump template or the name of one (got ", static_cast<long long>(k)) + describe(L, -1) + ")");
+    if (t < 0)
+      fail(strf("generate: shapes[%lld][1] must be a clump template or the name of one (got ", static_cast<long long>(k)) + describe(L, -1) + ")");
     lua_rawgeti(L, -2, 2);
     if (lua_type(L, -1) != LUA_TNUMBER) fail(strf("generate: shapes[%lld][2] must be a number fraction", static_cast<long long>(k)));
     s.shapes.emplace_back(t, lua_tonumber(L, -1));
@@ -108,8 +108,10 @@ int w_generate(lua_State* L) {
   if (has(L, 2, "shapes")) generate_shapes(L, lw->w, s);
   const bool by_radius = has(L, 2, "radius"), by_psd = has(L, 2, "psd");
   if (by_radius == by_psd) fail("generate: give exactly one of radius and psd");
-  if (by_psd) generate_psd(L, s);
-  else generate_radius(L, s);
+  if (by_psd)
+    generate_psd(L, s);
+  else
+    generate_radius(L, s);
   const bool c = has(L, 2, "count"), p = has(L, 2, "porosity");
   if (c == p) fail("generate: give exactly one of count and porosity");
   s.count = c ? static_cast<std::int64_t>(opt_num(L, 2, "count", 0)) : -1;

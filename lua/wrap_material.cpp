@@ -23,8 +23,7 @@ int w_material(lua_State* L) {
   m.local_damping = opt_num(L, 2, "local_damping", m.local_damping);
   m.young = opt_num(L, 2, "young", m.young);
   m.poisson = opt_num(L, 2, "poisson", m.poisson);
-  if (!(m.kn > 0) && !(m.young > 0))
-    fail("material '" + m.name + "': give kn (linear model) or young and poisson (Hertzian models)");
+  if (!(m.kn > 0) && !(m.young > 0)) fail("material '" + m.name + "': give kn (linear model) or young and poisson (Hertzian models)");
   const std::int32_t idx = lw->w->add_material(m);
   push_child(L, kMatMT, 1, LMat{lw->w, idx});
   return 1;
@@ -50,8 +49,10 @@ void contact_params_from(lua_State* L, ContactSpec& s) {
   for (const ContactParam* prm : contact_params()) {
     const std::string k(prm->key);
     if (!has(L, 2, k.c_str())) continue;
-    if (prm->kind == ParamKind::number) apply_contact_param(s, k, opt_num(L, 2, k.c_str(), 0));
-    else if (prm->kind == ParamKind::choice) apply_contact_param(s, k, std::string_view(opt_str(L, 2, k.c_str(), "")));
+    if (prm->kind == ParamKind::number)
+      apply_contact_param(s, k, opt_num(L, 2, k.c_str(), 0));
+    else if (prm->kind == ParamKind::choice)
+      apply_contact_param(s, k, std::string_view(opt_str(L, 2, k.c_str(), "")));
   }
   check_contact_spec(s);
 }
@@ -62,7 +63,8 @@ double damping_ratio(lua_State* L, int idx, const ContactParam& prm, const char*
   if (lua_type(L, idx) != LUA_TNUMBER) fail("contact: " + k + " " + what + " must be a number (got " + describe(L, idx) + ")");
   const double z = lua_tonumber(L, idx);
   if (!(z >= prm.lo && z <= prm.hi))
-    fail("contact: " + k + " " + what + " must be a critical-damping ratio in [" + fmt_num(prm.lo) + ", " + fmt_num(prm.hi) + "] (got " + fmt_num(z) + ")");
+    fail("contact: " + k + " " + what + " must be a critical-damping ratio in [" + fmt_num(prm.lo) + ", " + fmt_num(prm.hi) + "] (got " + fmt_num(z) +
+         ")");
   return z;
 }
 
@@ -121,15 +123,24 @@ int mat_index(lua_State* L) {
   if (!m) fail("expected a material");
   const Material& x = m->w->materials()[m->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k == "name") lua_pushstring(L, x.name.c_str());
-  else if (k == "density") lua_pushnumber(L, x.density);
-  else if (k == "kn") lua_pushnumber(L, x.kn);
-  else if (k == "ks") lua_pushnumber(L, x.ks);
-  else if (k == "friction") lua_pushnumber(L, x.friction);
-  else if (k == "local_damping") lua_pushnumber(L, x.local_damping);
-  else if (k == "young") lua_pushnumber(L, x.young);
-  else if (k == "poisson") lua_pushnumber(L, x.poisson);
-  else fail("material has no field '" + k + "' (fields: name, density, kn, ks, friction, local_damping, young, poisson)");
+  if (k == "name")
+    lua_pushstring(L, x.name.c_str());
+  else if (k == "density")
+    lua_pushnumber(L, x.density);
+  else if (k == "kn")
+    lua_pushnumber(L, x.kn);
+  else if (k == "ks")
+    lua_pushnumber(L, x.ks);
+  else if (k == "friction")
+    lua_pushnumber(L, x.friction);
+  else if (k == "local_damping")
+    lua_pushnumber(L, x.local_damping);
+  else if (k == "young")
+    lua_pushnumber(L, x.young);
+  else if (k == "poisson")
+    lua_pushnumber(L, x.poisson);
+  else
+    fail("material has no field '" + k + "' (fields: name, density, kn, ks, friction, local_damping, young, poisson)");
   return 1;
 }
 

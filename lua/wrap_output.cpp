@@ -53,9 +53,12 @@ int series_row(lua_State* L) {
     if (lua_type(L, -2) != LUA_TSTRING) fail("row: column names must be strings");
     const std::string k = lua_tostring(L, -2);
     double v;
-    if (lua_type(L, -1) == LUA_TNUMBER) v = lua_tonumber(L, -1);
-    else if (lua_type(L, -1) == LUA_TBOOLEAN) v = lua_toboolean(L, -1) ? 1 : 0;
-    else fail("row: column '" + k + "' must be a number (got " + describe(L, -1) + ")");
+    if (lua_type(L, -1) == LUA_TNUMBER)
+      v = lua_tonumber(L, -1);
+    else if (lua_type(L, -1) == LUA_TBOOLEAN)
+      v = lua_toboolean(L, -1) ? 1 : 0;
+    else
+      fail("row: column '" + k + "' must be a number (got " + describe(L, -1) + ")");
     row.emplace_back(k, v);
     lua_pop(L, 1);
   }

@@ -96,8 +96,8 @@ void snapshot_camera(lua_State* L, const World* w, render::CameraSpec& cam) {
     }
     lua_pop(L, 1);
   } else if (!lua_isnil(L, -1)) {
-    fail("snapshot: camera must be a preset (" + join_names(render::camera_presets()) + ") or a table { eye, target, up, fov, view, follow, size } (got " +
-         describe(L, -1) + ")");
+    fail("snapshot: camera must be a preset (" + join_names(render::camera_presets()) +
+         ") or a table { eye, target, up, fov, view, follow, size } (got " + describe(L, -1) + ")");
   }
   lua_pop(L, 1);
   const auto& presets = render::camera_presets();
@@ -205,7 +205,8 @@ void snapshot_hide(lua_State* L, render::SceneOptions& o) {
   if (!lua_isnil(L, -1)) {
     o.hide.clear();
     each_value(L, -1, [&](int i) {
-      if (lua_type(L, i) != LUA_TSTRING) fail("snapshot: hide takes group names (" + join_names(render::hide_groups()) + "; got " + describe(L, i) + ")");
+      if (lua_type(L, i) != LUA_TSTRING)
+        fail("snapshot: hide takes group names (" + join_names(render::hide_groups()) + "; got " + describe(L, i) + ")");
       const std::string g = lua_tostring(L, i);
       const auto& gs = render::hide_groups();
       if (g == "none") return;
@@ -219,9 +220,12 @@ void snapshot_hide(lua_State* L, render::SceneOptions& o) {
 // caption = true, false or a text; background = a colour
 void snapshot_caption(lua_State* L, render::SceneOptions& o) {
   lua_getfield(L, 2, "caption");
-  if (lua_type(L, -1) == LUA_TBOOLEAN) o.caption = lua_toboolean(L, -1) != 0;
-  else if (lua_type(L, -1) == LUA_TSTRING) o.caption_text = lua_tostring(L, -1);
-  else if (!lua_isnil(L, -1)) fail("snapshot: caption must be true, false or a string (got " + describe(L, -1) + ")");
+  if (lua_type(L, -1) == LUA_TBOOLEAN)
+    o.caption = lua_toboolean(L, -1) != 0;
+  else if (lua_type(L, -1) == LUA_TSTRING)
+    o.caption_text = lua_tostring(L, -1);
+  else if (!lua_isnil(L, -1))
+    fail("snapshot: caption must be true, false or a string (got " + describe(L, -1) + ")");
   lua_pop(L, 1);
   lua_getfield(L, 2, "background");
   if (!lua_isnil(L, -1) && !to_color(L, -1, o.background)) fail("snapshot: background must be a colour (got " + describe(L, -1) + ")");
@@ -339,8 +343,10 @@ int l_plot(lua_State* L) {
   plot_common(L, 1, p, "plot");
   const bool xy = has(L, 1, "y"), many = has(L, 1, "series");
   if (xy == many) fail("plot: give x and y, or series = { {x = ..., y = ..., label = ...}, ... } (one of them)");
-  if (xy) p.series.push_back(xy_curve(L, p));
-  else curve_list(L, p);
+  if (xy)
+    p.series.push_back(xy_curve(L, p));
+  else
+    curve_list(L, p);
   render::plot(p);
   lua_pushstring(L, p.file.c_str());
   return 1;

@@ -40,9 +40,12 @@ int vec_index(lua_State* L) {
   }
   const char* k = lua_tostring(L, 2);
   if (!k) fail("vec3: bad key");
-  if (!std::strcmp(k, "x")) lua_pushnumber(L, p[0]);
-  else if (!std::strcmp(k, "y")) lua_pushnumber(L, p[1]);
-  else if (!std::strcmp(k, "z")) lua_pushnumber(L, p[2]);
+  if (!std::strcmp(k, "x"))
+    lua_pushnumber(L, p[0]);
+  else if (!std::strcmp(k, "y"))
+    lua_pushnumber(L, p[1]);
+  else if (!std::strcmp(k, "z"))
+    lua_pushnumber(L, p[2]);
   else {
     luaL_getmetatable(L, kVecMT);
     lua_getfield(L, -1, "methods");
@@ -63,9 +66,12 @@ int vec_sub(lua_State* L) {
 }
 
 int vec_mul(lua_State* L) {
-  if (lua_type(L, 1) == LUA_TNUMBER) push_vec(L, lua_tonumber(L, 1) * check_vec(L, 2, "vec3 *"));
-  else if (lua_type(L, 2) == LUA_TNUMBER) push_vec(L, lua_tonumber(L, 2) * check_vec(L, 1, "vec3 *"));
-  else fail("vec3 * needs a number on one side (use v:dot(u) or v:cross(u))");
+  if (lua_type(L, 1) == LUA_TNUMBER)
+    push_vec(L, lua_tonumber(L, 1) * check_vec(L, 2, "vec3 *"));
+  else if (lua_type(L, 2) == LUA_TNUMBER)
+    push_vec(L, lua_tonumber(L, 2) * check_vec(L, 1, "vec3 *"));
+  else
+    fail("vec3 * needs a number on one side (use v:dot(u) or v:cross(u))");
   return 1;
 }
 

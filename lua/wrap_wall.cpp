@@ -57,12 +57,18 @@ int wall_index(lua_State* L) {
   if (!w) fail("expected a wall");
   const Plane& p = w->w->planes()[w->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k == "point") push_vec(L, p.point);
-  else if (k == "normal") push_vec(L, p.normal);
-  else if (k == "vel") push_vec(L, p.vel);
-  else if (k == "force") push_vec(L, p.force);
-  else if (k == "id") lua_pushinteger(L, p.id);
-  else fail("wall has no field '" + k + "' (fields: point, normal, vel, force, id)");
+  if (k == "point")
+    push_vec(L, p.point);
+  else if (k == "normal")
+    push_vec(L, p.normal);
+  else if (k == "vel")
+    push_vec(L, p.vel);
+  else if (k == "force")
+    push_vec(L, p.force);
+  else if (k == "id")
+    lua_pushinteger(L, p.id);
+  else
+    fail("wall has no field '" + k + "' (fields: point, normal, vel, force, id)");
   return 1;
 }
 

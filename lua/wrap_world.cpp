@@ -45,8 +45,8 @@ void push_world(lua_State* L, World* world) {
       const double rate = el > 0 ? static_cast<double>(w->step_count() - *s0) / el : 0;
       const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0;
       std::fprintf(stderr, "%sstep %lld (%lld/%lld)  t = %.5g s  balls %zu  %.0f steps/s  ETA %.0f s%s", ctx->progress_tty ? "\r" : "",
-                   static_cast<long long>(w->step_count()), static_cast<long long>(done), static_cast<long long>(total), w->time(),
-                   w->balls().size(), rate, eta, ctx->progress_tty ? (finished ? "\n" : "   ") : "\n");
+                   static_cast<long long>(w->step_count()), static_cast<long long>(done), static_cast<long long>(total), w->time(), w->balls().size(),
+                   rate, eta, ctx->progress_tty ? (finished ? "\n" : "   ") : "\n");
       std::fflush(stderr);
     };
   }
@@ -93,12 +93,17 @@ io::SceneTags check_scene(lua_State* L, int idx, const char* what) {
     if (lua_type(L, -2) != LUA_TSTRING) fail(std::string(what) + ": scene keys must be strings (got " + describe(L, -2) + ")");
     std::string key = lua_tostring(L, -2), value;
     switch (lua_type(L, -1)) {
-      case LUA_TSTRING: value = lua_tostring(L, -1); break;
-      case LUA_TBOOLEAN: value = lua_toboolean(L, -1) ? "true" : "false"; break;
+      case LUA_TSTRING:
+        value = lua_tostring(L, -1);
+        break;
+      case LUA_TBOOLEAN:
+        value = lua_toboolean(L, -1) ? "true" : "false";
+        break;
       case LUA_TNUMBER:
         value = lua_isinteger(L, -1) ? strf("%lld", static_cast<long long>(lua_tointeger(L, -1))) : strf("%.15g", lua_tonumber(L, -1));
         break;
-      default: fail(std::string(what) + ": scene value '" + key + "' must be a string, number or boolean (got " + describe(L, -1) + ")");
+      default:
+        fail(std::string(what) + ": scene value '" + key + "' must be a string, number or boolean (got " + describe(L, -1) + ")");
     }
     tags.emplace_back(std::move(key), std::move(value));
     lua_pop(L, 1);
@@ -159,8 +164,10 @@ int w_run(lua_State* L) {
       if (lw->ctx && lw->ctx->h5) lw->ctx->h5->maybe_flush(0.0);
     }
   } restore{lw, prev};
-  if (s) lw->w->run_steps(static_cast<std::int64_t>(opt_num(L, 2, "steps", 0)));
-  else lw->w->run_time(opt_num(L, 2, "time", 0));
+  if (s)
+    lw->w->run_steps(static_cast<std::int64_t>(opt_num(L, 2, "steps", 0)));
+  else
+    lw->w->run_time(opt_num(L, 2, "time", 0));
   return 0;
 }
 
@@ -179,8 +186,7 @@ int w_solve(lua_State* L) {
   } restore{lw, prev};
   const std::int64_t n = lw->w->solve(ratio, max_steps);
   const double r = lw->w->unbalanced_ratio();
-  if (r >= ratio)
-    log_line(LogLevel::warn, strf("solve: ratio %.3g not reached after %lld steps (now %.3g)", ratio, static_cast<long long>(n), r));
+  if (r >= ratio) log_line(LogLevel::warn, strf("solve: ratio %.3g not reached after %lld steps (now %.3g)", ratio, static_cast<long long>(n), r));
   lua_pushinteger(L, n);
   return 1;
 }
@@ -324,18 +330,30 @@ int world_index(lua_State* L) {
   lua_pop(L, 3);
   World& w = *lw->w;
   const std::string key = k;
-  if (key == "time") lua_pushnumber(L, w.time());
-  else if (key == "step") lua_pushinteger(L, w.step_count());
-  else if (key == "dt") lua_pushnumber(L, w.dt());
-  else if (key == "safety") lua_pushnumber(L, w.safety());
-  else if (key == "ball_count") lua_pushinteger(L, static_cast<lua_Integer>(w.balls().size()));
-  else if (key == "contacts") lua_pushinteger(L, static_cast<lua_Integer>(w.contact_count()));
-  else if (key == "gravity") push_vec(L, w.gravity());
-  else if (key == "seed") lua_pushinteger(L, static_cast<lua_Integer>(w.seed()));
-  else if (key == "neighbor_builds") lua_pushinteger(L, w.neighbor_builds());
-  else if (key == "pairs") lua_pushinteger(L, static_cast<lua_Integer>(w.pair_count()));
-  else if (key == "bonds") lua_pushinteger(L, static_cast<lua_Integer>(w.bonds().size()));
-  else if (key == "broken_bonds") lua_pushinteger(L, static_cast<lua_Integer>(w.bond_breaks().size()));
+  if (key == "time")
+    lua_pushnumber(L, w.time());
+  else if (key == "step")
+    lua_pushinteger(L, w.step_count());
+  else if (key == "dt")
+    lua_pushnumber(L, w.dt());
+  else if (key == "safety")
+    lua_pushnumber(L, w.safety());
+  else if (key == "ball_count")
+    lua_pushinteger(L, static_cast<lua_Integer>(w.balls().size()));
+  else if (key == "contacts")
+    lua_pushinteger(L, static_cast<lua_Integer>(w.contact_count()));
+  else if (key == "gravity")
+    push_vec(L, w.gravity());
+  else if (key == "seed")
+    lua_pushinteger(L, static_cast<lua_Integer>(w.seed()));
+  else if (key == "neighbor_builds")
+    lua_pushinteger(L, w.neighbor_builds());
+  else if (key == "pairs")
+    lua_pushinteger(L, static_cast<lua_Integer>(w.pair_count()));
+  else if (key == "bonds")
+    lua_pushinteger(L, static_cast<lua_Integer>(w.bonds().size()));
+  else if (key == "broken_bonds")
+    lua_pushinteger(L, static_cast<lua_Integer>(w.bond_breaks().size()));
   else
     fail("world has no field or method '" + key +
          "' (fields: time, step, dt, safety, ball_count, contacts, pairs, bonds, broken_bonds, gravity, seed, neighbor_builds; scree help lists "
@@ -347,11 +365,13 @@ int world_newindex(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
   if (k == "dt") {
-    if (lua_type(L, 3) == LUA_TSTRING && std::string(lua_tostring(L, 3)) == "auto") lw->w->set_dt_auto(lw->w->safety());
+    if (lua_type(L, 3) == LUA_TSTRING && std::string(lua_tostring(L, 3)) == "auto")
+      lw->w->set_dt_auto(lw->w->safety());
     else if (lua_type(L, 3) == LUA_TNUMBER) {
       if (!(lua_tonumber(L, 3) > 0)) fail("dt must be > 0 (got " + fmt_num(lua_tonumber(L, 3)) + ")");
       lw->w->set_dt(lua_tonumber(L, 3));
-    } else fail("dt must be a number or \"auto\" (got " + describe(L, 3) + ")");
+    } else
+      fail("dt must be a number or \"auto\" (got " + describe(L, 3) + ")");
   } else if (k == "safety") {
     if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("safety must be a number > 0 (got " + describe(L, 3) + ")");
     lw->w->set_dt_auto(lua_tonumber(L, 3));

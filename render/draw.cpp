@@ -1,9 +1,9 @@
 #include "render/draw.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 #include <dlfcn.h>
 
 #include <algorithm>
@@ -24,6 +24,7 @@ constexpr int kMaxSide = 16384;
 
 // OSMesa, and llvmpipe with it (some 45 MB of libraries), is loaded at the first picture, not at
 // startup: a run that draws nothing never maps it. Every GL entry point goes through this table.
+// clang-format off
 #define SCREE_GL_FUNCTIONS(X) \
   X(glAttachShader) X(glBindAttribLocation) X(glBlendFunc) X(glClear) X(glClearColor) \
   X(glClearDepth) X(glCompileShader) X(glCreateProgram) X(glCreateShader) X(glDepthFunc) \
@@ -32,6 +33,7 @@ constexpr int kMaxSide = 16384;
   X(glGetProgramiv) X(glGetShaderInfoLog) X(glGetShaderiv) X(glGetUniformLocation) X(glLineWidth) \
   X(glLinkProgram) X(glPolygonOffset) X(glShaderSource) X(glUniform1f) X(glUniformMatrix4fv) \
   X(glUseProgram) X(glVertexAttribPointer) X(glViewport)
+// clang-format on
 
 struct GlApi {
 #define SCREE_GL_POINTER(name) decltype(&::name) name = nullptr;

@@ -72,8 +72,8 @@ void write_png(const std::string& path, const Image& img) {
   volatile bool ok = false;
   if (info && setjmp(png_jmpbuf(png)) == 0) {
     png_init_io(png, f.get());
-    png_set_IHDR(png, info, static_cast<png_uint_32>(img.width), static_cast<png_uint_32>(img.height), 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(img.width), static_cast<png_uint_32>(img.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_compression_level(png, 6);
     png_write_info(png, info);
     png_write_image(png, rows.data());
@@ -112,8 +112,7 @@ Image read_png(const std::string& path) {
     png_read_image(png, rows.data());
     png_read_end(png, nullptr);
     img = Image(w, h);
-    for (std::size_t i = 0, n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h); i < n; ++i)
-      std::memcpy(&img.rgb[3 * i], &rgba[4 * i], 3);
+    for (std::size_t i = 0, n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h); i < n; ++i) std::memcpy(&img.rgb[3 * i], &rgba[4 * i], 3);
     ok = true;
   }
   png_destroy_read_struct(&png, &info, nullptr);
@@ -130,7 +129,8 @@ ImageDiff compare(const Image& a, const Image& b, int tol) {
   for (std::size_t i = 0; i < n; ++i) {
     int worst = 0;
     for (int k = 0; k < 3; ++k) {
-      const int d = std::abs(static_cast<int>(a.rgb[3 * i + static_cast<std::size_t>(k)]) - static_cast<int>(b.rgb[3 * i + static_cast<std::size_t>(k)]));
+      const int d =
+          std::abs(static_cast<int>(a.rgb[3 * i + static_cast<std::size_t>(k)]) - static_cast<int>(b.rgb[3 * i + static_cast<std::size_t>(k)]));
       sum += d;
       worst = std::max(worst, d);
     }
@@ -142,7 +142,9 @@ ImageDiff compare(const Image& a, const Image& b, int tol) {
 // ---------------------------------------------------------------- colour maps
 
 namespace {
-Rgb hex(unsigned v) { return {static_cast<float>((v >> 16) & 0xff) / 255.0f, static_cast<float>((v >> 8) & 0xff) / 255.0f, static_cast<float>(v & 0xff) / 255.0f}; }
+Rgb hex(unsigned v) {
+  return {static_cast<float>((v >> 16) & 0xff) / 255.0f, static_cast<float>((v >> 8) & 0xff) / 255.0f, static_cast<float>(v & 0xff) / 255.0f};
+}
 
 struct Map {
   const char* name;
@@ -198,9 +200,8 @@ Rgb category_color(int k) {
 namespace {
 const std::vector<std::pair<std::string, unsigned>>& named() {
   static const std::vector<std::pair<std::string, unsigned>> n = {
-      {"grey", 0x9a9a9a}, {"gray", 0x9a9a9a}, {"white", 0xffffff}, {"black", 0x000000}, {"red", 0xd62728},
-      {"green", 0x2ca02c}, {"blue", 0x1f77b4}, {"orange", 0xff7f0e}, {"yellow", 0xf0d020}, {"sand", 0xc8a165},
-      {"steel", 0x8796a8}, {"brown", 0x8c564b}};
+      {"grey", 0x9a9a9a}, {"gray", 0x9a9a9a},   {"white", 0xffffff},  {"black", 0x000000}, {"red", 0xd62728},   {"green", 0x2ca02c},
+      {"blue", 0x1f77b4}, {"orange", 0xff7f0e}, {"yellow", 0xf0d020}, {"sand", 0xc8a165},  {"steel", 0x8796a8}, {"brown", 0x8c564b}};
   return n;
 }
 }  // namespace
@@ -225,10 +226,14 @@ bool parse_color(std::string_view s, Rgb& out) {
     for (std::size_t i = 1; i < 7; ++i) {
       const char ch = s[i];
       unsigned d;
-      if (ch >= '0' && ch <= '9') d = static_cast<unsigned>(ch - '0');
-      else if (ch >= 'a' && ch <= 'f') d = static_cast<unsigned>(ch - 'a' + 10);
-      else if (ch >= 'A' && ch <= 'F') d = static_cast<unsigned>(ch - 'A' + 10);
-      else return false;
+      if (ch >= '0' && ch <= '9')
+        d = static_cast<unsigned>(ch - '0');
+      else if (ch >= 'a' && ch <= 'f')
+        d = static_cast<unsigned>(ch - 'a' + 10);
+      else if (ch >= 'A' && ch <= 'F')
+        d = static_cast<unsigned>(ch - 'A' + 10);
+      else
+        return false;
       v = v * 16 + d;
     }
     out = hex(v);

@@ -20,9 +20,12 @@ namespace {
 std::string quote(const std::string& s) {
   std::string r = "'";
   for (char c : s) {
-    if (c == '\'') r += "''";
-    else if (c == '\n') r += ' ';
-    else r += c;
+    if (c == '\'')
+      r += "''";
+    else if (c == '\n')
+      r += ' ';
+    else
+      r += c;
   }
   return r + "'";
 }
@@ -67,8 +70,10 @@ void plot(const PlotSpec& p) {
     d.precision(10);
     for (const auto& s : p.series) {
       for (std::size_t i = 0; i < s.x.size(); ++i) {
-        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) d << s.x[i] << ' ' << s.y[i] << '\n';
-        else d << '\n';  // a gap
+        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
+          d << s.x[i] << ' ' << s.y[i] << '\n';
+        else
+          d << '\n';  // a gap
       }
       d << "\n\n";
     }
@@ -85,8 +90,8 @@ void plot(const PlotSpec& p) {
     g << "plot ";
     for (std::size_t k = 0; k < p.series.size(); ++k) {
       const auto& s = p.series[k];
-      g << (k ? ", " : "") << quote(data) << " index " << k << " using 1:2 with " << (p.points ? "linespoints pt 7 ps 0.6" : "lines")
-        << " lw 2 dt " << (k % 4 + 1) << " title " << quote(s.label.empty() ? "series " + std::to_string(k + 1) : s.label);
+      g << (k ? ", " : "") << quote(data) << " index " << k << " using 1:2 with " << (p.points ? "linespoints pt 7 ps 0.6" : "lines") << " lw 2 dt "
+        << (k % 4 + 1) << " title " << quote(s.label.empty() ? "series " + std::to_string(k + 1) : s.label);
     }
     g << "\nunset output\n";
   }
@@ -111,10 +116,10 @@ void plot(const PlotSpec& p) {
     msg = ss.str();
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
   }
-  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
-    throw Error("plot: gnuplot failed writing '" + p.file + "'" + (msg.empty() ? "" : ": " + msg));
+  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) throw Error("plot: gnuplot failed writing '" + p.file + "'" + (msg.empty() ? "" : ": " + msg));
   std::error_code ec;
-  if (std::filesystem::file_size(p.file, ec) == 0 || ec) throw Error("plot: gnuplot wrote nothing to '" + p.file + "'" + (msg.empty() ? "" : ": " + msg));
+  if (std::filesystem::file_size(p.file, ec) == 0 || ec)
+    throw Error("plot: gnuplot wrote nothing to '" + p.file + "'" + (msg.empty() ? "" : ": " + msg));
 }
 
 }  // namespace scree::render

@@ -58,9 +58,8 @@ std::vector<Vec3> plane_box_polygon(const Vec3& p, const Vec3& n, const Vec3& lo
   for (const auto& q : pts) m += q;
   m /= static_cast<double>(pts.size());
   const Vec3 u = n.unitOrthogonal(), v = n.cross(u);
-  std::sort(pts.begin(), pts.end(), [&](const Vec3& a, const Vec3& b) {
-    return std::atan2((a - m).dot(v), (a - m).dot(u)) < std::atan2((b - m).dot(v), (b - m).dot(u));
-  });
+  std::sort(pts.begin(), pts.end(),
+            [&](const Vec3& a, const Vec3& b) { return std::atan2((a - m).dot(v), (a - m).dot(u)) < std::atan2((b - m).dot(v), (b - m).dot(u)); });
   pts.erase(std::unique(pts.begin(), pts.end(), [](const Vec3& a, const Vec3& b) { return (a - b).norm() < 1e-12; }), pts.end());
   return pts.size() >= 3 ? pts : std::vector<Vec3>{};
 }
@@ -231,10 +230,12 @@ int legend_width(const Legend& l, int width, int height) {
 }
 
 Scene build_scene(const SceneInput& in, const SceneOptions& opt) {
-  if (opt.width < 1 || opt.height < 1) throw Error("the image size must be at least 1 x 1 (got " + std::to_string(opt.width) + " x " + std::to_string(opt.height) + ")");
+  if (opt.width < 1 || opt.height < 1)
+    throw Error("the image size must be at least 1 x 1 (got " + std::to_string(opt.width) + " x " + std::to_string(opt.height) + ")");
   const ColorSpec& cs = opt.color;
   if (cs.field != "fixed" && !contains(color_fields(), cs.field))
-    throw Error("unknown colour field '" + cs.field + "' (fields: " + join(color_fields()) + "; or a colour: " + join(color_names()) + ", \"#rrggbb\")");
+    throw Error("unknown colour field '" + cs.field + "' (fields: " + join(color_fields()) + "; or a colour: " + join(color_names()) +
+                ", \"#rrggbb\")");
   if (!is_colormap(cs.map)) throw Error("unknown colour map '" + cs.map + "' (maps: " + join(colormap_names()) + ")");
   for (const auto& h : opt.hide)
     if (!contains(hide_groups(), h)) throw Error("unknown group '" + h + "' to hide (groups: " + join(hide_groups()) + ")");
@@ -319,7 +320,8 @@ Scene build_scene(const SceneInput& in, const SceneOptions& opt) {
       const Rgb col = m.virtual_ ? virt_col : (m.body >= 0 ? body_col : wall_col);
       std::map<std::pair<std::int32_t, std::int32_t>, std::vector<Vec3>> edge_normals;
       for (const auto& t : m.tris) {
-        const Vec3 &a = m.verts[static_cast<std::size_t>(t[0])], &b = m.verts[static_cast<std::size_t>(t[1])], &c = m.verts[static_cast<std::size_t>(t[2])];
+        const Vec3 &a = m.verts[static_cast<std::size_t>(t[0])], &b = m.verts[static_cast<std::size_t>(t[1])],
+                   &c = m.verts[static_cast<std::size_t>(t[2])];
         Vec3 n = (b - a).cross(c - a);
         if (!(n.norm() > 0)) continue;
         n.normalize();
@@ -380,7 +382,9 @@ Scene build_scene(const SceneInput& in, const SceneOptions& opt) {
       s.legend.title = "material";
       std::sort(mats_seen.begin(), mats_seen.end());
       for (int m : mats_seen)
-        s.legend.entries.emplace_back(m >= 0 && static_cast<std::size_t>(m) < in.material_names.size() ? in.material_names[static_cast<std::size_t>(m)] : "material " + std::to_string(m),
+        s.legend.entries.emplace_back(m >= 0 && static_cast<std::size_t>(m) < in.material_names.size()
+                                          ? in.material_names[static_cast<std::size_t>(m)]
+                                          : "material " + std::to_string(m),
                                       category_color(m - 1));
     } else if (cs.field == "inside") {
       s.legend.categorical = true;
@@ -436,7 +440,8 @@ Scene build_scene(const SceneInput& in, const SceneOptions& opt) {
   s.camera.fov_deg = c.fov_deg;
   const Vec3 fwd = s.camera.target - s.camera.eye;
   if (!(fwd.norm() > 0)) throw Error("camera: eye and target are the same point");
-  if (fwd.normalized().cross(s.camera.up.normalized()).norm() < 1e-6) s.camera.up = std::abs(fwd.normalized().z()) > 0.9 ? Vec3::UnitY() : Vec3::UnitZ();
+  if (fwd.normalized().cross(s.camera.up.normalized()).norm() < 1e-6)
+    s.camera.up = std::abs(fwd.normalized().z()) > 0.9 ? Vec3::UnitY() : Vec3::UnitZ();
 
   // plane patches seen from the side the balls are on (the near walls of a box stay open)
   const Rgb plane_col{0.88f, 0.88f, 0.90f}, plane_edge{0.55f, 0.56f, 0.60f};

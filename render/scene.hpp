@@ -32,9 +32,9 @@ struct SceneInput {
   std::vector<std::uint8_t> inside;         ///< per ball, when a measure was asked for
   std::vector<std::string> material_names;  ///< by material index
   struct Mesh {
-    std::vector<Vec3> verts;                       ///< world coordinates
+    std::vector<Vec3> verts;  ///< world coordinates
     std::vector<std::array<std::int32_t, 3>> tris;
-    bool virtual_ = false;                         ///< contact = false (a measure's volume)
+    bool virtual_ = false;  ///< contact = false (a measure's volume)
     std::int32_t body = -1;
   };
   std::vector<Mesh> meshes;
@@ -64,8 +64,8 @@ struct CameraSpec {
   std::string preset = "iso";  ///< "front", "side", "top", "iso" (direction when fitting)
   std::optional<Vec3> eye, target, up;
   double fov_deg = 30;
-  int follow = -1;             ///< body index: frame a region about its cg
-  double follow_size = 0;      ///< half-width of that region, m (0: 0.75 x the body's mesh radius)
+  int follow = -1;         ///< body index: frame a region about its cg
+  double follow_size = 0;  ///< half-width of that region, m (0: 0.75 x the body's mesh radius)
 };
 
 /// The camera presets.
@@ -74,8 +74,7 @@ const std::vector<std::string>& camera_presets();
 /// image of aspect `aspect` (width / height) with a small margin.
 Camera fit_camera(const std::string& preset, const Vec3& lo, const Vec3& hi, double aspect, double fov_deg = 30);
 /// The same for a set of points, each with a radius (spheres) or none (radii shorter than pts).
-Camera fit_camera(const std::string& preset, const std::vector<Vec3>& pts, const std::vector<double>& radii, double aspect,
-                  double fov_deg = 30);
+Camera fit_camera(const std::string& preset, const std::vector<Vec3>& pts, const std::vector<double>& radii, double aspect, double fov_deg = 30);
 
 /// How balls are coloured.
 struct ColorSpec {
@@ -97,8 +96,8 @@ struct SceneOptions {
   std::optional<std::array<Vec3, 2>> cut;    ///< point, normal: hide what lies on the positive side
   std::vector<std::string> hide{"virtual"};  ///< groups not drawn (hide_groups())
   bool caption = true;
-  std::string caption_text;                  ///< shown before the time and step
-  bool edges = true;                         ///< dark lines along mesh feature edges
+  std::string caption_text;  ///< shown before the time and step
+  bool edges = true;         ///< dark lines along mesh feature edges
   Rgb background{1, 1, 1};
 };
 /// The groups `hide` accepts.
@@ -135,7 +134,7 @@ struct Scene {
   int view_width = 0;  ///< width of the 3D view; the legend takes the rest on the right
   Rgb background{1, 1, 1};
   std::vector<Sphere> spheres;
-  std::vector<Tri> tris;        ///< opaque and translucent (alpha < 1)
+  std::vector<Tri> tris;  ///< opaque and translucent (alpha < 1)
   std::vector<Line> lines;
   Camera camera;
   Legend legend;

@@ -19,3 +19,7 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME reference_data COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/reference_values.py --check)
   set_tests_properties(reference_data PROPERTIES LABELS physics)
 endif()
+
+# every C++ source as the root .clang-format has it (tools/check_format.sh --fix reformats)
+add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/tools/check_format.sh)
+set_tests_properties(format PROPERTIES LABELS core)

@@ -13,8 +13,7 @@ namespace scree::test {
 
 /// Append one line `case,quantity,expected,measured,tolerance,pass` to the file named by
 /// SCREE_VALIDATION_LOG (nothing when unset). tools/validation_report.py reads it.
-inline void record(const std::string& name, const std::string& quantity, double expected, double measured, const std::string& tolerance,
-                   bool pass) {
+inline void record(const std::string& name, const std::string& quantity, double expected, double measured, const std::string& tolerance, bool pass) {
   const char* path = std::getenv("SCREE_VALIDATION_LOG");
   if (!path || !*path) return;
   if (FILE* f = std::fopen(path, "a")) {

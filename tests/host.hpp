@@ -1,8 +1,8 @@
 #pragma once
 // Helpers for tests that use the file system or run the scree executable as a user would.
-#include <catch2/catch.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <catch2/catch.hpp>
 
 #include <cstdio>
 #include <filesystem>

@@ -3,9 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "checks.hpp"
 #include "engine/core/error.hpp"
 #include "engine/dynamics/rigid_body.hpp"
-#include "checks.hpp"
 
 using namespace scree;
 using scree::test::check_abs;

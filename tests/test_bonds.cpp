@@ -5,14 +5,14 @@
 // break, no bond pass without bonds, and the Lua calls with their bad input.
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <vector>
 
 #include "checks.hpp"
@@ -55,8 +55,10 @@ Oscillation measure(World& w, F&& signal, std::int64_t steps) {
     o.min = std::min(o.min, v);
     if (prev < 0 && v >= 0) {
       const double tc = t0 + (w.time() - t0) * (-prev) / (v - prev);
-      if (t_first < 0) t_first = tc;
-      else ++o.crossings;
+      if (t_first < 0)
+        t_first = tc;
+      else
+        ++o.crossings;
       t_last = tc;
     }
     prev = v;
@@ -89,9 +91,7 @@ Pair make_pair(BondSpec spec, double gap, double safety = 0.1) {
   return p;
 }
 
-double separation(const Pair& p) {
-  return p.w.balls().pos[p.w.row(p.b)].x() - p.w.balls().pos[p.w.row(p.a)].x();
-}
+double separation(const Pair& p) { return p.w.balls().pos[p.w.row(p.b)].x() - p.w.balls().pos[p.w.row(p.a)].x(); }
 
 // the discrete period of velocity Verlet for a harmonic oscillator of frequency omega
 double verlet_period(double omega, double dt) { return 2 * kPi / (2 / dt * std::asin(omega * dt / 2)); }
@@ -195,7 +195,8 @@ TEST_CASE("a parallel-bonded pair in torsion and in bending: sqrt(2 ks J / I) an
     const double omega = std::sqrt(2 * k / inertia), dt = p.w.dt(), wdt = omega * dt;
     const auto steps = static_cast<std::int64_t>(20 * 2 * kPi / omega / dt);
     // the spin of a is w0 cos(omega t): its zero crossings are a quarter period apart from the start
-    Oscillation o = measure(p.w, [&] { return -p.w.balls().spin[p.w.row(p.a)].dot(axis); }, steps);
+    Oscillation o = measure(
+        p.w, [&] { return -p.w.balls().spin[p.w.row(p.a)].dot(axis); }, steps);
     const std::string name = mode == 0 ? "bond §8 torsion, parallel" : "bond §8 bending, parallel";
     REQUIRE(o.crossings >= 15);
     check_rel(name, mode == 0 ? "period 2 pi / sqrt(2 ks J / I_ball), s" : "period 2 pi / sqrt(2 kn I / I_ball), s", o.period, 2 * kPi / omega,
@@ -303,8 +304,10 @@ std::pair<BondBreak, double> load_to_break(BondKind kind, bool shear, double str
   BondSpec spec;
   spec.kind = kind;
   spec.kn = spec.ks = k;
-  if (shear) spec.shear_strength = strength;
-  else spec.normal_strength = strength;
+  if (shear)
+    spec.shear_strength = strength;
+  else
+    spec.normal_strength = strength;
   w.add_bond(a, b, spec);
   w.enable_energy();
   // about a thousand steps to the strength: one step adds k 2 v dt (stress or force); the
@@ -401,8 +404,7 @@ TEST_CASE("bonds survive neighbour rebuilds and reordering; deleting a ball remo
   REQUIRE(nb == 10 * 10 * 10 + 11 * 9 * 10 + 11 * 10 * 9);
   // each bond's balls by id
   std::map<std::int64_t, std::pair<std::int64_t, std::int64_t>> ids;
-  for (const Bond& b : w.bonds())
-    ids[b.id] = {w.balls().id[w.row(Handle{b.slot_a, b.gen_a})], w.balls().id[w.row(Handle{b.slot_b, b.gen_b})]};
+  for (const Bond& b : w.bonds()) ids[b.id] = {w.balls().id[w.row(Handle{b.slot_a, b.gen_a})], w.balls().id[w.row(Handle{b.slot_b, b.gen_b})]};
   const std::size_t row_before = w.row(hs[500]);  // insertion order: the first build reorders
   w.run_steps(1200);
   CHECK(w.neighbor_builds() >= 18);  // builds 1 and 17 reorder
@@ -538,31 +540,32 @@ using Result = scree::test::CmdResult;
 Result run_lua(const std::string& text) { return scree::test::run_script_in("bonds", text); }
 
 const char* kLuaHead =
-    "local w = scree.world{ gravity = {0, 0, 0} }\n"                                                  // 1
-    "local m = w:material{ name = 'rock', density = 2500, kn = 1e6, ks = 1e6, friction = 0.5 }\n"     // 2
-    "local a = w:ball{ pos = {0, 0, 0}, radius = 0.01, material = m }\n"                              // 3
-    "local b = w:ball{ pos = {0.02, 0, 0}, radius = 0.01, material = m }\n"                           // 4
-    "local c = w:ball{ pos = {0.05, 0, 0}, radius = 0.01, material = m }\n";                          // 5
+    "local w = scree.world{ gravity = {0, 0, 0} }\n"                                               // 1
+    "local m = w:material{ name = 'rock', density = 2500, kn = 1e6, ks = 1e6, friction = 0.5 }\n"  // 2
+    "local a = w:ball{ pos = {0, 0, 0}, radius = 0.01, material = m }\n"                           // 3
+    "local b = w:ball{ pos = {0.02, 0, 0}, radius = 0.01, material = m }\n"                        // 4
+    "local c = w:ball{ pos = {0.05, 0, 0}, radius = 0.01, material = m }\n";                       // 5
 
 }  // namespace
 
 TEST_CASE("bonds from Lua: w:bond, w:bond_all, fields, breaks and bad input", "[bonds]") {
-  Result r = run_lua(std::string(kLuaHead) +
-                     "local bd = w:bond{ a = a, b = b, kind = 'parallel', kn = 1e10, ks = 1e10, strength = { normal = 1e5, shear = 1e5 }, radius = 1 }\n"
-                     "assert(w.bonds == 1 and w.broken_bonds == 0)\n"
-                     "assert(bd.kind == 'parallel' and bd.intact and bd.a == a and bd.b == b)\n"
-                     "assert(math.abs(bd.radius - 0.01) < 1e-15)\n"
-                     "assert(w:bond_all{ gap = 0.011, kn = 1e6, ks = 1e6, kind = 'contact', strength = { normal = 0.1 } } == 1)\n"
-                     "assert(w.bonds == 2)\n"
-                     "local n = 0 for _ in pairs(w:bond_breaks()) do n = n + 1 end assert(n == 0)\n"
-                     "c.vel = {0.1, 0, 0}\n"
-                     "w:run{ steps = 2000 }\n"
-                     "assert(w.bonds == 1 and w.broken_bonds == 1, 'bonds ' .. w.bonds)\n"
-                     "local e = w:bond_breaks()[1]\n"
-                     "assert(e.cause == 'tension' and e.a == b.id and e.b == c.id and e.sigma > 1, e.cause)\n"
-                     "assert(e.step > 0 and e.energy > 0)\n"
-                     "local e2 = w:energy()\n"
-                     "print('ok', bd.normal_force, bd.sigma)\n");
+  Result r =
+      run_lua(std::string(kLuaHead) +
+              "local bd = w:bond{ a = a, b = b, kind = 'parallel', kn = 1e10, ks = 1e10, strength = { normal = 1e5, shear = 1e5 }, radius = 1 }\n"
+              "assert(w.bonds == 1 and w.broken_bonds == 0)\n"
+              "assert(bd.kind == 'parallel' and bd.intact and bd.a == a and bd.b == b)\n"
+              "assert(math.abs(bd.radius - 0.01) < 1e-15)\n"
+              "assert(w:bond_all{ gap = 0.011, kn = 1e6, ks = 1e6, kind = 'contact', strength = { normal = 0.1 } } == 1)\n"
+              "assert(w.bonds == 2)\n"
+              "local n = 0 for _ in pairs(w:bond_breaks()) do n = n + 1 end assert(n == 0)\n"
+              "c.vel = {0.1, 0, 0}\n"
+              "w:run{ steps = 2000 }\n"
+              "assert(w.bonds == 1 and w.broken_bonds == 1, 'bonds ' .. w.bonds)\n"
+              "local e = w:bond_breaks()[1]\n"
+              "assert(e.cause == 'tension' and e.a == b.id and e.b == c.id and e.sigma > 1, e.cause)\n"
+              "assert(e.step > 0 and e.energy > 0)\n"
+              "local e2 = w:energy()\n"
+              "print('ok', bd.normal_force, bd.sigma)\n");
   INFO(r.out);
   CHECK(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("ok"));
@@ -574,7 +577,8 @@ TEST_CASE("bonds from Lua: w:bond, w:bond_all, fields, breaks and bad input", "[
   CHECK_THAT(r.out, Catch::Contains("script.lua:6: bond: kn must be > 0 (got -1)"));
   r = run_lua(std::string(kLuaHead) + "w:bond{ a = a, b = b, kn = 1e9, ks = 1e9, kind = 'glue' }\n");
   CHECK_THAT(r.out, Catch::Contains("script.lua:6: bond: kind must be \"parallel\" or \"contact\" (got \"glue\")"));
-  r = run_lua(std::string(kLuaHead) + "w:bond_all{ kn = 1e9, ks = 1e9, balls = { a, c } }\nassert(w.bonds == 0)\n"
-                                      "assert(w:bond_all{ kn = 1e9, ks = 1e9, balls = w:balls() } == 1)\nprint('ok')\n");
+  r = run_lua(std::string(kLuaHead) +
+              "w:bond_all{ kn = 1e9, ks = 1e9, balls = { a, c } }\nassert(w.bonds == 0)\n"
+              "assert(w:bond_all{ kn = 1e9, ks = 1e9, balls = w:balls() } == 1)\nprint('ok')\n");
   CHECK_THAT(r.out, Catch::Contains("ok"));
 }

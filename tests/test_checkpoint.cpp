@@ -3,10 +3,10 @@
 // local damping, energy tracking); bad files are refused and nothing is overwritten.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "engine/core/error.hpp"
 #include "engine/generate/generate.hpp"
@@ -108,16 +108,26 @@ struct Fingerprint {
 
 Fingerprint print(World& w) {
   const Energy e = w.energy();
-  return {w.state_hash(), w.bodies()[0].rb.pos(), w.bodies()[0].rb.spin(), w.clumps()[2].rb.pos(), w.clumps()[2].rb.orientation(),
-          w.cables()[0].tension, w.cables()[0].work, e.strain, e.damping, e.friction, e.boundary, w.mesh_contact_count(),
-          w.bonds().size(), w.bond_breaks().size()};
+  return {w.state_hash(),
+          w.bodies()[0].rb.pos(),
+          w.bodies()[0].rb.spin(),
+          w.clumps()[2].rb.pos(),
+          w.clumps()[2].rb.orientation(),
+          w.cables()[0].tension,
+          w.cables()[0].work,
+          e.strain,
+          e.damping,
+          e.friction,
+          e.boundary,
+          w.mesh_contact_count(),
+          w.bonds().size(),
+          w.bond_breaks().size()};
 }
 
 bool same(const Fingerprint& a, const Fingerprint& b) {
   return a.hash == b.hash && a.body_pos == b.body_pos && a.body_spin == b.body_spin && a.clump_pos == b.clump_pos &&
-         a.clump_q.coeffs() == b.clump_q.coeffs() && a.tension == b.tension && a.work == b.work && a.strain == b.strain &&
-         a.damping == b.damping && a.friction == b.friction && a.boundary == b.boundary && a.mesh_contacts == b.mesh_contacts &&
-         a.bonds == b.bonds && a.breaks == b.breaks;
+         a.clump_q.coeffs() == b.clump_q.coeffs() && a.tension == b.tension && a.work == b.work && a.strain == b.strain && a.damping == b.damping &&
+         a.friction == b.friction && a.boundary == b.boundary && a.mesh_contacts == b.mesh_contacts && a.bonds == b.bonds && a.breaks == b.breaks;
 }
 
 }  // namespace

@@ -105,9 +105,7 @@ Shot shot(const Material& ma, double ra, Body a0, bool wall, const Material& mb,
   return out;
 }
 
-Shot wall_shot(const Material& m, double r, Vec3 v, Vec3 spin, double e, double mu) {
-  return shot(m, r, {v, spin}, true, m, 0, {}, e, mu);
-}
+Shot wall_shot(const Material& m, double r, Vec3 v, Vec3 spin, double e, double mu) { return shot(m, r, {v, spin}, true, m, 0, {}, e, mu); }
 
 // Rigid-body impulse theory needs the normal impulse that presses: with the contact ending at
 // zero overlap the dashpot pulls at the end, and Coulomb friction (mu max(Fn, 0)) acts only on
@@ -141,8 +139,8 @@ TEST_CASE("Chung & Ooi T4: oblique impact at constant speed, rigid-body limit of
     for (int deg = 5; deg <= 85; deg += 5) {
       const double th = deg * kDeg;
       const Shot s = wall_shot(mat, r, Vec3(v * std::sin(th), 0, -v * std::cos(th)), Vec3::Zero(), e, mu);
-      const double et = s.a.v.x() / (v * std::sin(th));            // tangential restitution
-      const double spin = r * s.a.w.y() / v;                        // rebound spin, R w'/v (rolling sense > 0)
+      const double et = s.a.v.x() / (v * std::sin(th));                // tangential restitution
+      const double spin = r * s.a.w.y() / v;                           // rebound spin, R w'/v (rolling sense > 0)
       const double tan_out = (s.a.v.x() - r * s.a.w.y()) / s.a.v.z();  // rebound angle of the contact point
       const std::string name = name_of("T4", mat, "theta", deg);
       CAPTURE(name, et, spin, tan_out);

@@ -1,13 +1,13 @@
 // Clumps: the mass properties of a union of spheres (VALIDATION §7), principal axes, a clump
 // falling at g, coming to rest on a plane, bad templates, and the thesis's rock shapes.
-#include <catch2/catch.hpp>
 #include <Eigen/Eigenvalues>
+#include <catch2/catch.hpp>
 #include <cmath>
 
 #include "checks.hpp"
 #include "engine/core/error.hpp"
-#include "engine/geometry/mesh.hpp"
 #include "engine/generate/rock_shapes.hpp"
+#include "engine/geometry/mesh.hpp"
 #include "helpers.hpp"
 
 using namespace scree;
@@ -194,7 +194,7 @@ TEST_CASE("the four rock shapes of thesis §5.1 are templates of bounding diamet
       hi = hi.cwiseMax(Vec3(s[0], s[1], s[2]) + Vec3::Constant(s[3]));
     }
     const Vec3 ext = hi - lo;
-    if (k == 0) CHECK(ext.x() > 2 * ext.y());                                // elongated: sides above 2:1
+    if (k == 0) CHECK(ext.x() > 2 * ext.y());                               // elongated: sides above 2:1
     if (k == 2) CHECK((ext.x() < 2 * ext.y() && ext.z() < 0.5 * ext.x()));  // flat
     if (k == 3) CHECK(ext.maxCoeff() < 1.2 * ext.minCoeff());               // round, nearly
   }

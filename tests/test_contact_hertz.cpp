@@ -7,9 +7,9 @@
 #include <optional>
 #include <string>
 
+#include "checks.hpp"
 #include "engine/contact/walton_braun.hpp"
 #include "engine/core/error.hpp"
-#include "checks.hpp"
 #include "hertz_helpers.hpp"
 #include "reference.hpp"
 

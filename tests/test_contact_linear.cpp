@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "checks.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
-#include "checks.hpp"
 #include "helpers.hpp"
 #include "reference.hpp"
 
@@ -163,7 +163,6 @@ TEST_CASE("local damping restitution: e = sqrt((1 - alpha)/(1 + alpha))", "[phys
   }
 }
 
-
 TEST_CASE("slide to roll: v_f = 5/7 v0 after t_s = 2 v0/(7 mu g), slip 12 v0^2/(49 mu g)", "[physics]") {
   const double r = 0.01, rho = 2650, kn = 1e6, mu = 0.3, v0 = 1.0, g = 9.81;
   World w = make_world(2e-6, Vec3(0, 0, -g));
@@ -200,7 +199,6 @@ TEST_CASE("slide to roll: v_f = 5/7 v0 after t_s = 2 v0/(7 mu g), slip 12 v0^2/(
   test::check_rel(test::current_test(), "v_f (m/s)", w.balls().vel[i].x(), 5.0 / 7.0 * v0, 5e-3);
   test::check_rel(test::current_test(), "w_f R (m/s)", w.balls().spin[i].y() * r, 5.0 / 7.0 * v0, 5e-3);
 }
-
 
 namespace {
 // a ball resting on a rigid plane with rolling resistance mu_r (VALIDATION §2)

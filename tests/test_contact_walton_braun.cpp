@@ -7,9 +7,9 @@
 #include <optional>
 #include <string>
 
+#include "checks.hpp"
 #include "engine/contact/walton_braun.hpp"
 #include "engine/core/error.hpp"
-#include "checks.hpp"
 #include "hertz_helpers.hpp"
 #include "reference.hpp"
 
@@ -49,8 +49,10 @@ double wb_impact(double v, std::optional<double> e, std::optional<double> growth
   for (int i = 0; i < 10000000; ++i) {
     w.step();
     const double gap = w.balls().pos[w.row(a)].z() - w.balls().pos[w.row(b)].z() - 2 * r;
-    if (gap < 0) touched = true;
-    else if (touched) break;
+    if (gap < 0)
+      touched = true;
+    else if (touched)
+      break;
   }
   return (w.balls().vel[w.row(a)].z() - w.balls().vel[w.row(b)].z()) / v;
 }
@@ -71,7 +73,6 @@ TEST_CASE("walton_braun mode 2: e = sqrt(w0/(S v0 + w0)), w0 = sqrt(2 k1/m) (the
     test::check_abs("WB mode 2 v=" + test::num(v), "e = sqrt(w0/(S v0 + w0))", wb_impact(v, std::nullopt, S), std::sqrt(w0 / (S * v + w0)), 2e-3);
   }
 }
-
 
 TEST_CASE("walton_braun follows the load-unload-reload path of thesis fig. 2.6", "[physics]") {
   PairParams p;

@@ -1,7 +1,7 @@
 // Forces are gathered per ball in a fixed order, so any thread count gives the same bits; so do
 // the clump passes and the ball-mesh contacts (found in parallel, reduced in row order).
-#include <catch2/catch.hpp>
 #include <omp.h>
+#include <catch2/catch.hpp>
 
 #include "engine/generate/generate.hpp"
 #include "engine/geometry/mesh.hpp"
@@ -52,9 +52,9 @@ struct ClumpPrint {
   double damping, friction, strain;
   std::size_t mesh_contacts;
   bool operator==(const ClumpPrint& o) const {
-    return hash == o.hash && body_pos == o.body_pos && body_force == o.body_force && clump_pos == o.clump_pos &&
-           floor_force == o.floor_force && clump_q.coeffs() == o.clump_q.coeffs() && damping == o.damping && friction == o.friction &&
-           strain == o.strain && mesh_contacts == o.mesh_contacts;
+    return hash == o.hash && body_pos == o.body_pos && body_force == o.body_force && clump_pos == o.clump_pos && floor_force == o.floor_force &&
+           clump_q.coeffs() == o.clump_q.coeffs() && damping == o.damping && friction == o.friction && strain == o.strain &&
+           mesh_contacts == o.mesh_contacts;
   }
 };
 
@@ -110,8 +110,16 @@ ClumpPrint run_clumps(int threads) {
   for (int i = 0; i < 1500; ++i) w.step();
   REQUIRE(w.mesh_contact_count() > 400);  // more than six blocks of rows
   const Energy e = w.energy();
-  return {w.state_hash(), w.bodies()[0].rb.pos(), w.bodies()[0].contact_force, w.clumps()[100].rb.pos(), w.meshes()[floor_mesh].force,
-          w.clumps()[100].rb.orientation(), e.damping, e.friction, e.strain, w.mesh_contact_count()};
+  return {w.state_hash(),
+          w.bodies()[0].rb.pos(),
+          w.bodies()[0].contact_force,
+          w.clumps()[100].rb.pos(),
+          w.meshes()[floor_mesh].force,
+          w.clumps()[100].rb.orientation(),
+          e.damping,
+          e.friction,
+          e.strain,
+          w.mesh_contact_count()};
 }
 }  // namespace
 

@@ -25,8 +25,8 @@ const fs::path& cache() {
   return c;
 }
 CmdResult dragline(const std::string& out, const std::string& sets) {
-  return scree::test::run_cmd(std::string(SCREE_BINARY) + " run " + SCREE_SOURCE_DIR + "/scenarios/dragline.lua --quiet --threads 2 --out " +
-                              out + " --set size=tiny --set pictures=0 --set cache=" + cache().string() + " " + sets);
+  return scree::test::run_cmd(std::string(SCREE_BINARY) + " run " + SCREE_SOURCE_DIR + "/scenarios/dragline.lua --quiet --threads 2 --out " + out +
+                              " --set size=tiny --set pictures=0 --set cache=" + cache().string() + " " + sets);
 }
 
 using Columns = std::map<std::string, std::vector<double>>;

@@ -2,13 +2,13 @@
 // the crash-safety promise (a SIGKILLed run leaves a readable file), and what a World writes.
 #include <catch2/catch.hpp>
 
-#include "host.hpp"
 #include <hdf5.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "host.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -65,9 +65,7 @@ std::vector<T> read_all(hid_t file, const std::string& dataset, hid_t mem_type) 
   return out;
 }
 
-std::vector<double> read_doubles(hid_t file, const std::string& dataset) {
-  return read_all<double>(file, dataset, H5T_NATIVE_DOUBLE);
-}
+std::vector<double> read_doubles(hid_t file, const std::string& dataset) { return read_all<double>(file, dataset, H5T_NATIVE_DOUBLE); }
 
 // Attribute `name` of the object at `object` (a path inside the file).
 hid_t open_attr(hid_t file, const std::string& object, const std::string& name) {
@@ -99,9 +97,7 @@ T read_scalar_attr(hid_t file, const std::string& object, const std::string& nam
   return value;
 }
 
-bool exists(hid_t file, const std::string& path) {
-  return H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0;
-}
+bool exists(hid_t file, const std::string& path) { return H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0; }
 
 bool have_h5dump() { return std::system("command -v h5dump >/dev/null 2>&1") == 0; }
 
@@ -237,10 +233,8 @@ TEST_CASE("H5Run rejects rows whose columns differ from the first row", "[io]") 
     CHECK_THAT(msg, Catch::Contains("unknown column(s) 'strain'"));
   }
   CHECK_THROWS_WITH(run.append(id, {{"kinetic", 1.0}}), Catch::Contains("'potential'"));
-  CHECK_THROWS_WITH(run.append(id, {{"kinetic", 1.0}, {"potential", 2.0}, {"extra", 3.0}}),
-                    Catch::Contains("unknown column(s) 'extra'"));
-  CHECK_THROWS_WITH(run.append(id, {{"kinetic", 1.0}, {"kinetic", 2.0}}),
-                    Catch::Contains("given twice 'kinetic'"));
+  CHECK_THROWS_WITH(run.append(id, {{"kinetic", 1.0}, {"potential", 2.0}, {"extra", 3.0}}), Catch::Contains("unknown column(s) 'extra'"));
+  CHECK_THROWS_WITH(run.append(id, {{"kinetic", 1.0}, {"kinetic", 2.0}}), Catch::Contains("given twice 'kinetic'"));
   CHECK(run.rows(id) == 1);  // failed rows leave nothing behind
   CHECK_THROWS_AS(run.append(99, {{"x", 1.0}}), scree::Error);
   CHECK_THROWS_WITH(run.series("a/b"), Catch::Contains("invalid series name 'a/b'"));

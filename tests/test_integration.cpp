@@ -7,16 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "checks.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
-#include "checks.hpp"
 #include "helpers.hpp"
 #include "reference.hpp"
 
 using namespace scree;
 using test::make_material;
 using test::make_world;
-
 
 TEST_CASE("free fall is exact with velocity Verlet", "[physics]") {
   World w = make_world(1e-3, Vec3(0, 0, -9.81));

@@ -2,13 +2,13 @@
 // checked against the schema, callbacks report their step, and the run file survives a failure.
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 #include "host.hpp"
 
@@ -25,7 +25,7 @@ fs::path temp_dir() { return scree::test::temp_dir("lua"); }
 Result run_script(const std::string& text, const std::string& extra = "") { return scree::test::run_script_in("lua", text, extra); }
 
 const char* kHead =
-    "local w = scree.world{ gravity = {0, 0, -9.81} }\n"                                        // 1
+    "local w = scree.world{ gravity = {0, 0, -9.81} }\n"                                            // 1
     "local m = w:material{ name = 'rock', density = 2650, kn = 1e6, ks = 1e6, friction = 0.5 }\n";  // 2
 
 }  // namespace
@@ -75,7 +75,8 @@ TEST_CASE("contact-model bad input is named with the script line", "[lua]") {
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: restitution must be <= 1 (got 1.2)"));
   // a parameter the model does not take is named, with the ones it takes
   r = run_script(head + "w:contact{ between = { m, m }, model = 'hertz_mindlin', kn = 1e5 }\n");
-  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: model 'hertz_mindlin' does not take kn (it takes: restitution, friction, termination, rolling)"));
+  REQUIRE_THAT(r.out, Catch::Contains(
+                          "script.lua:3: contact: model 'hertz_mindlin' does not take kn (it takes: restitution, friction, termination, rolling)"));
   r = run_script(head + "w:contact{ between = { m, m }, model = 'linear', gamma = 0.3 }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: model 'linear' does not take gamma"));
   // the new options' values
@@ -85,33 +86,35 @@ TEST_CASE("contact-model bad input is named with the script line", "[lua]") {
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: termination must be \"overlap\" or \"force\" (got \"zero\")"));
   // a material property the model needs is missing: the pair, the model, the property and the
   // material are named at the run that needs them
-  r = run_script(head + "w:contact{ between = { m, 'rigid' }, model = 'hertz_mindlin' }\n"  // 3
-                        "w:plane{ point = {0, 0, 0}, normal = {0, 0, 1} }\n"                // 4
-                        "w:ball{ pos = {0, 0, 0.1}, radius = 0.01, material = m }\n"        // 5
-                        "w:run{ steps = 1 }\n");                                            // 6
+  r = run_script(head +
+                 "w:contact{ between = { m, 'rigid' }, model = 'hertz_mindlin' }\n"  // 3
+                 "w:plane{ point = {0, 0, 0}, normal = {0, 0, 1} }\n"                // 4
+                 "w:ball{ pos = {0, 0, 0.1}, radius = 0.01, material = m }\n"        // 5
+                 "w:run{ steps = 1 }\n");                                            // 6
   REQUIRE(r.code == 1);
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:6: contact rock-rigid uses model 'hertz_mindlin', which needs young of material 'rock'"));
   // and both options work when valid
-  r = run_script(head + "w:contact{ between = { m, m }, model = 'walton_braun', gamma = 0.5, restitution = 0.8 }\n"
-                        "w:contact{ between = { m, 'rigid' }, termination = 'force', damping = { viscous = 0.3 } }\nprint('ok')\n");
+  r = run_script(head +
+                 "w:contact{ between = { m, m }, model = 'walton_braun', gamma = 0.5, restitution = 0.8 }\n"
+                 "w:contact{ between = { m, 'rigid' }, termination = 'force', damping = { viscous = 0.3 } }\nprint('ok')\n");
   INFO(r.out);
   REQUIRE(r.code == 0);
 }
 
 TEST_CASE("a region too small for the count is a clear error", "[lua]") {
-  const Result r = run_script(std::string(kHead) +
-                              "w:generate{ region = { min = {0,0,0}, max = {0.05,0.05,0.05} }, material = m, radius = 0.01, count = 100 }\n");
+  const Result r =
+      run_script(std::string(kHead) + "w:generate{ region = { min = {0,0,0}, max = {0.05,0.05,0.05} }, material = m, radius = 0.01, count = 100 }\n");
   REQUIRE(r.code == 1);
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: generate: the region is too small"));
 }
 
 TEST_CASE("an error inside a callback names its line and the step", "[lua]") {
   const Result r = run_script(std::string(kHead) +
-                              "w:ball{ pos = {0, 0, 1}, radius = 0.01, material = m }\n"   // 3
-                              "w:every(10, function(w)\n"                                   // 4
-                              "  if w.step >= 30 then error('boom') end\n"                  // 5
-                              "end)\n"                                                      // 6
-                              "w:run{ steps = 100 }\n");                                    // 7
+                              "w:ball{ pos = {0, 0, 1}, radius = 0.01, material = m }\n"  // 3
+                              "w:every(10, function(w)\n"                                 // 4
+                              "  if w.step >= 30 then error('boom') end\n"                // 5
+                              "end)\n"                                                    // 6
+                              "w:run{ steps = 100 }\n");                                  // 7
   REQUIRE(r.code == 1);
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: boom (in the callback registered at script.lua:4, at step 30)"));
 }
@@ -146,8 +149,7 @@ TEST_CASE("the run file stays readable after a failing script", "[lua][io]") {
 }
 
 TEST_CASE("--set values reach scree.args with their types", "[lua]") {
-  const Result r = run_script("print(scree.args.n + 1, scree.args.name, scree.args.flag == true)\n",
-                              "--set n=41 --set name=bed --set flag=true");
+  const Result r = run_script("print(scree.args.n + 1, scree.args.name, scree.args.flag == true)\n", "--set n=41 --set name=bed --set flag=true");
   REQUIRE(r.code == 0);
   REQUIRE_THAT(r.out, Catch::Contains("42\tbed\ttrue"));
 }
@@ -174,17 +176,16 @@ TEST_CASE("w:material leaves what is not given at the engine's defaults", "[lua]
 }
 
 TEST_CASE("ball writes: the Lua-writable fields, radius with its mass, clump members refused", "[lua]") {
-  const Result r = run_script(
-      std::string(kHead) +
-      "local b = w:ball{ pos = {0, 0, 1}, radius = 0.01, material = m }\n"  // 3
-      "local m0 = b.mass\nb.radius = 0.02\nb.pos = {1, 2, 3}\nb.vel = {0, 0, 1}\nb.spin = {0, 1, 0}\n"
-      "assert(b.mass / m0 == 8 and b.pos.y == 2 and b.vel.z == 1 and b.spin.y == 1)\n"  // 9
-      "print(pcall(function() b.mass = 1 end))\n"
-      "print(pcall(function() b.radius = -1 end))\n"
-      "local t = w:clump_template{ name = 'pair', spheres = { {0, 0, 0, 0.01}, {0.012, 0, 0, 0.01} } }\n"
-      "w:clump{ template = t, material = m, pos = {0, 1, 0} }\n"
-      "local mem = w:balls{ clumped = true }[1]\n"
-      "print(pcall(function() mem.radius = 0.5 end))\n");  // 15
+  const Result r = run_script(std::string(kHead) +
+                              "local b = w:ball{ pos = {0, 0, 1}, radius = 0.01, material = m }\n"  // 3
+                              "local m0 = b.mass\nb.radius = 0.02\nb.pos = {1, 2, 3}\nb.vel = {0, 0, 1}\nb.spin = {0, 1, 0}\n"
+                              "assert(b.mass / m0 == 8 and b.pos.y == 2 and b.vel.z == 1 and b.spin.y == 1)\n"  // 9
+                              "print(pcall(function() b.mass = 1 end))\n"
+                              "print(pcall(function() b.radius = -1 end))\n"
+                              "local t = w:clump_template{ name = 'pair', spheres = { {0, 0, 0, 0.01}, {0.012, 0, 0, 0.01} } }\n"
+                              "w:clump{ template = t, material = m, pos = {0, 1, 0} }\n"
+                              "local mem = w:balls{ clumped = true }[1]\n"
+                              "print(pcall(function() mem.radius = 0.5 end))\n");  // 15
   INFO(r.out);
   REQUIRE(r.code == 0);
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:10: ball field 'mass' cannot be set (settable: pos, vel, spin, radius)"));
@@ -261,14 +262,16 @@ TEST_CASE("mesh, body, cable and measure bad input names the script line", "[lua
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:10: body: the inertia tensor is not positive definite"));
   r = run_script(head + box + "local s = w:mesh{ triangles = t }\nw:body{ walls = s, mass = 1, inertia = {{1,0,0},{0,1,0}} }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:10: body: inertia must be a 3x3 table"));
-  r = run_script(head + box + "local s = w:mesh{ triangles = t }\nw:body{ walls = s, mass = 1, inertia = {{1,0,0},{0,1,0},{0,0,1}}, lock = 'sideways' }\n");
+  r = run_script(head + box +
+                 "local s = w:mesh{ triangles = t }\nw:body{ walls = s, mass = 1, inertia = {{1,0,0},{0,1,0},{0,0,1}}, lock = 'sideways' }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:10: body: lock names degrees of freedom"));
   // a body from a closed mesh and a density works, and its mass is the cube's
   r = run_script(head + box + "local s = w:mesh{ triangles = t }\nlocal b = w:body{ walls = s, density = 500 }\nprint('mass', b.mass, b.pos.z)\n");
   REQUIRE(r.code == 0);
   REQUIRE_THAT(r.out, Catch::Contains("mass\t500.0\t0.5"));
   // a far hitch warns; a cable without a body is named
-  r = run_script(head + box + "local s = w:mesh{ triangles = t }\nlocal b = w:body{ walls = s, density = 500 }\n"
+  r = run_script(head + box +
+                 "local s = w:mesh{ triangles = t }\nlocal b = w:body{ walls = s, density = 500 }\n"
                  "w:cable{ body = b, hitch = { 100, 0, 0 }, anchor = { 200, 0, 0 }, stiffness = 1e4 }\n");
   REQUIRE(r.code == 0);
   REQUIRE_THAT(r.out, Catch::Contains("warning: cable 1: the hitch point is") && Catch::Contains("in metres"));
@@ -296,9 +299,10 @@ TEST_CASE("clump templates and clumps from Lua", "[lua]") {
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: clump_template: spheres is empty"));
   r = run_script(head + "w:clump{ template = 'nope', pos = {0,0,0}, material = m }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: clump: unknown template 'nope' (defined: none)"));
-  r = run_script(head + "w:clump_template{ name = 'p', spheres = { {0,0,0,0.01} } }\n"
-                        "local c = w:clump{ template = 'p', pos = {0,0,0}, material = m }\n"
-                        "w:delete(w:balls()[1])\n");
+  r = run_script(head +
+                 "w:clump_template{ name = 'p', spheres = { {0,0,0,0.01} } }\n"
+                 "local c = w:clump{ template = 'p', pos = {0,0,0}, material = m }\n"
+                 "w:delete(w:balls()[1])\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: ball 1 is a member of clump 1: delete the clump instead"));
 }
 
@@ -311,11 +315,13 @@ TEST_CASE("generate from sieve data reports its distribution", "[lua]") {
   REQUIRE(r.code == 0);
   REQUIRE_THAT(r.out, Catch::Contains("2000\t3\t0.008\t0.5\ttrue"));
   REQUIRE_THAT(r.out, Catch::Contains("passing by number, produced/target at each size"));
-  r = run_script(head + "w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, count = 10,\n"
-                        "            psd = { {0.004, 0}, {0.003, 1} } }\n");
+  r = run_script(head +
+                 "w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, count = 10,\n"
+                 "            psd = { {0.004, 0}, {0.003, 1} } }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: psd: sizes must increase: point 2 (0.003) follows 0.004"));
-  r = run_script(head + "w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, count = 10, radius = 0.01,\n"
-                        "            psd = { {0.004, 0}, {0.008, 1} } }\n");
+  r = run_script(head +
+                 "w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, count = 10, radius = 0.01,\n"
+                 "            psd = { {0.004, 0}, {0.008, 1} } }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: generate: give exactly one of radius and psd"));
 }
 
@@ -377,9 +383,10 @@ TEST_CASE("the four rock shapes, generated as a mix by number fraction", "[lua]"
   // number fractions within sampling error (sigma = sqrt(p(1-p)/2000) <= 0.011): printed to 0.01
   REQUIRE_THAT(r.out, Catch::Matches("(.|\\n)*mix 2000 0\\.3[3-7] 0\\.2[3-7] 0\\.1[3-7] 0\\.2[3-7] 0\\.500(.|\\n)*"));
   REQUIRE_THAT(r.out, Catch::Contains("flat members\ttrue"));
-  r = run_script(head + "local s = w:rock_shapes()\n"
-                        "w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, count = 10, radius = 0.01,\n"
-                        "  shapes = { {s.flat, 0.5}, {s.round, 0.4} } }\n");
+  r = run_script(head +
+                 "local s = w:rock_shapes()\n"
+                 "w:generate{ region = { min = {0,0,0}, max = {1,1,1} }, material = m, count = 10, radius = 0.01,\n"
+                 "  shapes = { {s.flat, 0.5}, {s.round, 0.4} } }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:4: generate: shape fractions must sum to 1 (they sum to 0.9)"));
 }
 
@@ -391,10 +398,11 @@ TEST_CASE("a clump template filled from a mesh or an STL file", "[lua]") {
       "for _, f in ipairs({ {1,4,3,2}, {5,6,7,8}, {1,2,6,5}, {2,3,7,6}, {3,4,8,7}, {4,1,5,8} }) do\n"
       "  tris[#tris+1] = { c[f[1]], c[f[2]], c[f[3]] }; tris[#tris+1] = { c[f[1]], c[f[3]], c[f[4]] }\n"
       "end\n";  // lines 3-7
-  Result r = run_script(head + cube + "local shape = w:mesh{ triangles = tris, contact = false, scale = 0.02 }\n"
-                                      "local t = w:clump_template{ name = 'cube', fill = { mesh = shape, count = 9 } }\n"
-                                      "print('filled', t.count, t.volume < 8e-6, t.volume > 4e-6)\n"
-                                      "w:clump{ template = t, pos = {0, 0, 1}, material = m }\n");
+  Result r = run_script(head + cube +
+                        "local shape = w:mesh{ triangles = tris, contact = false, scale = 0.02 }\n"
+                        "local t = w:clump_template{ name = 'cube', fill = { mesh = shape, count = 9 } }\n"
+                        "print('filled', t.count, t.volume < 8e-6, t.volume > 4e-6)\n"
+                        "w:clump{ template = t, pos = {0, 0, 1}, material = m }\n");
   REQUIRE(r.code == 0);
   REQUIRE_THAT(r.out, Catch::Contains("filled\t9\ttrue\ttrue"));
   REQUIRE_THAT(r.out, Catch::Contains("9 spheres fill the shape; their union is"));
@@ -411,17 +419,19 @@ TEST_CASE("clump members: fields, groups and measured mass", "[lua]") {
       "local c = w:clump{ template = t, pos = {0.5, 0.5, 0.5}, material = m }\n";  // lines 3-4
   Result r = run_script(head + clumps + "w:balls()[1].vel = {1, 0, 0}\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: ball 1 is a member of clump 1: set the clump's"));
-  r = run_script(head + clumps + "w:ball{ pos = {0.1, 0.1, 0.1}, radius = 0.01, material = m }\n"
-                                 "w:balls():delete()\n");
-  REQUIRE_THAT(r.out, Catch::Contains("script.lua:6: group:delete: ball 1 of the group is a member of clump 1") &&
-                          Catch::Contains("nothing was changed"));
+  r = run_script(head + clumps +
+                 "w:ball{ pos = {0.1, 0.1, 0.1}, radius = 0.01, material = m }\n"
+                 "w:balls():delete()\n");
+  REQUIRE_THAT(r.out,
+               Catch::Contains("script.lua:6: group:delete: ball 1 of the group is a member of clump 1") && Catch::Contains("nothing was changed"));
   // the members' masses add up to the clump's (the union), not to the two spheres
   r = run_script(head + clumps + "print(string.format('mass %.6f %.6f', w:balls():mass(), c.mass))\n");
   REQUIRE(r.code == 0);
   REQUIRE_THAT(r.out, Catch::Contains("mass 0.018732 0.018732"));  // 2650 x (9/4) pi R^3
   // another world's mesh is refused
-  r = run_script(head + "local w2 = scree.world{}\nlocal s = w2:mesh{ triangles = { { {0,0,0}, {1,0,0}, {0,1,0} } } }\n"
-                        "w:body{ walls = s, mass = 1, inertia = {{1,0,0},{0,1,0},{0,0,1}} }\n");
+  r = run_script(head +
+                 "local w2 = scree.world{}\nlocal s = w2:mesh{ triangles = { { {0,0,0}, {1,0,0}, {0,1,0} } } }\n"
+                 "w:body{ walls = s, mass = 1, inertia = {{1,0,0},{0,1,0},{0,0,1}} }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: body: the mesh belongs to another world"));
 }
 

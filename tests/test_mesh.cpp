@@ -3,8 +3,8 @@
 // (rays through edges and vertices included), and mass properties against hand formulae.
 #include <catch2/catch.hpp>
 
-#include "host.hpp"
 #include <unistd.h>
+#include "host.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -34,9 +34,7 @@ struct TempDir : scree::test::TempDir {
   explicit TempDir(const std::string& tag) : scree::test::TempDir("mesh_" + tag) {}
 };
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 /// ASCII STL with deliberately wrong normals (the reader must ignore them).
 std::string ascii_stl(const TriangleSoup& soup) {
@@ -140,8 +138,7 @@ bool in_ring(const Vec3& p) {
 /// Inside a convex mesh: behind every face plane. -1 for points within `margin` of a plane.
 int in_convex(const TriMesh& m, const Vec3& p, double margin) {
   double worst = -kInf;
-  for (std::size_t t = 0; t < m.tris.size(); ++t)
-    worst = std::max(worst, m.normals[t].dot(p - m.verts[static_cast<std::size_t>(m.tris[t][0])]));
+  for (std::size_t t = 0; t < m.tris.size(); ++t) worst = std::max(worst, m.normals[t].dot(p - m.verts[static_cast<std::size_t>(m.tris[t][0])]));
   if (std::abs(worst) < margin) return -1;
   return worst < 0 ? 1 : 0;
 }
@@ -165,9 +162,7 @@ Mat3 box_inertia(const Vec3& size) {
 }
 
 /// Parallel-axis shift of an inertia tensor by d for mass m.
-Mat3 shifted(const Mat3& i, double m, const Vec3& d) {
-  return i + m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
-}
+Mat3 shifted(const Mat3& i, double m, const Vec3& d) { return i + m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()); }
 
 TriMesh unit_cube() { return make_mesh(box_soup(Vec3::Zero(), Vec3::Ones())); }
 
@@ -219,8 +214,9 @@ TEST_CASE("ASCII and binary STL of a cube give the same welded mesh", "[geometry
 
 TEST_CASE("ASCII STL tolerates CRLF, blank lines, several solids and exponents", "[geometry]") {
   TempDir tmp("tolerant");
-  const std::string one = "solid a\r\nfacet normal 0 0 1\r\nouter loop\r\nvertex 0 0 0\r\nvertex 1E0 0 0\r\n"
-                          "vertex 0 +1.0 0\r\nendloop\r\nendfacet\r\nendsolid a\r\n\r\n";
+  const std::string one =
+      "solid a\r\nfacet normal 0 0 1\r\nouter loop\r\nvertex 0 0 0\r\nvertex 1E0 0 0\r\n"
+      "vertex 0 +1.0 0\r\nendloop\r\nendfacet\r\nendsolid a\r\n\r\n";
   write_text(tmp.file("t.stl"), one + one);
   const TriangleSoup s = read_stl(tmp.file("t.stl"), 2);
   REQUIRE(s.size() == 2);
@@ -252,7 +248,8 @@ TEST_CASE("bad STL files name the file and what is wrong", "[geometry]") {
   e = error_of([&] { read_stl(tmp.file("malformed.stl")); });
   REQUIRE_THAT(e, StartsWith(tmp.file("malformed.stl") + ":6:") && Contains("'vertex 1 2'"));
 
-  write_text(tmp.file("nan.stl"), "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n");
+  write_text(tmp.file("nan.stl"),
+             "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n");
   REQUIRE_THAT(error_of([&] { read_stl(tmp.file("nan.stl")); }), StartsWith(tmp.file("nan.stl") + ":5:") && Contains("non-finite"));
 
   write_text(tmp.file("short.stl"), "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid\n");
@@ -302,8 +299,8 @@ TEST_CASE("welding joins corners within the tolerance, across cell boundaries", 
 
 TEST_CASE("degenerate triangles are dropped and counted", "[geometry]") {
   TriangleSoup s = box_soup(Vec3::Zero(), Vec3::Ones());
-  s.push_back({Vec3(0, 0, 0), Vec3(0.5, 0, 0), Vec3(1, 0, 0)});  // collinear, new middle vertex
-  s.push_back({Vec3(1, 1, 1), Vec3(1, 1, 1), Vec3(0, 1, 1)});    // repeated corner
+  s.push_back({Vec3(0, 0, 0), Vec3(0.5, 0, 0), Vec3(1, 0, 0)});      // collinear, new middle vertex
+  s.push_back({Vec3(1, 1, 1), Vec3(1, 1, 1), Vec3(0, 1, 1)});        // repeated corner
   s.push_back({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 0, 1e-12)});  // area 5e-13 < 1e-12 x diag^2
   const TriMesh m = make_mesh(s);
   REQUIRE(m.dropped_degenerate == 3);
@@ -338,7 +335,8 @@ TEST_CASE("topology flags open, non-manifold and inconsistently oriented meshes"
     REQUIRE(m.nonmanifold_edges >= 1);
     REQUIRE(m.open_edges == 2);
     REQUIRE(!m.closed());
-    REQUIRE_THAT(error_of([&] { InsideTest t(m); }), Contains("open mesh: 2 open edges ((1, 0, 0)-(0.5, -1, -1), (0, 0, 0)-(0.5, -1, -1)), 1 non-manifold"));
+    REQUIRE_THAT(error_of([&] { InsideTest t(m); }),
+                 Contains("open mesh: 2 open edges ((1, 0, 0)-(0.5, -1, -1), (0, 0, 0)-(0.5, -1, -1)), 1 non-manifold"));
   }
   SECTION("one flipped triangle: its three edges are inconsistent") {
     TriangleSoup s = cube;
@@ -589,15 +587,16 @@ void check_lattice(const InsideTest& in, const std::function<bool(const Vec3&)>&
 TEST_CASE("inside test: cube, random points and rays through its edges and vertices", "[geometry]") {
   const TriMesh m = unit_cube();
   auto in_cube = [](const Vec3& p) { return (p.array() > 0).all() && (p.array() < 1).all(); };
-  check_random(m, [&](const Vec3& p) { return settled(in_cube, p, 1e-9); }, 20000, 1);
+  check_random(
+      m, [&](const Vec3& p) { return settled(in_cube, p, 1e-9); }, 20000, 1);
   const InsideTest in(m);
   // y, z at 0 and 1: rays along the cube's edges (points outside) or through the far face's
   // corners; y = z and y = 1 - z run over both possible face diagonals
   check_lattice(in, in_cube, {-0.5, -1e-3, 0.25, 0.5, 0.75, 0.999, 1.5}, {-0.25, 0, 0.25, 0.5, 0.75, 1, 1.25});
   REQUIRE(in.inside(Vec3(0.5, 0.5, 0.5)));
   REQUIRE(in.inside(Vec3(0.999, 0.5, 0.5)));
-  REQUIRE(!in.inside(Vec3(-0.5, 0, 0)));   // along the bottom front edge
-  REQUIRE(!in.inside(Vec3(-0.5, 1, 1)));   // along the top back edge
+  REQUIRE(!in.inside(Vec3(-0.5, 0, 0)));    // along the bottom front edge
+  REQUIRE(!in.inside(Vec3(-0.5, 1, 1)));    // along the top back edge
   REQUIRE(!in.inside(Vec3(-0.5, 0.5, 0)));  // in the plane of the bottom face
   REQUIRE(in.lo() == Vec3::Zero());
   REQUIRE(in.hi() == Vec3::Ones());
@@ -605,7 +604,8 @@ TEST_CASE("inside test: cube, random points and rays through its edges and verti
 
 TEST_CASE("inside test: icosphere, random points and rays through every vertex and edge", "[geometry]") {
   const TriMesh m = make_mesh(icosphere_soup(1, 3));
-  check_random(m, [&](const Vec3& p) { return in_convex(m, p, 1e-9); }, 30000, 2);
+  check_random(
+      m, [&](const Vec3& p) { return in_convex(m, p, 1e-9); }, 30000, 2);
   const InsideTest in(m);
   int checked = 0;
   for (std::size_t v = 0; v < m.verts.size(); ++v) {
@@ -668,7 +668,8 @@ TEST_CASE("inside test: non-convex L prism and a square ring", "[geometry]") {
     REQUIRE(m.closed());
     REQUIRE(m.inconsistent_edges == 0);
     REQUIRE(m.tris.size() == 20);
-    check_random(m, [](const Vec3& p) { return settled(in_l, p, 1e-9); }, 20000, 3);
+    check_random(
+        m, [](const Vec3& p) { return settled(in_l, p, 1e-9); }, 20000, 3);
     const InsideTest in(m);
     check_lattice(in, in_l, {-0.5, 0.5, 0.999, 1.0, 1.5, 2.5}, {-0.5, 0, 0.5, 1, 1.5, 2, 2.5});
     // along the reflex edge's plane y = 1, through x = 1 (a vertex column of the caps)
@@ -681,7 +682,8 @@ TEST_CASE("inside test: non-convex L prism and a square ring", "[geometry]") {
     REQUIRE(m.closed());
     REQUIRE(m.inconsistent_edges == 0);
     REQUIRE(static_cast<long>(m.verts.size()) - static_cast<long>(m.edges.size()) + static_cast<long>(m.tris.size()) == 0);
-    check_random(m, [](const Vec3& p) { return settled(in_ring, p, 1e-9); }, 20000, 4);
+    check_random(
+        m, [](const Vec3& p) { return settled(in_ring, p, 1e-9); }, 20000, 4);
     const InsideTest in(m);
     check_lattice(in, in_ring, {-0.5, 0.5, 1.5, 2.5, 3.5}, {-0.5, 0, 0.5, 1, 1.5, 2, 2.5, 3, 3.5});
     REQUIRE(!in.inside(Vec3(1.5, 1.5, 0.5)));  // in the hole
@@ -696,11 +698,14 @@ TEST_CASE("inside test: rotated cube and an inward-facing mesh", "[geometry]") {
   for (auto& t : s)
     for (Vec3& p : t) p = r * p;
   const TriMesh m = make_mesh(s);
-  check_random(m, [&](const Vec3& p) {
-    const Vec3 q = r.transpose() * p;
-    const double d = 0.5 - q.cwiseAbs().maxCoeff();
-    return std::abs(d) < 1e-9 ? -1 : (d > 0 ? 1 : 0);
-  }, 20000, 6);
+  check_random(
+      m,
+      [&](const Vec3& p) {
+        const Vec3 q = r.transpose() * p;
+        const double d = 0.5 - q.cwiseAbs().maxCoeff();
+        return std::abs(d) < 1e-9 ? -1 : (d > 0 ? 1 : 0);
+      },
+      20000, 6);
   // all triangles reversed: consistently oriented, winding -1 inside, still inside
   TriangleSoup inv = box_soup(Vec3::Zero(), Vec3::Ones());
   for (auto& t : inv) std::swap(t[1], t[2]);
@@ -755,8 +760,7 @@ TEST_CASE("mass properties of an L prism from its two boxes", "[geometry]") {
   REQUIRE(mp.volume == Approx(3).epsilon(1e-14));
   const Vec3 c(5.0 / 6, 5.0 / 6, 0.5);
   REQUIRE((mp.centroid - c).norm() < 1e-14);
-  const Mat3 want = shifted(box_inertia(Vec3(2, 1, 1)), 2, Vec3(1, 0.5, 0.5) - c) +
-                    shifted(box_inertia(Vec3(1, 1, 1)), 1, Vec3(0.5, 1.5, 0.5) - c);
+  const Mat3 want = shifted(box_inertia(Vec3(2, 1, 1)), 2, Vec3(1, 0.5, 0.5) - c) + shifted(box_inertia(Vec3(1, 1, 1)), 1, Vec3(0.5, 1.5, 0.5) - c);
   REQUIRE((mp.inertia - want).norm() < 1e-13);
   // the product of inertia by hand: -(2 (1/6)(-1/3) + 1 (-1/3)(2/3)) = 1/3
   REQUIRE(mp.inertia(0, 1) == Approx(1.0 / 3).epsilon(1e-12));

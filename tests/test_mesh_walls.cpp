@@ -394,8 +394,8 @@ TEST_CASE("a body and a ball collide elastically: momentum, angular momentum and
   for (int s = 0; s < 20000; ++s) w.step();
   totals(p1, l1);
   const Energy e = w.energy();
-  CHECK(w.mesh_contact_count() == 0);                  // the impact is over
-  CHECK(w.bodies()[bi].rb.spin().norm() > 1e-3);        // it spun the body
+  CHECK(w.mesh_contact_count() == 0);             // the impact is over
+  CHECK(w.bodies()[bi].rb.spin().norm() > 1e-3);  // it spun the body
   CHECK((p1 - p0).norm() < 1e-12 * p0.norm());
   CHECK((l1 - l0).norm() < 1e-9 * (l0.norm() + p0.norm() * 0.1));
   // friction acts (an oblique impact), so kinetic energy falls by what friction took

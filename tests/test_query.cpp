@@ -142,8 +142,8 @@ TEST_CASE("energy_total and yaw_pitch_roll", "[core]") {
   e.boundary = 32;
   REQUIRE(energy_total(e) == -1);
   const double yaw = 0.3, pitch = -0.2, roll = 0.1;
-  const Quat q = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())) * Quat(Eigen::AngleAxisd(pitch, Vec3::UnitY())) *
-                 Quat(Eigen::AngleAxisd(roll, Vec3::UnitX()));
+  const Quat q =
+      Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())) * Quat(Eigen::AngleAxisd(pitch, Vec3::UnitY())) * Quat(Eigen::AngleAxisd(roll, Vec3::UnitX()));
   const Vec3 ypr = yaw_pitch_roll(q);
   CHECK(ypr.x() == Approx(yaw).epsilon(1e-12));
   CHECK(ypr.y() == Approx(pitch).epsilon(1e-12));

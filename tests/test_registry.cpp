@@ -36,8 +36,10 @@ Pair make_pair(const std::string& model, bool a_first, double gap, double dt) {
   ContactSpec cs;
   cs.a = cs.b = id;
   cs.model = model;
-  if (model == "hertz_mindlin") cs.restitution = 0.7;
-  else cs.damping_normal = cs.damping_shear = 0.1;
+  if (model == "hertz_mindlin")
+    cs.restitution = 0.7;
+  else
+    cs.damping_normal = cs.damping_shear = 0.1;
   p.w.set_contact(cs);
   BallSpec sa, sb;
   sa.material = sb.material = id;
@@ -124,15 +126,16 @@ TEST_CASE("an elastic oblique impact with sticking friction creates no energy", 
     const Handle h = w.add_ball(s);
     auto kinetic = [&] {
       const std::size_t i = w.row(h);
-      return 0.5 * w.balls().mass[i] * w.balls().vel[i].squaredNorm() +
-             0.5 / w.balls().inv_inertia[i] * w.balls().spin[i].squaredNorm();
+      return 0.5 * w.balls().mass[i] * w.balls().vel[i].squaredNorm() + 0.5 / w.balls().inv_inertia[i] * w.balls().spin[i].squaredNorm();
     };
     const double e0 = kinetic();
     bool touched = false;
     for (int i = 0; i < 2000000; ++i) {
       w.step();
-      if (w.contact_count() > 0) touched = true;
-      else if (touched) break;
+      if (w.contact_count() > 0)
+        touched = true;
+      else if (touched)
+        break;
     }
     REQUIRE(touched);
     // VALIDATION §3: no energy created. As the normal force fades at separation even a high

@@ -3,16 +3,16 @@
 // and the Lua side (w:snapshot, scree.plot, w:plot, scree render).
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
 
 #include "engine/core/error.hpp"
-#include "host.hpp"
 #include "engine/geometry/mesh.hpp"
+#include "host.hpp"
 #include "render/draw.hpp"
 #include "render/image.hpp"
 #include "render/plot.hpp"
@@ -340,7 +340,8 @@ TEST_CASE("plots through gnuplot: scree.plot, w:plot from a series, and a missin
   }
   r = run_script("local w = scree.world{}\nw:plot{ series = 'nope', x = 'x', y = 'y', file = 'n.png' }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: plot: this run has no series 'nope'"));
-  r = run_script("local w = scree.world{}\nlocal s = w:series('s')\ns:row{ x = 1, y = 2 }\nw:plot{ series = 's', x = 'x', y = 'z', file = 'n.png' }\n");
+  r = run_script(
+      "local w = scree.world{}\nlocal s = w:series('s')\ns:row{ x = 1, y = 2 }\nw:plot{ series = 's', x = 'x', y = 'z', file = 'n.png' }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:4: series 's' has no column 'z' (columns: x, y)"));
   r = run_script("scree.plot{ file = 'n.png', x = {1, 2}, y = {1, 2} }\n", "SCREE_GNUPLOT=/nonexistent/gnuplot");
   REQUIRE(r.code == 1);

@@ -3,10 +3,10 @@
 
 #include "host.hpp"
 
+#include <sys/wait.h>
 #include <cstdio>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 using Result = scree::test::CmdResult;

@@ -3,7 +3,7 @@
 # Usage: tools/setup.sh            (as root, or with sudo available for apt-get)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-PKGS="cmake g++ make pkg-config liblua5.4-dev libeigen3-dev libhdf5-dev hdf5-tools catch2 python3 libosmesa6-dev libpng-dev gnuplot-nox"
+PKGS="cmake g++ make pkg-config liblua5.4-dev libeigen3-dev libhdf5-dev hdf5-tools catch2 python3 libosmesa6-dev libpng-dev gnuplot-nox clang-format"
 missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -13,7 +13,7 @@ namespace scree {
 /// A uniform grid over the balls' bounding box, balls counting-sorted by cell.
 struct CellGrid {
   Vec3 origin = Vec3::Zero();
-  double h = 1;                       ///< cell edge, m
+  double h = 1;  ///< cell edge, m
   int nx = 1, ny = 1, nz = 1;
   std::vector<std::int32_t> cell_of;  ///< cell of each ball row
   std::vector<std::int32_t> start;    ///< balls of cell c: order[start[c] .. start[c+1])
@@ -26,10 +26,10 @@ struct CellGrid {
 
 /// Half neighbour list in compressed rows: row i lists partners j > i.
 struct PairList {
-  std::vector<std::int32_t> start;   ///< size n+1; the pairs of row i are [start[i], start[i+1])
-  std::vector<std::int32_t> other;   ///< partner row j of each pair
-  std::vector<std::int32_t> rstart;  ///< size n+1; reverse rows: pairs where row k is the partner
-  std::vector<std::int32_t> rpair;   ///< pair indices, ascending within a reverse row
+  std::vector<std::int32_t> start;                 ///< size n+1; the pairs of row i are [start[i], start[i+1])
+  std::vector<std::int32_t> other;                 ///< partner row j of each pair
+  std::vector<std::int32_t> rstart;                ///< size n+1; reverse rows: pairs where row k is the partner
+  std::vector<std::int32_t> rpair;                 ///< pair indices, ascending within a reverse row
   std::vector<std::vector<std::int32_t>> scratch;  ///< per-block partner buffers, kept to reuse their memory
 
   std::size_t size() const { return other.size(); }

@@ -77,8 +77,10 @@ void PairContacts::build(const Balls& balls, double skin, bool clumps, bool need
   }
   hist.assign(np, ContactHistory{});
   touch.assign(np, 0);
-  if (need_aux) aux.assign(np, ContactAux{});
-  else aux.clear();
+  if (need_aux)
+    aux.assign(np, ContactAux{});
+  else
+    aux.clear();
   // only cross pairs write these: untouched pages of a default-initialised buffer stay unmapped
   if (pf.size() < np) {
     pf = std::vector<Vec3, NoInitAllocator<Vec3>>(np);

@@ -47,28 +47,26 @@ struct KeyedHistory {
 };
 
 /// The key of a contact between two stable ids (ball-ball: lower id first; ball-wall: ball, wall).
-inline std::uint64_t contact_key(std::int64_t a, std::int64_t b) {
-  return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
-}
+inline std::uint64_t contact_key(std::int64_t a, std::int64_t b) { return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b); }
 
 struct PairContacts {
   CellGrid grid;
   PairList list;
-  std::vector<ContactHistory> hist;  ///< per pair: shear history (model-defined, frame.hpp)
-  std::vector<std::uint8_t> touch;   ///< per pair: touching at the last evaluation
-  std::vector<ContactAux> aux;       ///< per pair: extra history, only while some pair's model needs it
+  std::vector<ContactHistory> hist;                  ///< per pair: shear history (model-defined, frame.hpp)
+  std::vector<std::uint8_t> touch;                   ///< per pair: touching at the last evaluation
+  std::vector<ContactAux> aux;                       ///< per pair: extra history, only while some pair's model needs it
   std::vector<Vec3, NoInitAllocator<Vec3>> pf, ptj;  ///< per pair: force on i, torque on j (cross pairs only; scratch)
-  std::vector<double> row_fn;        ///< per ball: sum of |normal force| of its pairs as i and its walls
-  std::size_t split = 0;             ///< first row of the upper half of the force loop
-  std::vector<std::uint32_t> row_cost;  ///< prefix sums of the estimated pair work per row (scratch)
-  std::vector<double> e_strain, e_damp, e_fric;  ///< per pair energy terms, only while energy is tracked
-  std::vector<std::int64_t> old_ids;  ///< ball ids by row at the last build
+  std::vector<double> row_fn;                        ///< per ball: sum of |normal force| of its pairs as i and its walls
+  std::size_t split = 0;                             ///< first row of the upper half of the force loop
+  std::vector<std::uint32_t> row_cost;               ///< prefix sums of the estimated pair work per row (scratch)
+  std::vector<double> e_strain, e_damp, e_fric;      ///< per pair energy terms, only while energy is tracked
+  std::vector<std::int64_t> old_ids;                 ///< ball ids by row at the last build
   // the previous build's lists, kept to carry histories over (and reuse their memory)
   PairList old_list;
   std::vector<ContactHistory> old_hist;
   std::vector<std::uint8_t> old_touch;
   std::vector<ContactAux> old_aux;
-  std::vector<KeyedHistory> keyed;   ///< scratch of the keyed carry-over
+  std::vector<KeyedHistory> keyed;  ///< scratch of the keyed carry-over
 
   std::size_t size() const { return list.other.size(); }
   std::size_t touching() const;

@@ -38,12 +38,12 @@ enum class BondKind : std::uint8_t { contact, parallel };
 /// What w:bond / World::add_bond are given.
 struct BondSpec {
   BondKind kind = BondKind::parallel;
-  double kn = 0;  ///< contact bond: N/m; parallel bond: Pa/m (stress per unit normal displacement)
-  double ks = 0;  ///< as kn, for shear
+  double kn = 0;                                                     ///< contact bond: N/m; parallel bond: Pa/m (stress per unit normal displacement)
+  double ks = 0;                                                     ///< as kn, for shear
   double normal_strength = std::numeric_limits<double>::infinity();  ///< contact: N; parallel: Pa (tensile)
   double shear_strength = std::numeric_limits<double>::infinity();   ///< contact: N; parallel: Pa
-  double radius = 1;  ///< parallel bond: disk radius = radius x the smaller ball radius
-  double gap = 0;     ///< the balls must be within this gap of touching, m (0: touching or overlapping)
+  double radius = 1;                                                 ///< parallel bond: disk radius = radius x the smaller ball radius
+  double gap = 0;  ///< the balls must be within this gap of touching, m (0: touching or overlapping)
 };
 
 /// One intact bond. Balls are named by handle slot (stable across neighbour rebuilds and
@@ -54,17 +54,17 @@ struct Bond {
   std::uint32_t gen_a = 0, gen_b = 0;
   BondKind kind = BondKind::parallel;
   std::uint8_t unused[7] = {};  ///< explicit padding: checkpoints and the state hash read every byte
-  double kn = 0, ks = 0;    ///< as given
-  double sn = 0, ss = 0;    ///< strengths, as given
-  double R = 0;             ///< disk radius, m (parallel)
-  double Kn = 0, Ks = 0;    ///< force stiffnesses, N/m: contact kn, ks; parallel kn A, ks A
-  double Kt = 0, Kb = 0;    ///< moment stiffnesses, N m/rad: ks J, kn I (parallel; 0 for contact)
-  double A = 1, I = 0, J = 0;  ///< disk area and moments (contact bond: A = 1, so stress = force)
-  double fn = 0;            ///< normal force on a along n, N (> 0 compression)
-  Vec3 fs = Vec3::Zero();   ///< shear force on a, N
-  double mt = 0;            ///< twisting moment on a about n, N m
-  Vec3 mb = Vec3::Zero();   ///< bending moment on a, N m
-  double sigma = 0, tau = 0;  ///< stresses of the last evaluation (contact bond: forces)
+  double kn = 0, ks = 0;        ///< as given
+  double sn = 0, ss = 0;        ///< strengths, as given
+  double R = 0;                 ///< disk radius, m (parallel)
+  double Kn = 0, Ks = 0;        ///< force stiffnesses, N/m: contact kn, ks; parallel kn A, ks A
+  double Kt = 0, Kb = 0;        ///< moment stiffnesses, N m/rad: ks J, kn I (parallel; 0 for contact)
+  double A = 1, I = 0, J = 0;   ///< disk area and moments (contact bond: A = 1, so stress = force)
+  double fn = 0;                ///< normal force on a along n, N (> 0 compression)
+  Vec3 fs = Vec3::Zero();       ///< shear force on a, N
+  double mt = 0;                ///< twisting moment on a about n, N m
+  Vec3 mb = Vec3::Zero();       ///< bending moment on a, N m
+  double sigma = 0, tau = 0;    ///< stresses of the last evaluation (contact bond: forces)
 
   /// Elastic energy stored in the bond, J.
   double strain() const {
@@ -91,11 +91,11 @@ void init_bond(Bond& b, const BondSpec& s, double ra, double rb);
 
 /// Geometry and kinematics of a bonded pair, from a's side.
 struct BondFrame {
-  Vec3 n;          ///< unit normal, b -> a
-  double ca, cb;   ///< distances from the centres to the contact point, m
-  Vec3 vrel;       ///< v_a - v_b
-  Vec3 wa, wb;     ///< spins
-  double dt;       ///< increment time step (0: re-evaluate without advancing)
+  Vec3 n;         ///< unit normal, b -> a
+  double ca, cb;  ///< distances from the centres to the contact point, m
+  Vec3 vrel;      ///< v_a - v_b
+  Vec3 wa, wb;    ///< spins
+  double dt;      ///< increment time step (0: re-evaluate without advancing)
 };
 
 /// Advance the bond's forces by one increment and evaluate its stresses. Returns true when the

@@ -9,13 +9,13 @@ namespace scree {
 
 /// Geometry and kinematics of one contact, from body i's side (n points from j to i).
 struct ContactFrame {
-  Vec3 n;              ///< unit normal, from j towards i
-  double overlap;      ///< > 0 in contact, m
-  double vn;           ///< normal relative velocity (vi - vj).n, < 0 approaching, m/s
-  Vec3 vt;             ///< tangential relative velocity of the contact point, m/s
-  double r_eff;        ///< effective radius, m
-  double m_eff;        ///< effective mass, kg
-  double dt;           ///< time step, s
+  Vec3 n;          ///< unit normal, from j towards i
+  double overlap;  ///< > 0 in contact, m
+  double vn;       ///< normal relative velocity (vi - vj).n, < 0 approaching, m/s
+  Vec3 vt;         ///< tangential relative velocity of the contact point, m/s
+  double r_eff;    ///< effective radius, m
+  double m_eff;    ///< effective mass, kg
+  double dt;       ///< time step, s
 };
 
 /// Per-contact history, kept between steps and reset on separation.

@@ -15,8 +15,8 @@ namespace scree {
 [[gnu::always_inline]] inline ContactResult hertz_mindlin_force(const ContactFrame& f, const PairParams& p, ContactHistory& h) {
   ContactResult r;
   const double a = std::sqrt(f.r_eff * f.overlap);  // contact radius
-  const double sn = 2.0 * p.e_star * a;              // normal tangent stiffness dF/dd
-  const double kt = 8.0 * p.g_star * a;              // Mindlin no-slip tangential stiffness
+  const double sn = 2.0 * p.e_star * a;             // normal tangent stiffness dF/dd
+  const double kt = 8.0 * p.g_star * a;             // Mindlin no-slip tangential stiffness
   const double fn_spring = 2.0 / 3.0 * sn * f.overlap;
   const double damp = -2.0 * std::sqrt(5.0 / 6.0) * p.beta;  // >= 0
   const double gn = damp * std::sqrt(sn * f.m_eff);

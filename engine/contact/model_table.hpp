@@ -31,24 +31,84 @@ template <ContactResult (*F)(const ContactFrame&, const PairParams&, ContactHist
 // ---- the w:contact parameters, in documentation order (also their order in a checkpoint: a
 // change here needs a new io::kCheckpointVersion)
 
-inline constexpr ContactParam kKn{"kn", "N/m", ParamKind::number, 0, kInf, true, false, "normal contact stiffness",
-                                  &ContactSpec::kn, nullptr, nullptr, nullptr, {},
-                                  [](const ContactSpec& s, PairParams& p) { if (s.kn) p.kn = *s.kn; }};
-inline constexpr ContactParam kKs{"ks", "N/m", ParamKind::number, 0, kInf, true, false, "shear contact stiffness",
-                                  &ContactSpec::ks, nullptr, nullptr, nullptr, {},
-                                  [](const ContactSpec& s, PairParams& p) { if (s.ks) p.ks = *s.ks; }};
-inline constexpr ContactParam kFriction{"friction", "", ParamKind::number, 0, kInf, false, false, "Coulomb friction coefficient",
-                                        &ContactSpec::friction, nullptr, nullptr, nullptr, {},
-                                        [](const ContactSpec& s, PairParams& p) { if (s.friction) p.mu = *s.friction; }};
-inline constexpr ContactParam kDamping{"damping", "", ParamKind::ratios, 0, 1, false, false,
+inline constexpr ContactParam kKn{"kn",
+                                  "N/m",
+                                  ParamKind::number,
+                                  0,
+                                  kInf,
+                                  true,
+                                  false,
+                                  "normal contact stiffness",
+                                  &ContactSpec::kn,
+                                  nullptr,
+                                  nullptr,
+                                  nullptr,
+                                  {},
+                                  [](const ContactSpec& s, PairParams& p) {
+                                    if (s.kn) p.kn = *s.kn;
+                                  }};
+inline constexpr ContactParam kKs{"ks",
+                                  "N/m",
+                                  ParamKind::number,
+                                  0,
+                                  kInf,
+                                  true,
+                                  false,
+                                  "shear contact stiffness",
+                                  &ContactSpec::ks,
+                                  nullptr,
+                                  nullptr,
+                                  nullptr,
+                                  {},
+                                  [](const ContactSpec& s, PairParams& p) {
+                                    if (s.ks) p.ks = *s.ks;
+                                  }};
+inline constexpr ContactParam kFriction{"friction",
+                                        "",
+                                        ParamKind::number,
+                                        0,
+                                        kInf,
+                                        false,
+                                        false,
+                                        "Coulomb friction coefficient",
+                                        &ContactSpec::friction,
+                                        nullptr,
+                                        nullptr,
+                                        nullptr,
+                                        {},
+                                        [](const ContactSpec& s, PairParams& p) {
+                                          if (s.friction) p.mu = *s.friction;
+                                        }};
+inline constexpr ContactParam kDamping{"damping",
+                                       "",
+                                       ParamKind::ratios,
+                                       0,
+                                       1,
+                                       false,
+                                       false,
                                        "{ viscous = zeta } or { viscous = { normal = zeta_n, shear = zeta_s } }: critical-damping ratios",
-                                       nullptr, &ContactSpec::damping_normal, &ContactSpec::damping_shear, nullptr, {},
+                                       nullptr,
+                                       &ContactSpec::damping_normal,
+                                       &ContactSpec::damping_shear,
+                                       nullptr,
+                                       {},
                                        [](const ContactSpec& s, PairParams& p) {
                                          p.zeta_n = s.damping_normal;
                                          p.zeta_s = s.damping_shear;
                                        }};
-inline constexpr ContactParam kRestitution{"restitution", "", ParamKind::number, 0, 1, true, false, "coefficient of restitution",
-                                           &ContactSpec::restitution, nullptr, nullptr, nullptr, {},
+inline constexpr ContactParam kRestitution{"restitution",
+                                           "",
+                                           ParamKind::number,
+                                           0,
+                                           1,
+                                           true,
+                                           false,
+                                           "coefficient of restitution",
+                                           &ContactSpec::restitution,
+                                           nullptr,
+                                           nullptr,
+                                           nullptr,
+                                           {},
                                            [](const ContactSpec& s, PairParams& p) {
                                              if (s.restitution) p.wb_ratio = 1.0 / (*s.restitution * *s.restitution);
                                              if (s.restitution && *s.restitution < 1) {
@@ -56,23 +116,70 @@ inline constexpr ContactParam kRestitution{"restitution", "", ParamKind::number,
                                                p.beta = le / std::sqrt(le * le + kPi * kPi);
                                              }
                                            }};
-inline constexpr ContactParam kRolling{"rolling", "", ParamKind::number, 0, kInf, false, false,
+inline constexpr ContactParam kRolling{"rolling",
+                                       "",
+                                       ParamKind::number,
+                                       0,
+                                       kInf,
+                                       false,
+                                       false,
                                        "rolling-resistance coefficient mu_r: a constant torque mu_r R* |Fn| against rolling",
-                                       nullptr, &ContactSpec::rolling, nullptr, nullptr, {},
+                                       nullptr,
+                                       &ContactSpec::rolling,
+                                       nullptr,
+                                       nullptr,
+                                       {},
                                        [](const ContactSpec& s, PairParams& p) { p.mu_roll = s.rolling; }};
-inline constexpr ContactParam kUnloadGrowth{"unload_growth", "1/m", ParamKind::number, 0, kInf, true, false, "mode 2: S in k2 = k1 + S Fmax",
-                                            &ContactSpec::unload_growth, nullptr, nullptr, nullptr, {},
-                                            [](const ContactSpec& s, PairParams& p) { if (s.unload_growth) p.wb_growth = *s.unload_growth; }};
-inline constexpr ContactParam kGamma{"gamma", "", ParamKind::number, 0, 1, false, false,
+inline constexpr ContactParam kUnloadGrowth{"unload_growth",
+                                            "1/m",
+                                            ParamKind::number,
+                                            0,
+                                            kInf,
+                                            true,
+                                            false,
+                                            "mode 2: S in k2 = k1 + S Fmax",
+                                            &ContactSpec::unload_growth,
+                                            nullptr,
+                                            nullptr,
+                                            nullptr,
+                                            {},
+                                            [](const ContactSpec& s, PairParams& p) {
+                                              if (s.unload_growth) p.wb_growth = *s.unload_growth;
+                                            }};
+inline constexpr ContactParam kGamma{"gamma",
+                                     "",
+                                     ParamKind::number,
+                                     0,
+                                     1,
+                                     false,
+                                     false,
                                      "exponent of the tangential stiffness law, thesis eq. 2.3.13",
-                                     &ContactSpec::gamma, nullptr, nullptr, nullptr, {},
-                                     [](const ContactSpec& s, PairParams& p) { if (s.gamma) p.wb_gamma = *s.gamma; }};
-inline constexpr ContactParam kTermination{"termination", "", ParamKind::choice, 0, 0, false, false,
-                                           "\"overlap\" (default) or \"force\": a dashpot contact ends at zero overlap, or at zero normal force (clipped)",
-                                           nullptr, nullptr, nullptr, &ContactSpec::end_at_zero_force, {"overlap", "force"},
-                                           [](const ContactSpec& s, PairParams& p) { p.clip_normal = s.end_at_zero_force; }};
+                                     &ContactSpec::gamma,
+                                     nullptr,
+                                     nullptr,
+                                     nullptr,
+                                     {},
+                                     [](const ContactSpec& s, PairParams& p) {
+                                       if (s.gamma) p.wb_gamma = *s.gamma;
+                                     }};
+inline constexpr ContactParam kTermination{
+    "termination",
+    "",
+    ParamKind::choice,
+    0,
+    0,
+    false,
+    false,
+    "\"overlap\" (default) or \"force\": a dashpot contact ends at zero overlap, or at zero normal force (clipped)",
+    nullptr,
+    nullptr,
+    nullptr,
+    &ContactSpec::end_at_zero_force,
+    {"overlap", "force"},
+    [](const ContactSpec& s, PairParams& p) { p.clip_normal = s.end_at_zero_force; }};
 
-inline constexpr const ContactParam* kParams[] = {&kKn, &kKs, &kFriction, &kDamping, &kRestitution, &kRolling, &kUnloadGrowth, &kGamma, &kTermination};
+inline constexpr const ContactParam* kParams[] = {&kKn,      &kKs,           &kFriction, &kDamping,    &kRestitution,
+                                                  &kRolling, &kUnloadGrowth, &kGamma,    &kTermination};
 
 // ---- material properties, with their checks
 

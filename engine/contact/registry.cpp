@@ -93,8 +93,10 @@ void apply_contact_param(ContactSpec& s, std::string_view key, double value) {
   }
   const ContactParam& c = param_of(key, ParamKind::number);
   check_range(c, c.key, value);
-  if (c.opt) s.*c.opt = value;
-  else s.*c.value = value;
+  if (c.opt)
+    s.*c.opt = value;
+  else
+    s.*c.value = value;
 }
 
 void apply_contact_param(ContactSpec& s, std::string_view key, RatioPart part, double value) {
@@ -106,8 +108,8 @@ void apply_contact_param(ContactSpec& s, std::string_view key, RatioPart part, d
 void apply_contact_param(ContactSpec& s, std::string_view key, std::string_view value) {
   const ContactParam& c = param_of(key, ParamKind::choice);
   if (value != c.choices[0] && value != c.choices[1])
-    throw Error("contact: " + std::string(c.key) + " must be \"" + std::string(c.choices[0]) + "\" or \"" + std::string(c.choices[1]) +
-                "\" (got \"" + std::string(value) + "\")");
+    throw Error("contact: " + std::string(c.key) + " must be \"" + std::string(c.choices[0]) + "\" or \"" + std::string(c.choices[1]) + "\" (got \"" +
+                std::string(value) + "\")");
   s.*c.flag = value == c.choices[1];
 }
 
@@ -167,8 +169,10 @@ std::string contact_spec_text(const ContactSpec& s) {
   for (const ContactParam* p : contact_params()) {
     const std::string k(p->key);
     if (p->opt && s.*p->opt) t += " " + k + "=" + exact_text(*(s.*p->opt));
-    if (p->value && p->value2) t += " " + k + "_normal=" + exact_text(s.*p->value) + " " + k + "_shear=" + exact_text(s.*p->value2);
-    else if (p->value) t += " " + k + "=" + exact_text(s.*p->value);
+    if (p->value && p->value2)
+      t += " " + k + "_normal=" + exact_text(s.*p->value) + " " + k + "_shear=" + exact_text(s.*p->value2);
+    else if (p->value)
+      t += " " + k + "=" + exact_text(s.*p->value);
     if (p->flag) t += " " + k + "=" + std::string(p->choices[s.*p->flag ? 1 : 0]);
   }
   return t;

@@ -68,10 +68,10 @@ struct ContactModelInfo {
   std::string_view doc;
   /// The force on body i. `aux` is the contact's ContactAux when `needs_aux`, else nullptr.
   ContactResult (*force)(const ContactFrame& f, const PairParams& p, ContactHistory& h, ContactAux* aux);
-  std::span<const ParamSpec> params;      ///< what w:contact may give, in documentation order
-  bool needs_aux;                         ///< keeps a ContactAux per contact besides its ContactHistory
-  std::span<const MaterialInput> reads;   ///< the material properties it reads
-  bool needs_stiffness;                   ///< the pair must have kn > 0 and ks > 0 (from its materials or w:contact)
+  std::span<const ParamSpec> params;     ///< what w:contact may give, in documentation order
+  bool needs_aux;                        ///< keeps a ContactAux per contact besides its ContactHistory
+  std::span<const MaterialInput> reads;  ///< the material properties it reads
+  bool needs_stiffness;                  ///< the pair must have kn > 0 and ks > 0 (from its materials or w:contact)
   /// Critical step, spring rule sqrt(m/kn): nullptr, or how much stiffer than kn the normal
   /// spring can get, as sqrt(k_max/kn); the step is divided by it.
   double (*stiffening)(const PairParams& p);

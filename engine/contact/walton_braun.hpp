@@ -19,9 +19,7 @@
 namespace scree {
 
 /// Unloading stiffness of a Walton-Braun pair after a largest overlap dmax.
-inline double walton_braun_k2(const PairParams& p, double dmax) {
-  return p.wb_growth > 0 ? p.kn + p.wb_growth * p.kn * dmax : p.kn * p.wb_ratio;
-}
+inline double walton_braun_k2(const PairParams& p, double dmax) { return p.wb_growth > 0 ? p.kn + p.wb_growth * p.kn * dmax : p.kn * p.wb_ratio; }
 
 /// The Walton-Braun tangential spring: the stored force `fs` (in the contact plane) after the
 /// displacement increment `ds`, with Coulomb limit `limit`; `turn` is F' (signed along fs).
@@ -33,14 +31,16 @@ inline double walton_braun_tangential(Vec3& fs, const Vec3& ds, double ks0, doub
   const double t = fs.norm();
   if (gamma > 0) {
     const double along = t > 0 ? inc.dot(fs) / t : inc.norm();
-    const double sigma = along >= 0 ? 1.0 : -1.0;  // +1: the force grows
+    const double sigma = along >= 0 ? 1.0 : -1.0;                   // +1: the force grows
     const double was = t > turn ? 1.0 : (t < turn ? -1.0 : sigma);  // the branch it was on
-    if (was != sigma) turn = t;  // a reversal: F' = the force now
-    const double room = limit - sigma * turn;  // mu Fn - F' (growing) or mu Fn + F' (after a reversal)
+    if (was != sigma) turn = t;                                     // a reversal: F' = the force now
+    const double room = limit - sigma * turn;                       // mu Fn - F' (growing) or mu Fn + F' (after a reversal)
     const double frac = room > 0 ? sigma * (t - turn) / room : 1.0;
     // (1 - frac)^gamma; cbrt for the default gamma = 1/3 costs a third of pow
-    if (frac >= 1) ratio = 0;
-    else if (frac > 0) ratio = gamma == 1.0 / 3.0 ? std::cbrt(1 - frac) : std::pow(1 - frac, gamma);
+    if (frac >= 1)
+      ratio = 0;
+    else if (frac > 0)
+      ratio = gamma == 1.0 / 3.0 ? std::cbrt(1 - frac) : std::pow(1 - frac, gamma);
   }
   fs += ratio * inc;
   const double mag = fs.norm();

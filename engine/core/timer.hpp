@@ -32,8 +32,8 @@ enum class Phase {
 
 /// Human-readable phase names, indexed by Phase.
 inline constexpr std::array<std::string_view, static_cast<int>(Phase::count)> kPhaseNames = {
-    "edits",      "move_walls", "integrate_positions", "place_members",        "neighbors", "pair_forces", "wall_forces",
-    "mesh_forces", "bonds",     "loads",               "local_damping",        "integrate_velocities", "checks", "callbacks"};
+    "edits", "move_walls", "integrate_positions", "place_members",        "neighbors", "pair_forces", "wall_forces", "mesh_forces",
+    "bonds", "loads",      "local_damping",       "integrate_velocities", "checks",    "callbacks"};
 
 /// Accumulated ticks per phase, and the calibration that turns them into seconds.
 struct PhaseTimes {

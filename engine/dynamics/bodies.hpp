@@ -39,25 +39,25 @@ struct Cable {
   double damping = 0;               ///< dashpot coefficient c = 2 zeta sqrt(k m_body), N s/m (0: the thesis's spring)
   double rest = 0;                  ///< unstretched length now, m
   // state after the last force evaluation
-  Vec3 hitch = Vec3::Zero();        ///< hitch point, world
-  double length = 0;                ///< |anchor - hitch|, m
-  double tension = 0;               ///< N, >= 0
-  Vec3 force = Vec3::Zero();        ///< on the body, N
-  double work = 0;                  ///< work done on the body so far, J
+  Vec3 hitch = Vec3::Zero();  ///< hitch point, world
+  double length = 0;          ///< |anchor - hitch|, m
+  double tension = 0;         ///< N, >= 0
+  Vec3 force = Vec3::Zero();  ///< on the body, N
+  double work = 0;            ///< work done on the body so far, J
   std::int64_t id = 0;
 };
 
 /// A closed mesh that counts the balls inside it (thesis §3.3), moving with its body.
 struct Measure {
-  std::int32_t mesh = -1;           ///< index into the world's meshes
+  std::int32_t mesh = -1;  ///< index into the world's meshes
   std::shared_ptr<const InsideTest> inside;
-  double volume = 0;                ///< of the closed mesh, m^3
+  double volume = 0;  ///< of the closed mesh, m^3
   // last evaluation
   std::int64_t step = -1;
   std::size_t count = 0;
-  double mass = 0;                  ///< kg
-  double ball_volume = 0;           ///< m^3 of the balls inside (by centre)
-  double seconds = 0;               ///< wall time of the last evaluation, s (a timing: not saved, not hashed)
+  double mass = 0;         ///< kg
+  double ball_volume = 0;  ///< m^3 of the balls inside (by centre)
+  double seconds = 0;      ///< wall time of the last evaluation, s (a timing: not saved, not hashed)
 };
 
 /// Every mesh wall (fixed, prescribed or a body's), the bodies, their cables and the measures.

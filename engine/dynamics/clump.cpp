@@ -77,8 +77,7 @@ Moments column_moments(const std::vector<std::array<double, 4>>& sp, int n, cons
 UnionProperties union_properties(const std::vector<std::array<double, 4>>& sp, int columns) {
   if (sp.empty()) throw Error("clump template: it has no spheres");
   for (std::size_t i = 0; i < sp.size(); ++i) {
-    if (!(sp[i][3] > 0) || !std::isfinite(sp[i][3]))
-      throw Error(strf("clump template: sphere %zu has radius %g (must be > 0)", i + 1, sp[i][3]));
+    if (!(sp[i][3] > 0) || !std::isfinite(sp[i][3])) throw Error(strf("clump template: sphere %zu has radius %g (must be > 0)", i + 1, sp[i][3]));
     for (int c = 0; c < 3; ++c)
       if (!std::isfinite(sp[i][static_cast<std::size_t>(c)])) throw Error(strf("clump template: sphere %zu has a non-finite centre", i + 1));
   }

@@ -24,7 +24,7 @@ struct Clump {
   std::vector<std::int32_t> slots;  ///< member ball slots (stable across reorders)
   std::vector<Vec3> local;          ///< member centres relative to the centroid, template frame
   std::int64_t id = 0;
-  Vec3 unbalanced = Vec3::Zero();   ///< resultant of contacts and weight in the last step (no damping), N
+  Vec3 unbalanced = Vec3::Zero();                ///< resultant of contacts and weight in the last step (no damping), N
   bool alive() const { return !slots.empty(); }  ///< false once deleted
 };
 

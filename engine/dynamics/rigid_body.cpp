@@ -25,8 +25,8 @@ PrincipalAxes principal_axes(const Mat3& inertia, const char* what) {
     int r = 0, c = 1;
     (inertia - inertia.transpose()).cwiseAbs().maxCoeff(&r, &c);
     if (r > c) std::swap(r, c);  // name the upper entry first
-    throw Error(strf("%s: the inertia tensor is not symmetric: entry (%d,%d) = %g but (%d,%d) = %g", what, r + 1, c + 1, inertia(r, c), c + 1,
-                     r + 1, inertia(c, r)));
+    throw Error(strf("%s: the inertia tensor is not symmetric: entry (%d,%d) = %g but (%d,%d) = %g", what, r + 1, c + 1, inertia(r, c), c + 1, r + 1,
+                     inertia(c, r)));
   }
   Eigen::SelfAdjointEigenSolver<Mat3> es(0.5 * (inertia + inertia.transpose()));
   const Vec3 ev = es.eigenvalues();
@@ -83,9 +83,7 @@ void RigidBody::lock_velocities() {
 }
 
 // Euler's equations in principal axes (thesis eq. 3.1.4): I dw/dt = M - w x (I w)
-Vec3 RigidBody::euler_rhs(const Vec3& w, const Vec3& m_body) const {
-  return (m_body - w.cross(moments_.cwiseProduct(w))).cwiseQuotient(moments_);
-}
+Vec3 RigidBody::euler_rhs(const Vec3& w, const Vec3& m_body) const { return (m_body - w.cross(moments_.cwiseProduct(w))).cwiseQuotient(moments_); }
 
 void RigidBody::first_half(double dt, const Vec3& gravity) {
   const double h = 0.5 * dt;

@@ -31,8 +31,8 @@ struct Locks {
 
 /// The result of diagonalising an inertia tensor.
 struct PrincipalAxes {
-  Vec3 moments = Vec3::Zero();  ///< principal moments, ascending, kg m^2
-  Quat axes = Quat::Identity(); ///< principal frame -> the frame the tensor was given in
+  Vec3 moments = Vec3::Zero();   ///< principal moments, ascending, kg m^2
+  Quat axes = Quat::Identity();  ///< principal frame -> the frame the tensor was given in
 };
 
 /// An orientation drawn uniformly over all rotations (Shoemake's method), from `rng`.
@@ -99,8 +99,8 @@ class RigidBody {
   Vec3 moments_ = Vec3::Ones();
   Quat axes_ = Quat::Identity();  // principal -> reference
   Vec3 pos_ = Vec3::Zero(), vel_ = Vec3::Zero();
-  Quat q_ = Quat::Identity();     // principal -> world
-  Vec3 omega_ = Vec3::Zero();     // principal frame
+  Quat q_ = Quat::Identity();  // principal -> world
+  Vec3 omega_ = Vec3::Zero();  // principal frame
   Vec3 force_ = Vec3::Zero(), torque_ = Vec3::Zero();
   Locks locks_;
   std::uint8_t unused_[2] = {};  // explicit padding: checkpoints and the state hash read every byte

@@ -25,8 +25,8 @@ inline constexpr std::array<const char*, 6> kBoxFaces = {"x-", "x+", "y-", "y+",
 /// Arguments of w:box{...}.
 struct BoxSpec {
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< corners, m
-  std::int32_t material = 0;                   ///< the planes' material (0: rigid)
-  std::array<bool, 6> open{};                  ///< faces left out, in kBoxFaces order
+  std::int32_t material = 0;                  ///< the planes' material (0: rigid)
+  std::array<bool, 6> open{};                 ///< faces left out, in kBoxFaces order
 };
 
 /// The planes bounding a box, normals pointing into it, less its open faces; returns their

@@ -56,10 +56,8 @@ GenerateSpec checked_spec(const World& w, const GenerateSpec& spec_in) {
     s.rmin = 0.5 * s.psd->dmin();
     s.rmax = 0.5 * s.psd->dmax();
   }
-  if (!(s.rmin > 0) || s.rmax < s.rmin)
-    throw Error(strf("generate: radius range must satisfy 0 < min <= max (got %g, %g)", s.rmin, s.rmax));
-  if (2 * s.rmax > ext.minCoeff())
-    throw Error(strf("generate: balls of radius %g do not fit in a region %g wide", s.rmax, ext.minCoeff()));
+  if (!(s.rmin > 0) || s.rmax < s.rmin) throw Error(strf("generate: radius range must satisfy 0 < min <= max (got %g, %g)", s.rmin, s.rmax));
+  if (2 * s.rmax > ext.minCoeff()) throw Error(strf("generate: balls of radius %g do not fit in a region %g wide", s.rmax, ext.minCoeff()));
   if (s.material <= 0 || s.material >= w.materials().size()) throw Error("generate: unknown material");
   if (!s.shapes.empty()) {
     if (s.count < 0) throw Error("generate: shapes need count = N (porosity counts balls, not clumps)");
@@ -189,10 +187,11 @@ GenerateResult generate_balls(World& w, const GenerateSpec& spec_in) {
       }
     }
     if (!ok) {
-      throw Error(strf("generate: the region is too small: placed %zu of %zu balls without overlap in %lld attempts "
-                       "(porosity reached %.3f). Random placement jams near porosity 0.62: enlarge the region, ask for fewer "
-                       "balls or a higher porosity, and let a loose bed settle under gravity for a denser one",
-                       placed.size(), radii.size(), static_cast<long long>(out.attempts), 1 - solid / vol_region));
+      throw Error(
+          strf("generate: the region is too small: placed %zu of %zu balls without overlap in %lld attempts "
+               "(porosity reached %.3f). Random placement jams near porosity 0.62: enlarge the region, ask for fewer "
+               "balls or a higher porosity, and let a loose bed settle under gravity for a denser one",
+               placed.size(), radii.size(), static_cast<long long>(out.attempts), 1 - solid / vol_region));
     }
   }
   report_psd(s, placed, out);

@@ -14,8 +14,7 @@ SieveDistribution::SieveDistribution(std::vector<std::pair<double, double>> p, b
     const auto [d, f] = pts_[k];
     if (!(d > 0) || !std::isfinite(d)) throw Error(strf("psd: point %zu has size %g (must be > 0)", k + 1, d));
     if (!(f >= 0 && f <= 1)) throw Error(strf("psd: point %zu has passing fraction %g (must be in [0, 1])", k + 1, f));
-    if (k > 0 && !(d > pts_[k - 1].first))
-      throw Error(strf("psd: sizes must increase: point %zu (%g) follows %g", k + 1, d, pts_[k - 1].first));
+    if (k > 0 && !(d > pts_[k - 1].first)) throw Error(strf("psd: sizes must increase: point %zu (%g) follows %g", k + 1, d, pts_[k - 1].first));
     if (k > 0 && f < pts_[k - 1].second)
       throw Error(strf("psd: passing fractions must not decrease: point %zu (%g) follows %g", k + 1, f, pts_[k - 1].second));
   }
@@ -31,8 +30,8 @@ SieveDistribution::SieveDistribution(std::vector<std::pair<double, double>> p, b
     }
   }
   if (pts_.front().second > 0)
-    log_line(LogLevel::info, strf("psd: %.3g of the material passes the smallest size %g; it is drawn at that size", pts_.front().second,
-                                  pts_.front().first));
+    log_line(LogLevel::info,
+             strf("psd: %.3g of the material passes the smallest size %g; it is drawn at that size", pts_.front().second, pts_.front().first));
 }
 
 double SieveDistribution::passing(double d) const {

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cerrno>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -62,8 +62,7 @@ TriangleSoup parse_binary(const std::string& path, const std::string& d, std::ui
     float f[9];
     std::memcpy(f, rec + 12, sizeof f);  // skip the stored normal: it is recomputed
     for (int k = 0; k < 3; ++k)
-      soup[i][static_cast<std::size_t>(k)] =
-          scaled({f[3 * k], f[3 * k + 1], f[3 * k + 2]}, scale, strf("%s: triangle %u", path.c_str(), i + 1));
+      soup[i][static_cast<std::size_t>(k)] = scaled({f[3 * k], f[3 * k + 1], f[3 * k + 2]}, scale, strf("%s: triangle %u", path.c_str(), i + 1));
   }
   return soup;
 }
@@ -151,8 +150,7 @@ TriangleSoup read_stl(const std::string& path, double scale) {
     throw Error(strf("%s: not an STL file (%zu bytes: too short for a binary STL and no ASCII 'solid ... facet')", path.c_str(), d.size()));
   } else {
     const std::size_t holds = (d.size() - 84) / 50;
-    if (expect > d.size())
-      throw Error(strf("%s: truncated: header says %u triangles, file holds %zu", path.c_str(), n, holds));
+    if (expect > d.size()) throw Error(strf("%s: truncated: header says %u triangles, file holds %zu", path.c_str(), n, holds));
     throw Error(strf("%s: binary STL header says %u triangles (%llu bytes) but the file has %zu bytes", path.c_str(), n,
                      static_cast<unsigned long long>(expect), d.size()));
   }
@@ -194,13 +192,12 @@ TriangleSoup icosphere_soup(double r, int subdivisions) {
   if (!(r > 0) || !std::isfinite(r)) throw Error(strf("icosphere: radius must be positive (got %g)", r));
   if (subdivisions < 0 || subdivisions > 8) throw Error(strf("icosphere: subdivisions must be 0..8 (got %d)", subdivisions));
   const double g = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec3> v = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0}, {0, -1, g}, {0, 1, g},
-                         {0, -1, -g}, {0, 1, -g}, {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+  std::vector<Vec3> v = {{-1, g, 0},  {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
+                         {0, -1, -g}, {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
   for (Vec3& p : v) p.normalize();
-  std::vector<std::array<std::int32_t, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                                {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                                {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                                {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  std::vector<std::array<std::int32_t, 3>> f = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                                {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                                                {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (auto& t : f)
     if ((v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]).dot(v[t[0]]) < 0) std::swap(t[1], t[2]);
   for (int s = 0; s < subdivisions; ++s) {
@@ -298,8 +295,7 @@ TriMesh make_mesh(const TriangleSoup& soup, double weld) {
     remap.resize(welded.size(), -1);
     const Vec3 &a = welded[static_cast<std::size_t>(idx[0])], &b = welded[static_cast<std::size_t>(idx[1])],
                &c = welded[static_cast<std::size_t>(idx[2])];
-    if (idx[0] == idx[1] || idx[1] == idx[2] || idx[2] == idx[0] || !(0.5 * (b - a).cross(c - a).norm() >= min_area) ||
-        diag == 0) {
+    if (idx[0] == idx[1] || idx[1] == idx[2] || idx[2] == idx[0] || !(0.5 * (b - a).cross(c - a).norm() >= min_area) || diag == 0) {
       ++m.dropped_degenerate;
       continue;
     }
@@ -480,7 +476,8 @@ TriangleGrid::TriangleGrid(const TriMesh& m, double cell) {
     for (std::int32_t z = first_[t][2]; z <= last[t][2]; ++z)
       for (std::int32_t y = first_[t][1]; y <= last[t][1]; ++y)
         for (std::int32_t x = first_[t][0]; x <= last[t][0]; ++x)
-          fn(static_cast<std::size_t>(x) + static_cast<std::size_t>(dims_[0]) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(z)));
+          fn(static_cast<std::size_t>(x) +
+             static_cast<std::size_t>(dims_[0]) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(z)));
   };
   for (std::size_t t = 0; t < n; ++t) each_cell(t, [&](std::size_t c) { ++start_[c + 1]; });
   for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
@@ -509,15 +506,16 @@ void TriangleGrid::query(const Vec3& c, double r, std::vector<std::int32_t>& out
   for (std::int32_t z = i0[2]; z <= i1[2]; ++z)
     for (std::int32_t y = i0[1]; y <= i1[1]; ++y)
       for (std::int32_t x = i0[0]; x <= i1[0]; ++x) {
-        const std::size_t cell = static_cast<std::size_t>(x) + static_cast<std::size_t>(dims_[0]) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(z));
+        const std::size_t cell =
+            static_cast<std::size_t>(x) +
+            static_cast<std::size_t>(dims_[0]) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(z));
         for (std::int32_t k = start_[cell]; k < start_[cell + 1]; ++k) {
           const auto t = static_cast<std::size_t>(items_[static_cast<std::size_t>(k)]);
           // a triangle spans several cells: report it only from the first cell the query and
           // the triangle share
           const auto& f = first_[t];
           if (std::max(f[0], i0[0]) != x || std::max(f[1], i0[1]) != y || std::max(f[2], i0[2]) != z) continue;
-          if ((qhi.array() >= box_lo_[t].array()).all() && (qlo.array() <= box_hi_[t].array()).all())
-            out.push_back(static_cast<std::int32_t>(t));
+          if ((qhi.array() >= box_lo_[t].array()).all() && (qlo.array() <= box_hi_[t].array()).all()) out.push_back(static_cast<std::int32_t>(t));
         }
       }
 }
@@ -605,8 +603,7 @@ InsideTest::InsideTest(const TriMesh& m) {
     throw Error(m.nonmanifold_edges > 0
                     ? strf("open mesh: %zu open edges (%s), %zu non-manifold edges", m.open_edges, open_edge_list(m, 4).c_str(), m.nonmanifold_edges)
                     : strf("open mesh: %zu open edges (%s)", m.open_edges, open_edge_list(m, 4).c_str()));
-  if (m.nonmanifold_edges > 0)
-    throw Error(strf("non-manifold mesh: %zu edges are shared by more than two triangles", m.nonmanifold_edges));
+  if (m.nonmanifold_edges > 0) throw Error(strf("non-manifold mesh: %zu edges are shared by more than two triangles", m.nonmanifold_edges));
   if (m.tris.empty()) throw Error("inside test: mesh has no triangles");
   winding_ = m.inconsistent_edges == 0;
   lo_ = Vec3::Constant(kInf);
@@ -687,12 +684,11 @@ MassProperties mass_properties(const TriMesh& m) {
   if (!m.closed())
     throw Error(strf("mass properties need a closed mesh (%zu open edges, %zu non-manifold edges)", m.open_edges, m.nonmanifold_edges));
   if (m.inconsistent_edges > 0)
-    throw Error(strf("mass properties: %zu edges join triangles of opposite orientation; make all triangles face outwards",
-                     m.inconsistent_edges));
+    throw Error(strf("mass properties: %zu edges join triangles of opposite orientation; make all triangles face outwards", m.inconsistent_edges));
   // signed tetrahedra from a point near the mesh (less cancellation than the origin)
   const Vec3 o = (m.lo + m.hi) / 2;
-  double vol6 = 0;        // 6 x volume
-  Vec3 mom24 = Vec3::Zero();  // 24 x first moment
+  double vol6 = 0;             // 6 x volume
+  Vec3 mom24 = Vec3::Zero();   // 24 x first moment
   Mat3 cov120 = Mat3::Zero();  // 120 x integral of x x^T
   for (const auto& t : m.tris) {
     Mat3 a;

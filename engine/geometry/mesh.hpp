@@ -14,18 +14,18 @@ namespace scree {
 
 /// An indexed triangle mesh with its topology.
 struct TriMesh {
-  std::vector<Vec3> verts;                       ///< vertex positions, m (after scaling)
-  std::vector<std::array<std::int32_t, 3>> tris; ///< vertex indices, counter-clockwise seen from outside
+  std::vector<Vec3> verts;                        ///< vertex positions, m (after scaling)
+  std::vector<std::array<std::int32_t, 3>> tris;  ///< vertex indices, counter-clockwise seen from outside
   // filled by make_mesh():
-  std::vector<Vec3> normals;                          ///< unit face normals (right-hand rule)
-  std::vector<std::array<std::int32_t, 2>> edges;     ///< unique edges as vertex pairs, first < second
-  std::vector<std::array<std::int32_t, 3>> tri_edges; ///< per triangle: edge ids of (v0v1, v1v2, v2v0)
-  std::vector<std::int32_t> edge_tris;                ///< per edge: number of triangles using it
-  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();          ///< bounding box
-  std::size_t dropped_degenerate = 0;                 ///< triangles dropped for (near) zero area
-  std::size_t open_edges = 0;                         ///< edges used by one triangle only
-  std::size_t nonmanifold_edges = 0;                  ///< edges used by more than two triangles
-  std::size_t inconsistent_edges = 0;                 ///< edges two neighbours traverse in the same direction
+  std::vector<Vec3> normals;                           ///< unit face normals (right-hand rule)
+  std::vector<std::array<std::int32_t, 2>> edges;      ///< unique edges as vertex pairs, first < second
+  std::vector<std::array<std::int32_t, 3>> tri_edges;  ///< per triangle: edge ids of (v0v1, v1v2, v2v0)
+  std::vector<std::int32_t> edge_tris;                 ///< per edge: number of triangles using it
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();           ///< bounding box
+  std::size_t dropped_degenerate = 0;                  ///< triangles dropped for (near) zero area
+  std::size_t open_edges = 0;                          ///< edges used by one triangle only
+  std::size_t nonmanifold_edges = 0;                   ///< edges used by more than two triangles
+  std::size_t inconsistent_edges = 0;                  ///< edges two neighbours traverse in the same direction
 
   bool closed() const { return open_edges == 0 && nonmanifold_edges == 0; }
 };
@@ -58,9 +58,9 @@ enum class Feature : std::uint8_t { Face, Edge, Vertex };
 /// The closest point of a mesh triangle to a query point.
 struct ClosestPoint {
   Vec3 point = Vec3::Zero();
-  double dist2 = kInf;              ///< squared distance to the query point
+  double dist2 = kInf;  ///< squared distance to the query point
   Feature feature = Feature::Face;
-  std::int32_t index = -1;          ///< face: triangle index; edge: edge id; vertex: vertex index
+  std::int32_t index = -1;  ///< face: triangle index; edge: edge id; vertex: vertex index
 };
 
 /// Closest point on triangle `t` of `m` to `p`, with the global id of the feature it lies on.
@@ -83,9 +83,9 @@ class TriangleGrid {
   Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
   double cell_ = 1;
   std::array<std::int32_t, 3> dims_{0, 0, 0};
-  std::vector<std::int32_t> start_, items_;     // CSR: cell -> triangles
-  std::vector<Vec3> box_lo_, box_hi_;           // per triangle bounding box
-  std::vector<std::array<std::int32_t, 3>> first_; // per triangle: its lowest cell, to drop duplicates
+  std::vector<std::int32_t> start_, items_;         // CSR: cell -> triangles
+  std::vector<Vec3> box_lo_, box_hi_;               // per triangle bounding box
+  std::vector<std::array<std::int32_t, 3>> first_;  // per triangle: its lowest cell, to drop duplicates
 };
 
 /// Point-in-mesh for a closed mesh (thesis §3.3, made robust): counts the triangles a ray along
@@ -121,9 +121,9 @@ class InsideTest {
 
 /// Volume, centroid and inertia of the solid a closed, outward-oriented mesh bounds.
 struct MassProperties {
-  double volume = 0;            ///< m^3
-  Vec3 centroid = Vec3::Zero(); ///< m
-  Mat3 inertia = Mat3::Zero();  ///< about the centroid, for unit density, kg m^2 per (kg/m^3)
+  double volume = 0;             ///< m^3
+  Vec3 centroid = Vec3::Zero();  ///< m
+  Mat3 inertia = Mat3::Zero();   ///< about the centroid, for unit density, kg m^2 per (kg/m^3)
 };
 
 /// Exact (divergence theorem) mass properties. Throws scree::Error for an open mesh or one

@@ -121,8 +121,7 @@ std::string scene_differences(const SceneTags& file, const SceneTags& expected) 
   return out;
 }
 
-void write_checkpoint(const std::string& path, const std::vector<unsigned char>& state, long long step, double time,
-                      const SceneTags& scene) {
+void write_checkpoint(const std::string& path, const std::vector<unsigned char>& state, long long step, double time, const SceneTags& scene) {
   const std::string tmp = path + ".tmp";
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   try {
@@ -191,7 +190,8 @@ std::vector<unsigned char> read_checkpoint(const std::string& path) {
     H sp{H5Dget_space(d.id), H5Sclose};
     hsize_t n = 0;
     H5Sget_simple_extent_dims(sp.id, &n, nullptr);
-    if (n != bytes) throw Error(strf("%s: the state holds %llu bytes, its header says %llu (truncated)", what.c_str(), static_cast<unsigned long long>(n), bytes));
+    if (n != bytes)
+      throw Error(strf("%s: the state holds %llu bytes, its header says %llu (truncated)", what.c_str(), static_cast<unsigned long long>(n), bytes));
     std::vector<unsigned char> state(n);
     if (H5Dread(d.id, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, state.data()) < 0) throw Error(what + ": cannot read the state (truncated)");
     if (fnv1a(state) != sum) throw Error(what + ": the checksum does not match (the file is damaged)");

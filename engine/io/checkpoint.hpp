@@ -108,8 +108,7 @@ class ByteReader {
 using SceneTags = std::vector<std::pair<std::string, std::string>>;
 
 /// Write `state` to `path` (via path.tmp and a rename). Throws scree::Error naming the file.
-void write_checkpoint(const std::string& path, const std::vector<unsigned char>& state, long long step, double time,
-                      const SceneTags& scene = {});
+void write_checkpoint(const std::string& path, const std::vector<unsigned char>& state, long long step, double time, const SceneTags& scene = {});
 /// The scene tags a checkpoint was saved with (empty when it has none). Throws like read_checkpoint.
 SceneTags read_checkpoint_scene(const std::string& path);
 /// The keys whose values differ between a file's tags and the expected ones, as

@@ -30,7 +30,7 @@ int write_frame(H5Run& f, const World& w) {
   const int k = f.frame_begin(w.time(), w.step_count());
   const Balls& b = w.balls();
 #define SCREE_FRAME(name, type, comps, unit, flags, doc) \
-  if ((flags) & kFieldFrame) frame_field(f, k, #name, b.name, unit);
+  if ((flags)&kFieldFrame) frame_field(f, k, #name, b.name, unit);
   SCREE_BALL_FIELDS(SCREE_FRAME)
 #undef SCREE_FRAME
   f.flush();
@@ -42,8 +42,8 @@ void write_tables_meta(H5Run& f, World& w) {
   const MaterialTable& mt = w.materials();
   for (std::int32_t i = 0; i < mt.size(); ++i) {
     const Material& x = mt[i];
-    m << x.name << ": density=" << x.density << " kn=" << x.kn << " ks=" << x.ks << " friction=" << x.friction
-      << " local_damping=" << x.local_damping << " young=" << x.young << " poisson=" << x.poisson << "\n";
+    m << x.name << ": density=" << x.density << " kn=" << x.kn << " ks=" << x.ks << " friction=" << x.friction << " local_damping=" << x.local_damping
+      << " young=" << x.young << " poisson=" << x.poisson << "\n";
   }
   for (const ContactSpec& s : mt.contacts()) p << mt[s.a].name << "-" << mt[s.b].name << ": " << contact_spec_text(s) << "\n";
   f.meta_string("materials", m.str());

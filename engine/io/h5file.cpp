@@ -38,9 +38,7 @@ class Hid {
   Hid() = default;
   Hid(hid_t id, Closer closer) : id_(id), closer_(closer) {}
   ~Hid() { reset(); }
-  Hid(Hid&& other) noexcept : id_(other.id_), closer_(other.closer_) {
-    other.id_ = H5I_INVALID_HID;
-  }
+  Hid(Hid&& other) noexcept : id_(other.id_), closer_(other.closer_) { other.id_ = H5I_INVALID_HID; }
   Hid& operator=(Hid&& other) noexcept {
     if (this != &other) {
       reset();
@@ -115,8 +113,7 @@ bool drop_attribute(hid_t obj, const std::string& name) {
 }
 
 // Writes a scalar attribute of file type `file_type` from memory of type `mem_type`.
-bool write_scalar_attribute(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type,
-                            const void* value) {
+bool write_scalar_attribute(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, const void* value) {
   if (!drop_attribute(obj, name)) return false;
   Hid space(H5Screate(H5S_SCALAR), H5Sclose);
   if (!space.valid()) return false;
@@ -131,8 +128,7 @@ bool write_string_attribute(hid_t obj, const std::string& name, const std::strin
 }
 
 // 1-D array of strings, for the ordered column list of a series.
-bool write_string_list_attribute(hid_t obj, const std::string& name,
-                                 const std::vector<std::string>& values) {
+bool write_string_list_attribute(hid_t obj, const std::string& name, const std::vector<std::string>& values) {
   if (!drop_attribute(obj, name)) return false;
   Hid type = vlen_utf8_type();
   const hsize_t n = values.size();
@@ -199,8 +195,7 @@ struct H5Run::Impl {
   }
 
   Series& series_at(int id) {
-    if (id < 0 || static_cast<std::size_t>(id) >= series.size())
-      throw Error(path + ": no series with id " + std::to_string(id));
+    if (id < 0 || static_cast<std::size_t>(id) >= series.size()) throw Error(path + ": no series with id " + std::to_string(id));
     return series[static_cast<std::size_t>(id)];
   }
   const Series& series_at(int id) const { return const_cast<Impl*>(this)->series_at(id); }
@@ -218,8 +213,7 @@ struct H5Run::Impl {
   }
 
   Hid open_frame(int k) {
-    if (k < 0 || k >= frames)
-      throw Error(path + ": no frame " + std::to_string(k) + " (frames begun: " + std::to_string(frames) + ")");
+    if (k < 0 || k >= frames) throw Error(path + ": no frame " + std::to_string(k) + " (frames begun: " + std::to_string(frames) + ")");
     const std::string name = std::to_string(k);
     Hid group(H5Gopen2(frames_root.get(), name.c_str(), H5P_DEFAULT), H5Gclose);
     if (!group.valid()) fail("open group /frames/" + name);
@@ -227,11 +221,10 @@ struct H5Run::Impl {
   }
 
   // Creates and fills one frame dataset of shape (n) or (n, components), with its unit.
-  void write_field(int k, const std::string& name, hid_t file_type, hid_t mem_type,
-                   const void* data, std::size_t n, int components, const std::string& unit) {
+  void write_field(int k, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, std::size_t n, int components,
+                   const std::string& unit) {
     check_name("frame field", name);
-    if (components < 1)
-      throw Error(path + ": frame field '" + name + "' needs components >= 1, got " + std::to_string(components));
+    if (components < 1) throw Error(path + ": frame field '" + name + "' needs components >= 1, got " + std::to_string(components));
     if (data == nullptr && n > 0) throw Error(path + ": frame field '" + name + "' has no data");
     Hid group = open_frame(k);
     const std::string where = "/frames/" + std::to_string(k) + "/" + name;
@@ -243,8 +236,7 @@ struct H5Run::Impl {
     Hid dset(H5Dcreate_anon(file.get(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
     if (!dset.valid()) fail("create dataset " + where);
     // An empty selection needs no write (and HDF5 rejects a null buffer).
-    if (n > 0 && H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-      fail("write dataset " + where);
+    if (n > 0 && H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("write dataset " + where);
     if (!write_string_attribute(dset.get(), "unit", unit)) fail("write the unit of " + where);
     link_in(dset.get(), group.get(), name, where);
   }
@@ -266,18 +258,15 @@ struct H5Run::Impl {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     Hid space(H5Screate_simple(1, &zero, &unlimited), H5Sclose);
     Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-    if (!space.valid() || !dcpl.valid() || H5Pset_chunk(dcpl.get(), 1, &kChunkRows) < 0 ||
-        H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, &nan) < 0)
+    if (!space.valid() || !dcpl.valid() || H5Pset_chunk(dcpl.get(), 1, &kChunkRows) < 0 || H5Pset_fill_value(dcpl.get(), H5T_NATIVE_DOUBLE, &nan) < 0)
       fail("set up the columns of " + where);
     std::vector<Hid> datasets;
     for (const auto& col : s.columns) {
       Hid dset(H5Dcreate_anon(file.get(), H5T_IEEE_F64LE, space.get(), dcpl.get(), H5P_DEFAULT), H5Dclose);
-      if (!dset.valid() || H5Olink(dset.get(), group.get(), col.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
-        fail("create dataset " + where + "/" + col);
+      if (!dset.valid() || H5Olink(dset.get(), group.get(), col.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0) fail("create dataset " + where + "/" + col);
       datasets.push_back(std::move(dset));
     }
-    if (!write_string_list_attribute(group.get(), "columns", s.columns))
-      fail("write the column list of " + where);
+    if (!write_string_list_attribute(group.get(), "columns", s.columns)) fail("write the column list of " + where);
     s.group = std::move(group);
     s.datasets = std::move(datasets);
   }
@@ -301,12 +290,10 @@ struct H5Run::Impl {
         const double* rows = s.pending[c].data() + (start - s.pending_base);
         if (H5Dset_extent(dset, &end) < 0) fail("extend dataset " + where);
         Hid file_space(H5Dget_space(dset), H5Sclose);
-        if (!file_space.valid() ||
-            H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr) < 0 ||
+        if (!file_space.valid() || H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr) < 0 ||
             H5Dwrite(dset, H5T_NATIVE_DOUBLE, mem.get(), file_space.get(), H5P_DEFAULT, rows) < 0)
           fail("write dataset " + where);
-        if (end % kChunkRows == 0 &&
-            H5Dwrite_chunk(dset, H5P_DEFAULT, 0, &end, nan_chunk().size(), nan_chunk().data()) < 0)
+        if (end % kChunkRows == 0 && H5Dwrite_chunk(dset, H5P_DEFAULT, 0, &end, nan_chunk().size(), nan_chunk().data()) < 0)
           fail("allocate the next chunk of " + where);
       }
       if (s.linked) {
@@ -343,8 +330,7 @@ H5Run::H5Run(const std::string& path) : impl_(std::make_unique<Impl>()) {
   if (!impl_->file.valid()) {
     std::string reason = hdf5_reason();
     const auto dir = fs::path(path).parent_path();
-    if (!dir.empty() && !fs::is_directory(dir, ec))
-      reason = "directory '" + dir.string() + "' does not exist";
+    if (!dir.empty() && !fs::is_directory(dir, ec)) reason = "directory '" + dir.string() + "' does not exist";
     throw Error("cannot create " + path + (reason.empty() ? "" : ": " + reason));
   }
   try {
@@ -383,15 +369,13 @@ const std::string& H5Run::path() const { return impl_->path; }
 
 void H5Run::meta_string(const std::string& name, const std::string& value) {
   if (name.empty()) throw Error(impl_->path + ": empty /meta attribute name");
-  if (!write_string_attribute(impl_->meta.get(), name, value))
-    impl_->fail("write attribute /meta/" + name);
+  if (!write_string_attribute(impl_->meta.get(), name, value)) impl_->fail("write attribute /meta/" + name);
   impl_->sync();
 }
 
 void H5Run::meta_number(const std::string& name, double value) {
   if (name.empty()) throw Error(impl_->path + ": empty /meta attribute name");
-  if (!write_scalar_attribute(impl_->meta.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value))
-    impl_->fail("write attribute /meta/" + name);
+  if (!write_scalar_attribute(impl_->meta.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value)) impl_->fail("write attribute /meta/" + name);
   impl_->sync();
 }
 
@@ -419,8 +403,7 @@ void H5Run::append(int series_id, const std::vector<std::pair<std::string, doubl
     std::unordered_map<std::string, std::size_t> index;
     for (std::size_t i = 0; i < row.size(); ++i) {
       impl_->check_name("column", row[i].first);
-      if (!index.emplace(row[i].first, i).second)
-        throw Error(where + ": column '" + row[i].first + "' given twice in one row");
+      if (!index.emplace(row[i].first, i).second) throw Error(where + ": column '" + row[i].first + "' given twice in one row");
       columns.push_back(row[i].first);
       slot[i] = i;
     }
@@ -463,9 +446,7 @@ std::size_t H5Run::rows(int series_id) const {
   return s.pending_base + (s.pending.empty() ? 0 : s.pending[0].size());
 }
 
-const std::vector<std::string>& H5Run::columns(int series_id) const {
-  return impl_->series_at(series_id).columns;
-}
+const std::vector<std::string>& H5Run::columns(int series_id) const { return impl_->series_at(series_id).columns; }
 
 int H5Run::frame_begin(double time, long long step) {
   const int k = impl_->frames;
@@ -482,13 +463,11 @@ int H5Run::frame_begin(double time, long long step) {
   return k;
 }
 
-void H5Run::frame_field(int k, const std::string& name, const double* data, std::size_t n,
-                        int components, const std::string& unit) {
+void H5Run::frame_field(int k, const std::string& name, const double* data, std::size_t n, int components, const std::string& unit) {
   impl_->write_field(k, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data, n, components, unit);
 }
 
-void H5Run::frame_field_i64(int k, const std::string& name, const long long* data, std::size_t n,
-                            const std::string& unit) {
+void H5Run::frame_field_i64(int k, const std::string& name, const long long* data, std::size_t n, const std::string& unit) {
   impl_->write_field(k, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, data, n, 1, unit);
 }
 
@@ -514,8 +493,7 @@ std::vector<double> H5Run::column(int series_id, const std::string& name) {
   const hsize_t start = 0, count = s.flushed;
   Hid fspace(H5Dget_space(s.datasets[it->second].get()), H5Sclose);
   Hid mspace(H5Screate_simple(1, &count, nullptr), H5Sclose);
-  if (!fspace.valid() || !mspace.valid() ||
-      H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr) < 0 ||
+  if (!fspace.valid() || !mspace.valid() || H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, &start, nullptr, &count, nullptr) < 0 ||
       H5Dread(s.datasets[it->second].get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, out.data()) < 0)
     impl_->fail("read column '" + name + "' of series '" + s.name + "'");
   return out;

@@ -74,12 +74,10 @@ class H5Run {
   int frame_begin(double time, long long step);
   /// Writes float64 field `name` of frame k: shape (n) when components == 1, else
   /// (n, components), row-major; `unit` goes in its "unit" attribute. Flushed at once.
-  void frame_field(int k, const std::string& name, const double* data, std::size_t n,
-                   int components, const std::string& unit);
+  void frame_field(int k, const std::string& name, const double* data, std::size_t n, int components, const std::string& unit);
   /// Writes int64 field `name` of frame k, shape (n), with "unit" attribute `unit`
   /// (empty for labels such as ids). Flushed at once.
-  void frame_field_i64(int k, const std::string& name, const long long* data, std::size_t n,
-                       const std::string& unit = "");
+  void frame_field_i64(int k, const std::string& name, const long long* data, std::size_t n, const std::string& unit = "");
   /// Number of frames begun so far.
   int frames() const;
 

@@ -29,8 +29,8 @@ std::size_t BallStore::add_row() {
 }
 
 bool BallStore::alive(Handle h) const {
-  return h.slot >= 0 && static_cast<std::size_t>(h.slot) < row_of_slot_.size() &&
-         gen_of_slot_[static_cast<std::size_t>(h.slot)] == h.gen && row_of_slot_[static_cast<std::size_t>(h.slot)] >= 0;
+  return h.slot >= 0 && static_cast<std::size_t>(h.slot) < row_of_slot_.size() && gen_of_slot_[static_cast<std::size_t>(h.slot)] == h.gen &&
+         row_of_slot_[static_cast<std::size_t>(h.slot)] >= 0;
 }
 
 std::size_t BallStore::row(Handle h) const {

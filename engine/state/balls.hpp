@@ -17,20 +17,20 @@ enum FieldFlags : unsigned {
 };
 
 // X(name, type, components, unit, flags, doc)
-#define SCREE_BALL_FIELDS(X)                                                                           \
-  X(pos, Vec3, 3, "m", kFieldFrame | kFieldLuaRead | kFieldLuaWrite, "centre position")                \
-  X(vel, Vec3, 3, "m/s", kFieldFrame | kFieldLuaRead | kFieldLuaWrite, "translational velocity")       \
-  X(spin, Vec3, 3, "rad/s", kFieldFrame | kFieldLuaRead | kFieldLuaWrite, "angular velocity")          \
-  X(force, Vec3, 3, "N", kFieldFrame | kFieldLuaRead, "resultant force of the last step")              \
-  X(torque, Vec3, 3, "N m", kFieldLuaRead, "resultant moment of the last step")                        \
-  X(radius, double, 1, "m", kFieldFrame | kFieldLuaRead | kFieldLuaWrite, "radius")                    \
-  X(mass, double, 1, "kg", kFieldLuaRead, "mass (from radius and material density)")                   \
-  X(inv_mass, double, 1, "1/kg", 0u, "1/mass; 0 for a ball whose translation is fixed")                \
-  X(inv_inertia, double, 1, "1/(kg m^2)", 0u, "1/moment of inertia (solid sphere: 2/5 m r^2)")        \
-  X(pos0, Vec3, 3, "m", 0u, "position at the last neighbour-list build")                               \
-  X(material, std::int32_t, 1, "", kFieldFrame | kFieldLuaRead, "material index")                      \
-  X(id, std::int64_t, 1, "", kFieldFrame | kFieldLuaRead, "stable id, unique for the run")             \
-  X(slot, std::int32_t, 1, "", 0u, "handle slot that refers to this row")                              \
+#define SCREE_BALL_FIELDS(X)                                                                     \
+  X(pos, Vec3, 3, "m", kFieldFrame | kFieldLuaRead | kFieldLuaWrite, "centre position")          \
+  X(vel, Vec3, 3, "m/s", kFieldFrame | kFieldLuaRead | kFieldLuaWrite, "translational velocity") \
+  X(spin, Vec3, 3, "rad/s", kFieldFrame | kFieldLuaRead | kFieldLuaWrite, "angular velocity")    \
+  X(force, Vec3, 3, "N", kFieldFrame | kFieldLuaRead, "resultant force of the last step")        \
+  X(torque, Vec3, 3, "N m", kFieldLuaRead, "resultant moment of the last step")                  \
+  X(radius, double, 1, "m", kFieldFrame | kFieldLuaRead | kFieldLuaWrite, "radius")              \
+  X(mass, double, 1, "kg", kFieldLuaRead, "mass (from radius and material density)")             \
+  X(inv_mass, double, 1, "1/kg", 0u, "1/mass; 0 for a ball whose translation is fixed")          \
+  X(inv_inertia, double, 1, "1/(kg m^2)", 0u, "1/moment of inertia (solid sphere: 2/5 m r^2)")   \
+  X(pos0, Vec3, 3, "m", 0u, "position at the last neighbour-list build")                         \
+  X(material, std::int32_t, 1, "", kFieldFrame | kFieldLuaRead, "material index")                \
+  X(id, std::int64_t, 1, "", kFieldFrame | kFieldLuaRead, "stable id, unique for the run")       \
+  X(slot, std::int32_t, 1, "", 0u, "handle slot that refers to this row")                        \
   X(owner, std::int32_t, 1, "", kFieldLuaRead, "the clump this ball is a member of, or -1")
 
 /// The per-ball arrays; row i of every array is ball i. Rows move on removal and reordering:

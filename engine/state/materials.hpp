@@ -19,14 +19,14 @@ inline constexpr double kDefaultLocalDamping = 0;
 /// Per-material properties. Which ones a contact model reads is in its registry row.
 struct Material {
   std::string name;
-  double density = 0;         ///< kg/m^3
-  double kn = 0;              ///< normal stiffness of the material, N/m (series-combined per contact)
-  double ks = NAN;            ///< shear stiffness, N/m; NaN (not given): equal to kn, set by MaterialTable::add
+  double density = 0;                           ///< kg/m^3
+  double kn = 0;                                ///< normal stiffness of the material, N/m (series-combined per contact)
+  double ks = NAN;                              ///< shear stiffness, N/m; NaN (not given): equal to kn, set by MaterialTable::add
   double friction = kDefaultFriction;           ///< Coulomb coefficient (a pair uses the smaller of the two)
   double local_damping = kDefaultLocalDamping;  ///< PFC local damping alpha (thesis eq. 2.4.1), in [0, 1)
-  double young = NAN;         ///< Young's modulus, Pa (Hertzian models)
-  double poisson = NAN;       ///< Poisson's ratio
-  bool rigid = false;         ///< the built-in "rigid" wall material: infinite stiffness
+  double young = NAN;                           ///< Young's modulus, Pa (Hertzian models)
+  double poisson = NAN;                         ///< Poisson's ratio
+  bool rigid = false;                           ///< the built-in "rigid" wall material: infinite stiffness
 };
 
 /// Effective modulus of two materials (an infinite modulus acts as rigid); NaN if one is missing.
@@ -56,7 +56,10 @@ class MaterialTable {
   /// Number of materials (including the built-in "rigid").
   std::int32_t size() const { return static_cast<std::int32_t>(materials_.size()); }
   const Material& operator[](std::int32_t i) const { return materials_[static_cast<std::size_t>(i)]; }
-  Material& mutable_material(std::int32_t i) { changed_ = true; return materials_[static_cast<std::size_t>(i)]; }
+  Material& mutable_material(std::int32_t i) {
+    changed_ = true;
+    return materials_[static_cast<std::size_t>(i)];
+  }
   const std::vector<ContactSpec>& contacts() const { return specs_; }
   /// Rebuild the dense matrix after edits; cheap, done lazily by the World.
   void resolve();

@@ -24,7 +24,7 @@ struct MeshContact {
   std::int32_t row, slot;
   std::uint32_t gen;
   std::int32_t mesh;
-  std::uint32_t feature;  ///< kind << 30 | index
+  std::uint32_t feature;     ///< kind << 30 | index
   std::uint32_t unused = 0;  ///< explicit padding: checkpoints and the state hash read every byte
   Vec3 n;
   ContactHistory h;
@@ -45,12 +45,12 @@ struct MeshBlock {
 };
 
 struct MeshContacts {
-  std::vector<std::int32_t> start;     ///< per ball row: CSR into cand (empty when no meshes)
+  std::vector<std::int32_t> start;  ///< per ball row: CSR into cand (empty when no meshes)
   std::vector<MeshCandidate> cand;
-  std::vector<std::int32_t> rows;      ///< rows that have candidates
+  std::vector<std::int32_t> rows;  ///< rows that have candidates
   std::vector<MeshContact> contacts, old_contacts;
-  std::vector<MeshBlock> blocks;       ///< scratch of the narrow phase
-  double strain = 0;                   ///< strain energy of the touching contacts, J (while energy is tracked)
+  std::vector<MeshBlock> blocks;  ///< scratch of the narrow phase
+  double strain = 0;              ///< strain energy of the touching contacts, J (while energy is tracked)
 
   void save(io::ByteWriter& w) const;
   void load(io::ByteReader& r);

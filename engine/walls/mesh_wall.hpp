@@ -14,13 +14,13 @@
 namespace scree {
 
 struct MeshWall {
-  std::string name;                 ///< file name or "triangles", for messages
+  std::string name;  ///< file name or "triangles", for messages
   std::shared_ptr<const TriMesh> mesh;
   std::shared_ptr<const TriangleGrid> grid;
   std::int32_t material = 0;
-  std::int64_t id = 0;              ///< stable wall id (shared numbering with planes)
-  std::int32_t body = -1;           ///< owning body, or -1
-  bool contact = true;              ///< false: virtual (no contacts), e.g. the volume a measure counts in
+  std::int64_t id = 0;     ///< stable wall id (shared numbering with planes)
+  std::int32_t body = -1;  ///< owning body, or -1
+  bool contact = true;     ///< false: virtual (no contacts), e.g. the volume a measure counts in
   // pose and motion
   Vec3 pivot_local = Vec3::Zero();  ///< c_local, mesh frame
   Vec3 pivot = Vec3::Zero();        ///< c, world
@@ -30,7 +30,7 @@ struct MeshWall {
   // at the last neighbour-list build
   Vec3 pivot0 = Vec3::Zero();
   Mat3 rot0 = Mat3::Identity();
-  double reach = 0;                 ///< largest |x_local - c_local| over the vertices, m
+  double reach = 0;  ///< largest |x_local - c_local| over the vertices, m
   // loads from the balls in the last step (on the wall), world frame; torque about the pivot
   Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
 

@@ -53,8 +53,10 @@ void PlaneContacts::build(const Balls& balls, double skin, bool need_aux, bool t
   const std::size_t nw = plane.size();
   hist.assign(nw, ContactHistory{});
   touch.assign(nw, 0);
-  if (need_aux) aux.assign(nw, ContactAux{});
-  else aux.clear();
+  if (need_aux)
+    aux.assign(nw, ContactAux{});
+  else
+    aux.clear();
   f.assign(nw, Vec3::Zero());
   if (tracking) {
     e_strain.assign(nw, 0);

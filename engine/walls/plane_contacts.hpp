@@ -19,15 +19,15 @@ struct PlaneContacts {
   std::vector<std::int32_t> start, plane;  ///< per ball row: its candidates plane[start[i] .. start[i+1])
   std::vector<ContactHistory> hist;
   std::vector<std::uint8_t> touch;
-  std::vector<ContactAux> aux;             ///< only while some pair's model needs it
-  std::vector<Vec3> f;                     ///< force on the ball of each contact, last evaluation
+  std::vector<ContactAux> aux;                            ///< only while some pair's model needs it
+  std::vector<Vec3> f;                                    ///< force on the ball of each contact, last evaluation
   std::vector<double> e_strain, e_damp, e_fric, e_bound;  ///< only while energy is tracked
   // the previous build's rows
   std::vector<std::int32_t> old_start, old_plane;
   std::vector<ContactHistory> old_hist;
   std::vector<std::uint8_t> old_touch;
   std::vector<ContactAux> old_aux;
-  std::vector<KeyedHistory> keyed;         ///< scratch of the keyed carry-over
+  std::vector<KeyedHistory> keyed;  ///< scratch of the keyed carry-over
 
   std::size_t size() const { return plane.size(); }
   std::size_t touching() const;
