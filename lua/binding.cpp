@@ -52,7 +52,7 @@ void open_scree(lua_State* L, RunContext* ctx) {
   open_vec3(L, lib);
   open_material(L, lib);
   open_ball(L, lib);
-  open_wall(L, lib);
+  open_plane(L, lib);
   open_body(L, lib);
   open_clump(L, lib);
   open_bond(L, lib);

@@ -57,7 +57,7 @@ std::string describe(lua_State* L, int idx);
 constexpr const char* kWorldMT = "scree.World";
 constexpr const char* kBallMT = "scree.Ball";
 constexpr const char* kMatMT = "scree.Material";
-constexpr const char* kWallMT = "scree.Wall";
+constexpr const char* kPlaneMT = "scree.Plane";
 constexpr const char* kVecMT = "scree.vec3";
 constexpr const char* kSeriesMT = "scree.Series";
 constexpr const char* kGroupMT = "scree.Group";
@@ -84,7 +84,7 @@ struct LMat {
   World* w;
   std::int32_t idx;
 };
-struct LWall {
+struct LPlane {
   World* w;
   std::size_t idx;
 };

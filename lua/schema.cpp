@@ -163,8 +163,8 @@ const std::vector<CallSpec>& calls() {
            {"attempts", T::integer, false, 1, 1e12, false, false, "placement tries (default 200 per ball + 10000)"},
        }},
       {"plane",
-       "w:plane{ ... } -> wall",
-       "An infinite plane wall acting on both sides. Wall fields: point, normal, vel (writable), force.",
+       "w:plane{ ... } -> plane",
+       "An infinite plane wall acting on both sides. Plane fields: point, normal, vel (writable), force, id.",
        {
            {"point", T::vec3, true, 0, 0, false, false, "a point on the plane, m"},
            {"normal", T::vec3, true, 0, 0, false, false, "normal (any length > 0)"},
@@ -350,7 +350,7 @@ const std::vector<CallSpec>& calls() {
        "tracked).",
        {}},
       {"box",
-       "w:box{ ... } -> { walls }",
+       "w:box{ ... } -> { planes }",
        "Six planes bounding a box (x-, x+, y-, y+, z-, z+), with any faces left open.",
        {
            {"min", T::vec3, true, 0, 0, false, false, "lower corner, m"},

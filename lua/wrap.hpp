@@ -10,7 +10,7 @@ void open_world(lua_State* L, int lib);     // scree.world, scree.restore, scree
 void open_vec3(lua_State* L, int lib);      // scree.vec3
 void open_material(lua_State* L, int lib);  // w:material, w:contact
 void open_ball(lua_State* L, int lib);      // w:ball, w:balls, w:delete, groups
-void open_wall(lua_State* L, int lib);      // w:plane, w:box
+void open_plane(lua_State* L, int lib);     // w:plane, w:box
 void open_body(lua_State* L, int lib);      // w:mesh, w:meshes, w:body, w:cable, w:measure
 void open_clump(lua_State* L, int lib);     // w:clump_template, w:clump, w:clumps, w:rock_shapes
 void open_bond(lua_State* L, int lib);      // w:bond, w:bond_all, w:bond_breaks

@@ -1,4 +1,4 @@
-// w:plane, w:box and the wall's fields.
+// w:plane, w:box and the plane's fields (the engine's Plane).
 #include "lua/wrap.hpp"
 
 #include "engine/edit/edit.hpp"
@@ -17,7 +17,7 @@ int w_plane(lua_State* L) {
   const std::int32_t m = opt_mat(L, 2, "material", *lw->w, 0, "plane");
   const Vec3 v = opt_vec(L, 2, "vel", Vec3::Zero(), "plane");
   const std::size_t idx = lw->w->add_plane(pt, n, m, v);
-  push_child(L, kWallMT, 1, LWall{lw->w, idx});
+  push_child(L, kPlaneMT, 1, LPlane{lw->w, idx});
   return 1;
 }
 
@@ -46,15 +46,15 @@ int w_box(lua_State* L) {
   const std::vector<std::size_t> planes = add_box(*lw->w, s);
   lua_createtable(L, static_cast<int>(planes.size()), 0);
   for (std::size_t k = 0; k < planes.size(); ++k) {
-    push_child(L, kWallMT, 1, LWall{lw->w, planes[k]});
+    push_child(L, kPlaneMT, 1, LPlane{lw->w, planes[k]});
     lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
   }
   return 1;
 }
 
-int wall_index(lua_State* L) {
-  auto* w = static_cast<LWall*>(luaL_testudata(L, 1, kWallMT));
-  if (!w) fail("expected a wall");
+int plane_index(lua_State* L) {
+  auto* w = static_cast<LPlane*>(luaL_testudata(L, 1, kPlaneMT));
+  if (!w) fail("expected a plane");
   const Plane& p = w->w->planes()[w->idx];
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
   if (k == "point")
@@ -68,23 +68,23 @@ int wall_index(lua_State* L) {
   else if (k == "id")
     lua_pushinteger(L, p.id);
   else
-    fail("wall has no field '" + k + "' (fields: point, normal, vel, force, id)");
+    fail("plane has no field '" + k + "' (fields: point, normal, vel, force, id)");
   return 1;
 }
 
-int wall_newindex(lua_State* L) {
-  auto* w = static_cast<LWall*>(luaL_testudata(L, 1, kWallMT));
-  if (!w) fail("expected a wall");
+int plane_newindex(lua_State* L) {
+  auto* w = static_cast<LPlane*>(luaL_testudata(L, 1, kPlaneMT));
+  if (!w) fail("expected a plane");
   const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
-  if (k != "vel") fail("wall field '" + k + "' cannot be set (settable: vel)");
-  w->w->planes()[w->idx].vel = check_vec(L, 3, "wall.vel");
+  if (k != "vel") fail("plane field '" + k + "' cannot be set (settable: vel)");
+  w->w->planes()[w->idx].vel = check_vec(L, 3, "plane.vel");
   return 0;
 }
 
 }  // namespace
 
-void open_wall(lua_State* L, int) {
-  make_meta(L, kWallMT, {{"__index", guarded<wall_index>}, {"__newindex", guarded<wall_newindex>}}, {});
+void open_plane(lua_State* L, int) {
+  make_meta(L, kPlaneMT, {{"__index", guarded<plane_index>}, {"__newindex", guarded<plane_newindex>}}, {});
   add_methods(L, kWorldMT, {{"plane", guarded<w_plane>}, {"box", guarded<w_box>}});
 }
 
