@@ -464,7 +464,6 @@ void World::step() {
     ScopedPhase t(times_, p);
     f();
   };
-  const bool meshes = !bo_.meshes.empty(), bonds = !bd_.empty();
   phase(Phase::edits, [&] { apply_edits(); });
   if (!forces_valid_) refresh_forces();
   const double dt = dt_;
@@ -474,8 +473,8 @@ void World::step() {
   phase(Phase::neighbors, [&] { update_neighbors(false); });
   phase(Phase::pair_forces, [&] { pair_forces(dt); });
   phase(Phase::wall_forces, [&] { wall_forces(dt); });
-  if (meshes) phase(Phase::mesh_forces, [&] { mesh_forces(dt); });
-  if (bonds) phase(Phase::bonds, [&] { bond_forces(dt); });
+  if (!bo_.meshes.empty()) phase(Phase::mesh_forces, [&] { mesh_forces(dt); });
+  if (!bd_.empty()) phase(Phase::bonds, [&] { bond_forces(dt); });
   phase(Phase::loads, [&] { body_and_clump_loads(dt); });
   phase(Phase::local_damping, [&] { local_damping(dt); });
   phase(Phase::integrate_velocities, [&] { integrate_velocities(dt); });

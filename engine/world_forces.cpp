@@ -144,7 +144,6 @@ void World::pair_forces(double dt_hist) {
 // reaction (minus the sum of its contact forces).
 void World::wall_forces(double dt_hist) {
   if (pw_.planes.empty()) return;
-  const std::size_t n = balls_.size();
   const bool track = ledger_.acc.tracking;
   auto& pos = balls_.pos;
   auto& vel = balls_.vel;
@@ -197,7 +196,9 @@ void World::wall_forces(double dt_hist) {
       row_max = std::max(row_max, overlap / rad[i]);
     }
   };
-  const double max_rel = par_max(n, [&](std::size_t i) {
+  // only the rows with plane candidates (each ball's planes after all of its pairs)
+  const double max_rel = par_max(pw_.rows.size(), [&](std::size_t q) {
+    const auto i = static_cast<std::size_t>(pw_.rows[q]);
     double row_max = 0;
     wall_contacts(i, balls_.force[i], balls_.torque[i], pc_.row_fn[i], row_max);
     return row_max;

@@ -50,6 +50,7 @@ void PlaneContacts::build(const Balls& balls, double skin, bool need_aux, bool t
     }
     start[i + 1] = static_cast<std::int32_t>(plane.size());
   }
+  list_rows();
   const std::size_t nw = plane.size();
   hist.assign(nw, ContactHistory{});
   touch.assign(nw, 0);
@@ -101,6 +102,12 @@ double PlaneContacts::moved() const {
   return d;
 }
 
+void PlaneContacts::list_rows() {
+  rows.clear();
+  for (std::size_t i = 0; i + 1 < start.size(); ++i)
+    if (start[i + 1] > start[i]) rows.push_back(static_cast<std::int32_t>(i));
+}
+
 void PlaneContacts::mark_built() {
   for (Plane& p : planes) p.point0 = p.point;
 }
@@ -131,6 +138,7 @@ void PlaneContacts::load(io::ByteReader& r) {
   r.get_vec(e_damp);
   r.get_vec(e_fric);
   r.get_vec(e_bound);
+  list_rows();
 }
 
 }  // namespace scree

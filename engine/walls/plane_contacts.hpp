@@ -17,6 +17,7 @@ namespace scree {
 struct PlaneContacts {
   std::vector<Plane> planes;
   std::vector<std::int32_t> start, plane;  ///< per ball row: its candidates plane[start[i] .. start[i+1])
+  std::vector<std::int32_t> rows;          ///< the rows that have candidates, ascending (from start)
   std::vector<ContactHistory> hist;
   std::vector<std::uint8_t> touch;
   std::vector<ContactAux> aux;                            ///< only while some pair's model needs it
@@ -45,6 +46,8 @@ struct PlaneContacts {
   double moved() const;
   /// Record the planes' positions at this build.
   void mark_built();
+  /// The rows with candidates, from `start`.
+  void list_rows();
   void save(io::ByteWriter& w) const;
   void load(io::ByteReader& r);
 };
