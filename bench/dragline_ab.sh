@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Wall time of the dragline drag (scenarios/dragline.lua) for two builds of Scree, interleaved
-# REPS times on one cached bed: the drag's own cost (wall s per simulated s, from each run's
+# REPS times on a cached bed: the drag's own cost (wall s per simulated s, from each run's
 # report), its phases, and the medians side by side. The tile and bed are built once per build,
 # by its first run, and every later run restores it, so the runs differ only in the binary.
 #   OLD=/path/to/old/scree bash bench/dragline_ab.sh               # size small, 0.1 s of drag, 3 reps
