@@ -10,15 +10,6 @@ namespace scree {
 static_assert(io::kBlittable<ContactHistory>);
 static_assert(io::kBlittable<ContactAux>);
 
-namespace {
-
-const KeyedHistory* find_key(const std::vector<KeyedHistory>& v, std::uint64_t key) {
-  auto it = std::lower_bound(v.begin(), v.end(), key, [](const KeyedHistory& x, std::uint64_t k) { return x.key < k; });
-  return (it != v.end() && it->key == key) ? &*it : nullptr;
-}
-
-}  // namespace
-
 std::size_t PairContacts::touching() const {
   std::size_t c = 0;
   for (auto t : touch) c += t;
@@ -100,7 +91,7 @@ void PairContacts::carry_keyed(const std::vector<std::int64_t>& ids, bool need_a
       std::int64_t a = ids[i], b = ids[static_cast<std::size_t>(list.other[static_cast<std::size_t>(k)])];
       const bool swapped = a > b;
       if (swapped) std::swap(a, b);
-      if (const KeyedHistory* e = find_key(keyed, contact_key(a, b))) {
+      if (const KeyedHistory* e = find_keyed(keyed, contact_key(a, b))) {
         ContactHistory h = e->h;
         if (swapped) h.shear = -h.shear;
         hist[static_cast<std::size_t>(k)] = h;

@@ -2,6 +2,7 @@
 // Ball-ball contacts: the neighbour list (a half list in compressed rows, neighbors.hpp), the
 // per-pair history and results, and the previous build's lists that carry histories over a
 // rebuild. The World's pair-forces phase reads and writes these arrays.
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -48,6 +49,12 @@ struct KeyedHistory {
 
 /// The key of a contact between two stable ids (ball-ball: lower id first; ball-wall: ball, wall).
 inline std::uint64_t contact_key(std::int64_t a, std::int64_t b) { return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b); }
+
+/// The entry of `key` in a key-sorted store, or nullptr.
+inline const KeyedHistory* find_keyed(const std::vector<KeyedHistory>& v, std::uint64_t key) {
+  auto it = std::lower_bound(v.begin(), v.end(), key, [](const KeyedHistory& x, std::uint64_t k) { return x.key < k; });
+  return (it != v.end() && it->key == key) ? &*it : nullptr;
+}
 
 struct PairContacts {
   CellGrid grid;

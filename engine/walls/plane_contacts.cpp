@@ -72,11 +72,11 @@ void PlaneContacts::carry_keyed(const std::vector<std::int64_t>& ids, bool need_
   for (std::size_t i = 0; i < ids.size(); ++i)
     for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
       const std::uint64_t key = contact_key(ids[i], planes[static_cast<std::size_t>(plane[static_cast<std::size_t>(k)])].id);
-      auto it = std::lower_bound(keyed.begin(), keyed.end(), key, [](const KeyedHistory& x, std::uint64_t q) { return x.key < q; });
-      if (it == keyed.end() || it->key != key) continue;
-      hist[static_cast<std::size_t>(k)] = it->h;
+      const KeyedHistory* e = find_keyed(keyed, key);
+      if (!e) continue;
+      hist[static_cast<std::size_t>(k)] = e->h;
       touch[static_cast<std::size_t>(k)] = 1;
-      if (need_aux) aux[static_cast<std::size_t>(k)] = it->aux;
+      if (need_aux) aux[static_cast<std::size_t>(k)] = e->aux;
     }
 }
 
