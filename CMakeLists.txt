@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "build type" FORCE)
 endif()
 option(SCREE_WERROR "treat warnings as errors" ON)
-option(SCREE_NATIVE "tune for the building CPU (-march=native)" OFF)
+option(SCREE_NATIVE "tune for the building CPU (-march=native; OFF: a portable x86-64 build)" ON)
 
 # gcc 12 reports false maybe-uninitialized warnings inside Eigen fixed-size expressions and false
 # -Wrestrict ones inside std::string at -O3 (GCC PR 105329)
@@ -38,6 +38,10 @@ target_include_directories(scree_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(scree_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES})
 target_compile_options(scree_engine PRIVATE ${SCREE_WARN})
 target_compile_definitions(scree_engine PUBLIC SCREE_VERSION="${PROJECT_VERSION}")
+# Eigen aligns fixed-size objects to 16 bytes whatever the instruction set: with AVX it would use
+# 32, which inserts padding into the saved structs (uninitialised bytes in every checkpoint and
+# state hash) and gives a native and a portable build different checkpoint layouts
+target_compile_definitions(scree_engine PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 
 # the renderer: scene -> OSMesa -> PNG, and plots through gnuplot; the engine never links GL
 file(GLOB SCREE_RENDER_SRC CONFIGURE_DEPENDS render/*.cpp)

@@ -15,15 +15,27 @@ namespace {
 
 inline double sgn(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
 
+/// Up to four touching ball-ball pairs of one model, waiting to be evaluated together.
+struct LaneBatch {
+  int n = 0;
+  std::int32_t model = 0;
+  std::int32_t i[kLanes], j[kLanes], k[kLanes];
+  const PairParams* p[kLanes];
+};
+
+inline Vec3 lane(const V3<Lanes>& v, int l) { return {v.x[l], v.y[l], v.z[l]}; }
+
 }  // namespace
 
 // Ball-ball contacts. The rows are split at pc_.split into two halves of about equal pair
-// counts (fixed by the list, not by the thread count). A half scatters the pairs that stay inside
-// it; a pair from the lower half to the upper one (a cross pair) is stored and added afterwards.
-// Every ball sums, in this order: gravity, its in-half pairs as the partner j (ascending i), its
-// pairs as i (ascending j, as one row sum), its cross pairs as j (ascending i); its walls follow
-// in wall_forces. The halves write disjoint balls, so they run on two threads at once and the
-// bits never depend on the thread count.
+// counts (fixed by the list, not by the thread count). A half visits its rows in order; a touching
+// pair of a model with a lane form (linear, Hertz-Mindlin; no rolling resistance) waits in a batch
+// and is evaluated with three others at once (lanes.hpp), any other is evaluated at once. Results
+// are added in that order of evaluation: to i, and to j when j is in the same half; a pair from
+// the lower half to the upper one (a cross pair) stores its force and torque on j, which are added
+// to j after both halves, in ascending i. Every ball starts from gravity; its walls follow in
+// wall_forces. The order depends only on the list and the pairs' models, and the halves write
+// disjoint balls, so they run on two threads at once and the bits never depend on the thread count.
 void World::pair_forces(double dt_hist) {
   if (mats_.changed()) mats_.resolve();
   const std::size_t n = balls_.size();
@@ -34,6 +46,86 @@ void World::pair_forces(double dt_hist) {
   auto& rad = balls_.radius;
   auto& mat = balls_.material;
   const auto& mass = balls_.mass;
+  // pair k came apart: forget its history
+  auto forget_pair = [&](std::size_t k, bool tracking) {
+    if (!pc_.touch[k]) return;
+    pc_.touch[k] = 0;
+    pc_.hist[k] = ContactHistory{};
+    if (need_aux_) pc_.aux[k] = ContactAux{};
+    if (tracking) pc_.e_strain[k] = 0;
+  };
+  // the touching pairs of a batch, four lanes at once (lanes past b.n repeat lane 0 and are
+  // dropped); each contact's results go to apply(i, j, k, F, ti, tj, |Fn|) in batch order.
+  // Returns the largest overlap relative to the smaller radius.
+  auto pair_lanes = [&](const LaneBatch& b, double dt, bool tracking, auto&& apply) {
+    // lanes past b.n repeat lane 0; each input is built from four scalars in registers (a
+    // vector load after four scalar stores would stall on store forwarding)
+    std::size_t I[kLanes], J[kLanes], K[kLanes];
+    const PairParams* P[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+      const int q = l < b.n ? l : 0;
+      I[l] = static_cast<std::size_t>(b.i[q]), J[l] = static_cast<std::size_t>(b.j[q]), K[l] = static_cast<std::size_t>(b.k[q]);
+      P[l] = b.p[q];
+    }
+    auto gather = [&](auto&& get) { return Lanes{get(0), get(1), get(2), get(3)}; };
+    const Lanes dx = gather([&](int l) { return pos[I[l]].x() - pos[J[l]].x(); });
+    const Lanes dy = gather([&](int l) { return pos[I[l]].y() - pos[J[l]].y(); });
+    const Lanes dz = gather([&](int l) { return pos[I[l]].z() - pos[J[l]].z(); });
+    const Lanes vx = gather([&](int l) { return vel[I[l]].x() - vel[J[l]].x(); });
+    const Lanes vy = gather([&](int l) { return vel[I[l]].y() - vel[J[l]].y(); });
+    const Lanes vz = gather([&](int l) { return vel[I[l]].z() - vel[J[l]].z(); });
+    const Lanes wix = gather([&](int l) { return spin[I[l]].x(); }), wiy = gather([&](int l) { return spin[I[l]].y(); });
+    const Lanes wiz = gather([&](int l) { return spin[I[l]].z(); }), wjx = gather([&](int l) { return spin[J[l]].x(); });
+    const Lanes wjy = gather([&](int l) { return spin[J[l]].y(); }), wjz = gather([&](int l) { return spin[J[l]].z(); });
+    const Lanes ri = gather([&](int l) { return rad[I[l]]; }), rj = gather([&](int l) { return rad[J[l]]; });
+    const Lanes mi = gather([&](int l) { return mass[I[l]]; }), mj = gather([&](int l) { return mass[J[l]]; });
+    const Lanes hx = gather([&](int l) { return pc_.hist[K[l]].shear.x(); });
+    const Lanes hy = gather([&](int l) { return pc_.hist[K[l]].shear.y(); });
+    const Lanes hz = gather([&](int l) { return pc_.hist[K[l]].shear.z(); });
+    ParamsOf<Lanes> p;
+    p.kn = gather([&](int l) { return P[l]->kn; }), p.ks = gather([&](int l) { return P[l]->ks; });
+    p.mu = gather([&](int l) { return P[l]->mu; }), p.zeta_n = gather([&](int l) { return P[l]->zeta_n; });
+    p.zeta_s = gather([&](int l) { return P[l]->zeta_s; }), p.e_star = gather([&](int l) { return P[l]->e_star; });
+    p.g_star = gather([&](int l) { return P[l]->g_star; }), p.beta = gather([&](int l) { return P[l]->beta; });
+    p.clip = gather([&](int l) { return P[l]->clip_normal ? 1.0 : 0.0; });
+    // the contact frame, as pair_contact below builds it for one contact
+    const Lanes zero = splat<Lanes>(0), one = splat<Lanes>(1), half_ = splat<Lanes>(0.5);
+    const Lanes rsum = ri + rj;
+    const Lanes dist = vsqrt(dx * dx + dy * dy + dz * dz);
+    const LaneMask apart = dist > zero;
+    const Lanes dd = sel(apart, dist, one);
+    FrameOf<Lanes> f;
+    f.n = {sel(apart, dx / dd, zero), sel(apart, dy / dd, zero), sel(apart, dz / dd, one)};
+    f.overlap = rsum - dist;
+    const Lanes ci = ri - half_ * f.overlap, cj = rj - half_ * f.overlap;
+    const V3<Lanes> vrel{vx, vy, vz};
+    f.vn = dot(vrel, f.n);
+    const V3<Lanes> w = ci * V3<Lanes>{wix, wiy, wiz} + cj * V3<Lanes>{wjx, wjy, wjz};
+    f.vt = vrel - f.vn * f.n - cross(w, f.n);
+    f.r_eff = ri * rj / rsum;
+    f.m_eff = mi * mj / (mi + mj);
+    f.dt = splat<Lanes>(dt);
+    V3<Lanes> shear{hx, hy, hz};
+    ResultOf<Lanes> r;
+    contact_force_lanes(b.model, f, p, shear, r);
+    const V3<Lanes> nxt = cross(f.n, r.ft);
+    const V3<Lanes> ti = -ci * nxt, tj = -cj * nxt;
+    const Lanes rel = f.overlap / sel(rj < ri, rj, ri);
+    double row_max = 0;
+    for (int l = 0; l < b.n; ++l) {
+      const std::size_t i = I[l], j = J[l], k = K[l];
+      pc_.touch[k] = 1;
+      pc_.hist[k].shear = lane(shear, l);
+      apply(i, j, k, lane(r.force, l), lane(ti, l), lane(tj, l), r.normal[l]);
+      if (tracking) {
+        pc_.e_strain[k] = r.strain[l];
+        pc_.e_damp[k] += r.damping_work[l];
+        pc_.e_fric[k] += r.friction_work[l];
+      }
+      row_max = std::max(row_max, rel[l]);
+    }
+    return row_max;
+  };
   // one ball-ball contact: pair k of row i; false when apart
   auto pair_contact = [&](std::size_t i, std::size_t k, Vec3& F, Vec3& ti, Vec3& tj, double& fn, double& row_max) -> bool {
     const auto j = static_cast<std::size_t>(pc_.list.other[k]);
@@ -41,13 +133,7 @@ void World::pair_forces(double dt_hist) {
     const double rsum = rad[i] + rad[j];
     const double d2 = d.squaredNorm();
     if (d2 >= rsum * rsum) {
-      // apart: forget the history; the gather skips pairs that do not touch
-      if (pc_.touch[k]) {
-        pc_.touch[k] = 0;
-        pc_.hist[k] = ContactHistory{};
-        if (need_aux_) pc_.aux[k] = ContactAux{};
-        if (track) pc_.e_strain[k] = 0;
-      }
+      forget_pair(k, track);
       return false;
     }
     const double dist = std::sqrt(d2);
@@ -91,31 +177,55 @@ void World::pair_forces(double dt_hist) {
     for (std::size_t i = lo; i < hi; ++i) {
       balls_.force[i] = mass[i] * g;
       balls_.torque[i].setZero();
+      pc_.row_fn[i] = 0;
     }
+    // one contact's results into the sums: i's now, j's now when j is in this half, else later
+    auto apply = [&](std::size_t i, std::size_t j, std::size_t k, const Vec3& F, const Vec3& ti, const Vec3& tj, double normal) {
+      balls_.force[i] += F;
+      balls_.torque[i] += ti;
+      pc_.row_fn[i] += normal;
+      if (j < hi) {
+        balls_.force[j] -= F;
+        balls_.torque[j] += tj;
+      } else {
+        // a cross pair: added to j after both halves
+        pc_.pf[k] = F;
+        pc_.ptj[k] = tj;
+      }
+    };
+    // touching pairs of a model with a lane form wait here, four at a time (same model)
+    LaneBatch b;
+    auto flush = [&] {
+      if (b.n > 0) row_max = std::max(row_max, pair_lanes(b, dt_hist, track, apply));
+      b.n = 0;
+    };
     Vec3 F, ti, tj;
     for (std::size_t i = lo; i < hi; ++i) {
-      Vec3 fo = Vec3::Zero(), to = Vec3::Zero();
-      double fn = 0;
       for (std::int32_t kk = pc_.list.start[i]; kk < pc_.list.start[i + 1]; ++kk) {
         const auto k = static_cast<std::size_t>(kk);
-        if (!pair_contact(i, k, F, ti, tj, fn, row_max)) continue;
         const auto j = static_cast<std::size_t>(pc_.list.other[k]);
-        fo += F;
-        to += ti;
-        if (j < hi) {
-          balls_.force[j] -= F;
-          balls_.torque[j] += tj;
-        } else {
-          // a cross pair: added to j after both halves
-          pc_.pf[k] = F;
-          pc_.ptj[k] = tj;
+        const double rsum = rad[i] + rad[j];
+        if ((pos[i] - pos[j]).squaredNorm() >= rsum * rsum) {
+          forget_pair(k, track);
+          continue;
         }
+        const PairParams& p = mats_.pair(mat[i], mat[j]);
+        if (p.mu_roll == 0 && model_has_lanes(p.model)) {
+          if (b.n > 0 && b.model != p.model) flush();
+          b.model = p.model;
+          b.i[b.n] = static_cast<std::int32_t>(i);
+          b.j[b.n] = static_cast<std::int32_t>(j);
+          b.k[b.n] = kk;
+          b.p[b.n] = &p;
+          if (++b.n == kLanes) flush();
+          continue;
+        }
+        double fn = 0;
+        if (!pair_contact(i, k, F, ti, tj, fn, row_max)) continue;
+        apply(i, j, k, F, ti, tj, fn);
       }
-      // every in-half contribution to row i came from an earlier row, so it is complete here
-      balls_.force[i] += fo;
-      balls_.torque[i] += to;
-      pc_.row_fn[i] = fn;
     }
+    flush();
     return row_max;
   };
   double rel[2] = {0, 0};

@@ -2,6 +2,7 @@
 // The contact frame a model sees, the history it keeps, and what it returns.
 #include <cmath>
 
+#include "engine/contact/lanes.hpp"
 #include "engine/core/types.hpp"
 #include "engine/state/materials.hpp"
 
@@ -50,6 +51,25 @@ inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& n) {
   const double new2 = w.squaredNorm();
   if (new2 > 0) w *= std::sqrt(old2 / new2);
   return w;
+}
+
+// ---- between the one-contact types above and the lane-generic ones of lanes.hpp
+
+inline V3<double> to_v3(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+inline Vec3 from_v3(const V3<double>& v) { return {v.x, v.y, v.z}; }
+inline FrameOf<double> frame_of(const ContactFrame& f) { return {to_v3(f.n), f.overlap, f.vn, to_v3(f.vt), f.r_eff, f.m_eff, f.dt}; }
+inline ParamsOf<double> params_of(const PairParams& p) {
+  return {p.kn, p.ks, p.mu, p.zeta_n, p.zeta_s, p.e_star, p.g_star, p.beta, p.clip_normal ? 1.0 : 0.0};
+}
+inline ContactResult result_from(const ResultOf<double>& r) {
+  ContactResult c;
+  c.force = from_v3(r.force);
+  c.ft = from_v3(r.ft);
+  c.normal = r.normal;
+  c.strain = r.strain;
+  c.damping_work = r.damping_work;
+  c.friction_work = r.friction_work;
+  return c;
 }
 
 }  // namespace scree

@@ -4,56 +4,64 @@
 // 8 G* sqrt(R* d) acting on the accumulated tangential displacement, Coulomb slip, and the
 // nonlinear dashpot c = 2 sqrt(5/6) |beta| sqrt(S m*) (the EDEM/LIGGGHTS form), which gives the
 // set restitution at every impact speed when the contact ends at zero overlap.
-#include <algorithm>
 #include <cmath>
 
 #include "engine/contact/frame.hpp"
 
 namespace scree {
 
-/// Force on body i from the Hertz-Mindlin model. The history holds the tangential displacement.
-[[gnu::always_inline]] inline ContactResult hertz_mindlin_force(const ContactFrame& f, const PairParams& p, ContactHistory& h) {
-  ContactResult r;
-  const double a = std::sqrt(f.r_eff * f.overlap);  // contact radius
-  const double sn = 2.0 * p.e_star * a;             // normal tangent stiffness dF/dd
-  const double kt = 8.0 * p.g_star * a;             // Mindlin no-slip tangential stiffness
-  const double fn_spring = 2.0 / 3.0 * sn * f.overlap;
-  const double damp = -2.0 * std::sqrt(5.0 / 6.0) * p.beta;  // >= 0
-  const double gn = damp * std::sqrt(sn * f.m_eff);
-  const double gt = damp * std::sqrt(kt * f.m_eff);
+/// Force on body i from the Hertz-Mindlin model, for one contact (double) or four (Lanes). The
+/// history `shear` holds the tangential displacement.
+template <class R>
+[[gnu::always_inline]] inline void hertz_mindlin_lanes(const FrameOf<R>& f, const ParamsOf<R>& p, V3<R>& shear, ResultOf<R>& r) {
+  const R zero = splat<R>(0);
+  const R a = vsqrt(f.r_eff * f.overlap);     // contact radius
+  const R sn = splat<R>(2.0) * p.e_star * a;  // normal tangent stiffness dF/dd
+  const R kt = splat<R>(8.0) * p.g_star * a;  // Mindlin no-slip tangential stiffness
+  const R fn_spring = splat<R>(2.0 / 3.0) * sn * f.overlap;
+  const R damp = splat<R>(-2.0 * std::sqrt(5.0 / 6.0)) * p.beta;  // >= 0
+  const R gn = damp * vsqrt(sn * f.m_eff);
+  const R gt = damp * vsqrt(kt * f.m_eff);
   // termination "overlap" (default): the contact ends at zero overlap and the dashpot may pull,
   // which makes e exact; "force": Fn is clipped at zero, the contact ends when the force does
-  const double fn = p.clip_normal ? std::max(0.0, fn_spring - gn * f.vn) : fn_spring - gn * f.vn;
+  const R fn_free = fn_spring - gn * f.vn;
+  const R fn = sel(p.clip > zero, vmax(zero, fn_free), fn_free);
   // tangential displacement, kept in the contact plane with its length
-  Vec3 xi = rotate_into_plane(h.shear, f.n);
-  const Vec3 xi_old = xi;
-  xi += f.vt * f.dt;
-  const Vec3 trial = -kt * xi - gt * f.vt;
+  const V3<R> xi_old = rotate_into_plane_of(shear, f.n);
+  const V3<R> xi_el = xi_old + f.dt * f.vt;
+  const V3<R> trial = -kt * xi_el - gt * f.vt;
   // Coulomb needs compression: while the dashpot pulls (fn < 0, at the end of a damped impact)
   // the contact carries no tangential force, so the friction impulse stays mu times the normal one
-  const double limit = p.mu * std::max(fn, 0.0);
-  const double mag = trial.norm();
-  Vec3 ft;
-  if (mag > limit) {
-    // slip: the spring carries the capped force, no tangential dashpot
-    ft = mag > 0 ? Vec3(trial * (limit / mag)) : Vec3::Zero();
-    const Vec3 xi_new = kt > 0 ? Vec3(-ft / kt) : Vec3::Zero();
-    // slip displacement = imposed minus elastic increment
-    const Vec3 slip = f.vt * f.dt - (xi_new - xi_old);
-    r.friction_work = -0.5 * (-kt * xi_old + ft).dot(slip);
-    xi = xi_new;
-  } else {
-    ft = trial;
-    r.damping_work = gt * f.vt.squaredNorm() * f.dt;
-  }
-  h.shear = xi;
-  r.damping_work += (fn_spring - fn) * f.vn * f.dt;  // the dashpot's share of Fn times the closing rate
+  const R limit = p.mu * vmax(fn, zero);
+  const R mag = vsqrt(dot(trial, trial));
+  const auto slip = mag > limit;
+  // slip: the spring carries the capped force, no tangential dashpot
+  const V3<R> ft_slip = sel(mag > zero, limit / sel(mag > zero, mag, splat<R>(1)), zero) * trial;
+  const auto stiff = kt > zero;
+  const V3<R> xi_slip = sel(stiff, -ft_slip / sel(stiff, kt, splat<R>(1)), V3<R>{zero, zero, zero});
+  // slip displacement = imposed minus elastic increment
+  const V3<R> slipped = f.dt * f.vt - (xi_slip - xi_old);
+  const R friction = splat<R>(-0.5) * dot(-kt * xi_old + ft_slip, slipped);
+  const V3<R> ft = sel(slip, ft_slip, trial);
+  const V3<R> xi = sel(slip, xi_slip, xi_el);
+  r.friction_work = sel(slip, friction, zero);
+  r.damping_work = sel(slip, zero, gt * dot(f.vt, f.vt) * f.dt);
+  shear = xi;
+  r.damping_work = r.damping_work + (fn_spring - fn) * f.vn * f.dt;  // the dashpot's share of Fn times the closing rate
   r.force = fn * f.n + ft;
   r.ft = ft;
-  r.normal = std::abs(fn);
+  r.normal = vabs(fn);
   // Hertz: the spring energy is (2/5) F d; tangential (1/2) kt |xi|^2
-  r.strain = 0.4 * fn_spring * f.overlap + 0.5 * kt * xi.squaredNorm();
-  return r;
+  r.strain = splat<R>(0.4) * fn_spring * f.overlap + splat<R>(0.5) * kt * dot(xi, xi);
+}
+
+/// The Hertz-Mindlin model for one contact in the table's form.
+[[gnu::always_inline]] inline ContactResult hertz_mindlin_force(const ContactFrame& f, const PairParams& p, ContactHistory& h) {
+  ResultOf<double> r;
+  V3<double> shear = to_v3(h.shear);
+  hertz_mindlin_lanes<double>(frame_of(f), params_of(p), shear, r);
+  h.shear = from_v3(shear);
+  return result_from(r);
 }
 
 /// The critical step of a Hertzian ball of radius r made of m: the Rayleigh time

@@ -242,6 +242,7 @@ inline constexpr ContactModelInfo kContactModels[] = {
             "critical-damping ratios. The contact ends when the overlap returns to zero (the dashpot may pull) unless "
             "termination = \"force\".",
      .force = table::without_aux<linear_force>,
+     .lanes = linear_lanes<Lanes>,
      .params = table::kLinearParams,
      .needs_aux = false,
      .reads = table::kLinearReads,
@@ -256,6 +257,7 @@ inline constexpr ContactModelInfo kContactModels[] = {
             "impact speed because the contact ends at zero overlap (termination = \"force\" clips the force at zero instead: "
             "e then comes out higher, as for the linear model). The critical step is the Rayleigh time.",
      .force = table::without_aux<hertz_mindlin_force>,
+     .lanes = hertz_mindlin_lanes<Lanes>,
      .params = table::kHertzMindlinParams,
      .needs_aux = false,
      .reads = table::kHertzMindlinReads,
@@ -270,6 +272,7 @@ inline constexpr ContactModelInfo kContactModels[] = {
             "the Walton-Braun stiffness law (eq. 2.3.13), ks = ks0 (1 - (F - F')/(mu Fn - F'))^gamma while the force grows "
             "and ks0 (1 - (F' - F)/(mu Fn + F'))^gamma after a reversal at F', reaching mu Fn with zero stiffness.",
      .force = table::with_aux<walton_braun_force>,
+     .lanes = nullptr,
      .params = table::kWaltonBraunParams,
      .needs_aux = true,
      .reads = table::kWaltonBraunReads,

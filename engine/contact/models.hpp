@@ -19,6 +19,30 @@ template <std::size_t I>
 }
 }  // namespace table
 
+namespace table {
+// row I's lane force if the model is I, else the next row's
+template <std::size_t I>
+[[gnu::always_inline]] inline void lanes_of_row(std::int32_t model, const FrameOf<Lanes>& f, const ParamsOf<Lanes>& p, V3<Lanes>& shear,
+                                                ResultOf<Lanes>& r) {
+  if constexpr (I < kContactModelCount) {
+    if (model != static_cast<std::int32_t>(I)) return lanes_of_row<I + 1>(model, f, p, shear, r);
+    constexpr auto lanes = kContactModels[I].lanes;
+    if constexpr (lanes != nullptr) lanes(f, p, shear, r);
+  }
+}
+}  // namespace table
+
+/// Whether a model has a lane form (ContactModelInfo::lanes).
+inline bool model_has_lanes(std::int32_t model) {
+  return model >= 0 && static_cast<std::size_t>(model) < kContactModelCount && kContactModels[static_cast<std::size_t>(model)].lanes != nullptr;
+}
+
+/// The force of four contacts of one model at once (the model must have a lane form).
+[[gnu::always_inline]] inline void contact_force_lanes(std::int32_t model, const FrameOf<Lanes>& f, const ParamsOf<Lanes>& p, V3<Lanes>& shear,
+                                                       ResultOf<Lanes>& r) {
+  table::lanes_of_row<0>(model, f, p, shear, r);
+}
+
 /// The force of one contact under its pair's model. `aux` is the contact's extra history,
 /// allocated only while some pair uses a model that needs it (ContactModelInfo::needs_aux).
 [[gnu::always_inline]] inline ContactResult contact_force(const ContactFrame& f, const PairParams& p, ContactHistory& h, ContactAux* aux) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "engine/contact/lanes.hpp"
 #include "engine/contact/params.hpp"
 
 namespace scree {
@@ -68,6 +69,9 @@ struct ContactModelInfo {
   std::string_view doc;
   /// The force on body i. `aux` is the contact's ContactAux when `needs_aux`, else nullptr.
   ContactResult (*force)(const ContactFrame& f, const PairParams& p, ContactHistory& h, ContactAux* aux);
+  /// nullptr, or the same force for four contacts at once (lanes.hpp), which the ball-ball loop
+  /// uses; `shear` is ContactHistory::shear. A model with extra history (needs_aux) has none.
+  void (*lanes)(const FrameOf<Lanes>& f, const ParamsOf<Lanes>& p, V3<Lanes>& shear, ResultOf<Lanes>& r);
   std::span<const ParamSpec> params;     ///< what w:contact may give, in documentation order
   bool needs_aux;                        ///< keeps a ContactAux per contact besides its ContactHistory
   std::span<const MaterialInput> reads;  ///< the material properties it reads
