@@ -384,7 +384,12 @@ const std::vector<CallSpec>& calls() {
        "w:series(name) -> series; series:row{ col = value, ... }",
        "An HDF5 time-series table /series/<name>. The first row fixes the columns (stored in alphabetical order).",
        {}},
-      {"frame", "w:frame() -> k", "Write a ball snapshot /frames/<k> (pos, vel, spin, force, radius, material, id) into the run file.", {}},
+      {"frame",
+       "w:frame() -> k",
+       "Write snapshot k into the run file: the balls as /frames/<k> (pos, vel, spin, force, radius, material, id, clump), "
+       "the planes and meshes (vertices at their pose) as /walls/<k>, the bodies, clumps and cables as /bodies/<k>; the "
+       "XDMF sidecar beside the file (<script>.xmf) lists it for ParaView.",
+       {}},
       {"snapshot",
        "w:snapshot{ file = \"fill_%04d.png\", ... } -> path",
        "Render the world to a PNG off screen (OSMesa): balls as shaded spheres, meshes flat-shaded with their feature "

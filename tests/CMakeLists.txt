@@ -23,3 +23,17 @@ endif()
 # every C++ source as the root .clang-format has it (tools/check_format.sh --fix reformats)
 add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/tools/check_format.sh)
 set_tests_properties(format PROPERTIES LABELS core)
+
+# ParaView opens a run: its XDMF sidecar read by pvpython (Debian's python3-paraview, which
+# tools/setup.sh installs), and the h5py recipe of docs/hdf5.md run as written (python3-h5py)
+find_program(SCREE_PVPYTHON pvpython)
+find_program(SCREE_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SCREE_PVPYTHON)
+  add_test(NAME paraview COMMAND ${SCREE_PVPYTHON} --force-offscreen-rendering ${CMAKE_CURRENT_SOURCE_DIR}/io/paraview_check.py
+                                 --scree $<TARGET_FILE:scree>)
+else()
+  add_test(NAME paraview COMMAND sh -c "echo 'pvpython not found: tools/setup.sh installs python3-paraview'; exit 1")
+endif()
+add_test(NAME hdf5_recipe COMMAND ${SCREE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/hdf5_recipe.py --scree $<TARGET_FILE:scree>
+                                  --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(paraview hdf5_recipe PROPERTIES LABELS io ENVIRONMENT "OMP_NUM_THREADS=2;MPLBACKEND=Agg")

@@ -14,6 +14,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -401,6 +404,7 @@ TEST_CASE("write_frame puts every frame-flagged ball field of a World into /fram
   std::vector<std::string> names;
   for (const auto& f : scree::ball_fields())
     if (f.flags & scree::kFieldFrame) names.emplace_back(f.name);
+  names.emplace_back("clump");  // derived from owner: the clump's id, -1 for these free balls
   REQUIRE(fr.fields.size() == names.size());
   for (std::size_t k = 0; k < names.size(); ++k) CHECK(fr.fields[k].first == names[k]);
   const scree::Balls& b = w.balls();
@@ -411,6 +415,7 @@ TEST_CASE("write_frame puts every frame-flagged ball field of a World into /fram
     for (std::size_t c = 0; c < 3; ++c) CHECK(pos[3 * i + c] == b.pos[i][static_cast<int>(c)]);
     CHECK(radius[i] == b.radius[i]);
     CHECK(id[i] == static_cast<double>(b.id[i]));
+    CHECK((*fr.field("clump"))[i] == -1);
   }
   CHECK(scree::io::read_meta_string(path, "materials") ==
         "rigid: density=0 kn=inf ks=inf friction=inf local_damping=0 young=inf poisson=0\n"
@@ -419,4 +424,77 @@ TEST_CASE("write_frame puts every frame-flagged ball field of a World into /fram
   REQUIRE(f >= 0);
   CHECK(read_scalar_attr<double>(f, "/meta", "dt", H5T_NATIVE_DOUBLE) == 1e-5);
   H5Fclose(f);
+}
+
+TEST_CASE("write_frame puts the walls and bodies into /walls/<k> and /bodies/<k>, posed, and an XDMF sidecar beside the file", "[io]") {
+  TempDir tmp("walls_frame");
+  const std::string path = tmp.file("run.h5");
+  scree::World w = scree::test::make_world(1e-4, scree::Vec3(0, 0, -9.81));
+  w.add_plane(scree::Vec3(0, 0, 0), scree::Vec3(0, 0, 1), 0);
+  scree::MeshSpec fixed;
+  fixed.mesh = std::make_shared<scree::TriMesh>(scree::make_mesh(scree::box_soup(scree::Vec3(1, 0, 0), scree::Vec3(1.1, 0.1, 0.1))));
+  w.add_mesh(fixed);
+  scree::MeshSpec moving = fixed;
+  moving.mesh = std::make_shared<scree::TriMesh>(scree::make_mesh(scree::box_soup(scree::Vec3(0, 0, 0.5), scree::Vec3(0.1, 0.1, 0.6))));
+  const auto plate = static_cast<std::int32_t>(w.add_mesh(moving));
+  scree::BodySpec bs;
+  bs.walls = {plate};
+  bs.mass = 1;
+  bs.inertia = scree::Mat3::Identity() * 0.01;
+  bs.spin = scree::Vec3(0, 0, 1);
+  w.add_body(bs);
+  {
+    H5Run run(path);
+    CHECK(scree::io::write_frame(run, w) == 0);
+    for (int k = 0; k < 50; ++k) w.step();
+    CHECK(scree::io::write_frame(run, w) == 1);
+    CHECK(run.xdmf_path() == tmp.file("run.xmf"));
+  }
+  hid_t f = open_ro(path);
+  REQUIRE(f >= 0);
+  CHECK(dims_of(f, "/walls/1/plane_points") == std::vector<hsize_t>{4, 3});
+  CHECK(dims_of(f, "/walls/1/plane_triangles") == std::vector<hsize_t>{2, 3});
+  CHECK(read_scalar_attr<double>(f, "/walls/1", "time", H5T_NATIVE_DOUBLE) == w.time());
+  // the patch lies in the plane, is patch_size wide and centred under the scene
+  const std::vector<double> corners = read_doubles(f, "/walls/1/plane_points");
+  const double size = read_scalar_attr<double>(f, "/walls/1", "patch_size", H5T_NATIVE_DOUBLE);
+  for (int c = 0; c < 4; ++c) CHECK(corners[static_cast<std::size_t>(3 * c + 2)] == 0.0);
+  CHECK(std::hypot(corners[3] - corners[0], corners[4] - corners[1]) == Approx(size));
+  // the body's mesh at its pose at frame 1: every vertex as MeshWall::to_world has it
+  const scree::MeshWall& m = w.meshes()[static_cast<std::size_t>(plate)];
+  const std::string g = "/walls/1/mesh_" + std::to_string(m.id);
+  const std::vector<double> pts = read_doubles(f, g + "/points");
+  REQUIRE(pts.size() == 3 * m.mesh->verts.size());
+  for (std::size_t v = 0; v < m.mesh->verts.size(); ++v)
+    for (int c = 0; c < 3; ++c) CHECK(pts[3 * v + static_cast<std::size_t>(c)] == m.to_world(m.mesh->verts[v])[c]);
+  CHECK(read_all<long long>(f, "/walls/1/mesh_body", H5T_NATIVE_LLONG) == std::vector<long long>{-1, w.bodies()[0].id});
+  CHECK(read_string_attr(f, g, "name") == "triangles");
+  // stored once: the triangles of every later frame, the vertices of the mesh that did not move
+  const auto same = [&](const std::string& a, const std::string& b) {  // one object under both paths
+    H5O_info_t ia, ib;
+    REQUIRE(H5Oget_info_by_name2(f, a.c_str(), &ia, H5O_INFO_BASIC, H5P_DEFAULT) >= 0);
+    REQUIRE(H5Oget_info_by_name2(f, b.c_str(), &ib, H5O_INFO_BASIC, H5P_DEFAULT) >= 0);
+    return ia.addr == ib.addr;
+  };
+  const std::string g0 = "/walls/0/mesh_" + std::to_string(m.id), fixed_id = std::to_string(w.meshes()[0].id);
+  // (both meshes are boxes: their triangles are the same bytes, so any frame-0 copy may serve)
+  CHECK((same(g0 + "/triangles", g + "/triangles") || same("/walls/0/mesh_" + fixed_id + "/triangles", g + "/triangles")));
+  CHECK_FALSE(same(g0 + "/points", g + "/points"));
+  CHECK(same("/walls/0/mesh_" + fixed_id + "/points", "/walls/1/mesh_" + fixed_id + "/points"));
+  // the body's pose
+  const std::vector<double> q = read_doubles(f, "/bodies/1/body_orientation");
+  const scree::Quat o = w.bodies()[0].rb.orientation();
+  CHECK(q == std::vector<double>{o.w(), o.x(), o.y(), o.z()});
+  CHECK(read_doubles(f, "/bodies/1/body_pos")[2] == w.bodies()[0].rb.pos().z());
+  H5Fclose(f);
+  // the sidecar: two time steps, each mesh as triangles over its frame's posed vertices
+  std::ifstream in(tmp.file("run.xmf"));
+  const std::string xmf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(xmf.find("CollectionType=\"Temporal\"") != std::string::npos);
+  CHECK(xmf.find("<Time Value=\"0\"/>") != std::string::npos);
+  CHECK(xmf.find("run.h5:" + g + "/points") != std::string::npos);
+  CHECK(xmf.find("TopologyType=\"Triangle\" NumberOfElements=\"12\"") != std::string::npos);
+  CHECK(xmf.find("Name=\"planes\"") != std::string::npos);
+  CHECK(xmf.find("Name=\"bodies\"") != std::string::npos);
+  CHECK(xmf.find("Name=\"balls\"") == std::string::npos);  // no balls: no balls block
 }

@@ -15,8 +15,12 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <string>
 #include <unordered_map>
@@ -24,12 +28,14 @@
 #include <vector>
 
 #include "engine/core/error.hpp"
+#include "engine/io/xdmf.hpp"
 
 namespace scree::io {
 namespace {
 
 constexpr hsize_t kChunkRows = 1024;                 // 8 KiB chunks: small rewrite per flush
 constexpr std::size_t kMaxPendingValues = 1u << 22;  // 32 MiB of buffered rows forces a flush
+constexpr double kXdmfSeconds = 2.0;                 // the sidecar is rewritten at most this often (and at close)
 
 // Owns one HDF5 identifier so that every error path closes what it opened.
 class Hid {
@@ -176,11 +182,18 @@ struct H5Run::Impl {
   Hid meta;
   Hid series_root;
   Hid frames_root;
+  Hid walls_root;
+  Hid bodies_root;
   std::vector<Series> series;
   std::unordered_map<std::string, int> series_ids;
   int frames = 0;
   std::size_t pending_values = 0;
   std::chrono::steady_clock::time_point last_flush = std::chrono::steady_clock::now();
+  std::vector<CatalogFrame> catalog;  // what each frame holds, for the sidecar
+  bool xdmf_stale = false;            // frames changed since the sidecar was written
+  std::chrono::steady_clock::time_point last_xdmf{};
+  // datasets written with `share`, by a hash of their type, shape and bytes -> their paths
+  std::unordered_map<std::uint64_t, std::vector<std::string>> shared;
 
   // Throws "<path>: cannot <what>: <hdf5 reason>".
   [[noreturn]] void fail(const std::string& what) const {
@@ -239,7 +252,113 @@ struct H5Run::Impl {
     if (n > 0 && H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("write dataset " + where);
     if (!write_string_attribute(dset.get(), "unit", unit)) fail("write the unit of " + where);
     link_in(dset.get(), group.get(), name, where);
+    std::vector<std::size_t> shape{n};
+    if (components > 1) shape.push_back(static_cast<std::size_t>(components));
+    catalog[static_cast<std::size_t>(k)].datasets.push_back({where, file_type == H5T_IEEE_F64LE ? 'f' : 'l', shape});
+    xdmf_stale = true;
   }
+
+  // One dataset of a frame group, unlinked (or an earlier one with the same bytes, for `share`).
+  // `where` is the path it will have; `kept` collects the hash a new shared dataset goes under.
+  Hid make_dataset(const DatasetSpec& d, const std::string& where, char& kind, std::vector<std::pair<std::uint64_t, std::string>>& kept) {
+    std::size_t count = 1;
+    for (std::size_t x : d.dims) count *= x;
+    if (d.dims.empty() || d.dims.size() > 3) throw Error(path + ": dataset " + where + " needs 1 to 3 dimensions");
+    const int given = (d.f64.empty() ? 0 : 1) + (d.i64.empty() ? 0 : 1) + (d.i32.empty() ? 0 : 1);
+    if (given > 1) throw Error(path + ": dataset " + where + " has values of more than one type");
+    kind = !d.i64.empty() ? 'l' : (!d.i32.empty() ? 'i' : 'f');
+    const std::size_t have = kind == 'f' ? d.f64.size() : (kind == 'l' ? d.i64.size() : d.i32.size());
+    if (have != count && !(have == 0 && count == 0))
+      throw Error(path + ": dataset " + where + " has " + std::to_string(have) + " values for shape (" + std::to_string(count) + ")");
+    const hid_t file_type = kind == 'f' ? H5T_IEEE_F64LE : (kind == 'l' ? H5T_STD_I64LE : H5T_STD_I32LE);
+    const hid_t mem_type = kind == 'f' ? H5T_NATIVE_DOUBLE : (kind == 'l' ? H5T_NATIVE_LLONG : H5T_NATIVE_INT);
+    const void* data = kind == 'f' ? static_cast<const void*>(d.f64.data()) : (kind == 'l' ? static_cast<const void*>(d.i64.data()) : d.i32.data());
+    const std::size_t bytes = count * (kind == 'i' ? 4 : 8);
+    std::uint64_t hash = 0;
+    if (d.share && count > 0) {
+      // FNV-1a over kind, shape and bytes; a candidate is read back and compared before it is linked
+      hash = 1469598103934665603ull;
+      const auto mix = [&](const void* p, std::size_t len) {
+        for (std::size_t i = 0; i < len; ++i) hash = (hash ^ static_cast<const unsigned char*>(p)[i]) * 1099511628211ull;
+      };
+      mix(&kind, 1);
+      for (std::size_t x : d.dims) mix(&x, sizeof x);
+      mix(data, bytes);
+      if (auto it = shared.find(hash); it != shared.end()) {
+        std::vector<unsigned char> back(bytes);
+        for (const std::string& other : it->second) {
+          Hid old(H5Dopen2(file.get(), other.c_str(), H5P_DEFAULT), H5Dclose);
+          if (!old.valid()) continue;
+          Hid space(H5Dget_space(old.get()), H5Sclose);
+          std::vector<hsize_t> dims(d.dims.size());
+          if (H5Sget_simple_extent_ndims(space.get()) != static_cast<int>(dims.size())) continue;
+          H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+          if (!std::equal(dims.begin(), dims.end(), d.dims.begin())) continue;
+          if (H5Dread(old.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, back.data()) >= 0 && std::memcmp(back.data(), data, bytes) == 0) return old;
+        }
+        H5Eclear2(H5E_DEFAULT);
+      }
+    }
+    std::vector<hsize_t> dims(d.dims.begin(), d.dims.end());
+    Hid space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+    if (!space.valid()) fail("make the dataspace of " + where);
+    Hid dset(H5Dcreate_anon(file.get(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    if (!dset.valid()) fail("create dataset " + where);
+    if (count > 0 && H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("write dataset " + where);
+    if (!write_string_attribute(dset.get(), "unit", d.unit)) fail("write the unit of " + where);
+    if (d.share && count > 0) kept.emplace_back(hash, where);
+    return dset;
+  }
+
+  // A frame group and everything in it, unlinked; its datasets go into `cat` by path.
+  Hid build_group(const GroupSpec& g, const std::string& where, CatalogFrame& cat, std::vector<std::pair<std::uint64_t, std::string>>& kept) {
+    const auto links = static_cast<unsigned>(std::min<std::size_t>(g.datasets.size() + g.groups.size(), 65535));
+    Hid gcpl = group_plist(links, std::max(8u, links), 16);
+    Hid group(H5Gcreate_anon(file.get(), gcpl.get(), H5P_DEFAULT), H5Gclose);
+    if (!group.valid()) fail("create group " + where);
+    for (const auto& [name, v] : g.numbers)
+      if (!write_scalar_attribute(group.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v)) fail("write attribute " + name + " of " + where);
+    for (const auto& [name, v] : g.integers)
+      if (!write_scalar_attribute(group.get(), name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &v)) fail("write attribute " + name + " of " + where);
+    for (const auto& [name, v] : g.strings)
+      if (!write_string_attribute(group.get(), name, v)) fail("write attribute " + name + " of " + where);
+    for (const DatasetSpec& d : g.datasets) {
+      check_name("dataset", d.name);
+      const std::string at = where + "/" + d.name;
+      char kind = 'f';
+      Hid dset = make_dataset(d, at, kind, kept);
+      if (H5Olink(dset.get(), group.get(), d.name.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0) fail("link " + at);
+      cat.datasets.push_back({at, kind, d.dims});
+    }
+    for (const GroupSpec& sub : g.groups) {
+      check_name("group", sub.name);
+      Hid child = build_group(sub, where + "/" + sub.name, cat, kept);
+      if (H5Olink(child.get(), group.get(), sub.name.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0) fail("link " + where + "/" + sub.name);
+    }
+    return group;
+  }
+
+  // The sidecar, written whole under a temporary name and renamed, so it is never half a file.
+  void write_sidecar() {
+    if (catalog.empty()) return;
+    const std::string xmf = xdmf_name(path), tmp = xmf + ".tmp";
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      out << xdmf_text(catalog, std::filesystem::path(path).filename().string());
+      if (!out) throw Error("cannot write " + tmp + ": " + std::strerror(errno));
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, xmf, ec);
+    if (ec) throw Error("cannot write " + xmf + ": " + ec.message());
+    xdmf_stale = false;
+    last_xdmf = std::chrono::steady_clock::now();
+  }
+  void sidecar_if_due() {
+    if (!xdmf_stale) return;
+    const std::chrono::duration<double> since = std::chrono::steady_clock::now() - last_xdmf;
+    if (xdmf_stale && since.count() >= kXdmfSeconds) write_sidecar();
+  }
+  static std::string xdmf_name(const std::string& h5) { return std::filesystem::path(h5).replace_extension(".xmf").string(); }
 
   // Makes a series' objects once its columns are known: an anonymous group sized for exactly
   // these columns, with empty NaN-filled column datasets and the column list. flush_series
@@ -326,6 +445,7 @@ H5Run::H5Run(const std::string& path) : impl_(std::make_unique<Impl>()) {
   std::error_code ec;
   const std::string partial = path + ".partial";
   if (fs::is_regular_file(path, ec)) fs::remove(path, ec);
+  if (const std::string xmf = Impl::xdmf_name(path); xmf != path && fs::is_regular_file(xmf, ec)) fs::remove(xmf, ec);
   impl_->file = Hid(H5Fcreate(partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
   if (!impl_->file.valid()) {
     std::string reason = hdf5_reason();
@@ -344,6 +464,8 @@ H5Run::H5Run(const std::string& path) : impl_(std::make_unique<Impl>()) {
     impl_->meta = make_root("meta", 0, 8, 8);
     impl_->series_root = make_root("series", 64, 1024, 16);
     impl_->frames_root = make_root("frames", 1024, 16384, 6);
+    impl_->walls_root = make_root("walls", 1024, 16384, 6);
+    impl_->bodies_root = make_root("bodies", 1024, 16384, 6);
     impl_->sync();
     // A directory in the way must fail like a plain create would, not be replaced.
     if (fs::is_directory(path, ec)) throw Error("cannot create " + path + ": Is a directory");
@@ -361,6 +483,10 @@ H5Run::~H5Run() {
   // The last rows matter most (the run may have just diverged), but a destructor must not throw.
   try {
     flush();
+  } catch (...) {
+  }
+  try {
+    if (impl_->xdmf_stale) impl_->write_sidecar();
   } catch (...) {
   }
 }
@@ -460,7 +586,37 @@ int H5Run::frame_begin(double time, long long step) {
     impl_->fail("write the time and step of " + where);
   impl_->link_in(group.get(), impl_->frames_root.get(), std::to_string(k), where);
   ++impl_->frames;
+  impl_->catalog.push_back({time, step, {}});
+  impl_->xdmf_stale = true;
   return k;
+}
+
+void H5Run::frame_group(const std::string& root, int k, const GroupSpec& spec) {
+  if (root != "walls" && root != "bodies") throw Error(impl_->path + ": frame_group: root must be walls or bodies (got '" + root + "')");
+  if (k < 0 || k >= impl_->frames)
+    throw Error(impl_->path + ": no frame " + std::to_string(k) + " (frames begun: " + std::to_string(impl_->frames) + ")");
+  const hid_t parent = root == "walls" ? impl_->walls_root.get() : impl_->bodies_root.get();
+  const std::string name = std::to_string(k), where = "/" + root + "/" + name;
+  if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0) throw Error(impl_->path + ": " + where + " was written already");
+  CatalogFrame& cat = impl_->catalog[static_cast<std::size_t>(k)];
+  GroupSpec g = spec;
+  g.numbers.insert(g.numbers.begin(), {"time", cat.time});
+  g.integers.insert(g.integers.begin(), {"step", cat.step});
+  CatalogFrame added;
+  std::vector<std::pair<std::uint64_t, std::string>> kept;
+  Hid group = impl_->build_group(g, where, added, kept);
+  impl_->link_in(group.get(), parent, name, where);
+  for (auto& d : added.datasets) cat.datasets.push_back(std::move(d));
+  for (auto& [hash, at] : kept) impl_->shared[hash].push_back(at);
+  impl_->xdmf_stale = true;
+}
+
+const std::vector<CatalogFrame>& H5Run::catalog() const { return impl_->catalog; }
+
+std::string H5Run::xdmf_path() const { return Impl::xdmf_name(impl_->path); }
+
+void H5Run::write_xdmf() {
+  if (impl_->xdmf_stale) impl_->write_sidecar();
 }
 
 void H5Run::frame_field(int k, const std::string& name, const double* data, std::size_t n, int components, const std::string& unit) {
@@ -589,9 +745,11 @@ void H5Run::flush() {
   impl_->pending_values = 0;
   impl_->sync();
   impl_->last_flush = std::chrono::steady_clock::now();
+  impl_->sidecar_if_due();
 }
 
 void H5Run::maybe_flush(double wall_seconds) {
+  impl_->sidecar_if_due();
   if (impl_->pending_values == 0) return;
   const std::chrono::duration<double> since = std::chrono::steady_clock::now() - impl_->last_flush;
   if (since.count() > wall_seconds || impl_->pending_values >= kMaxPendingValues) flush();

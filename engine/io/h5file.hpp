@@ -1,5 +1,6 @@
 #pragma once
-// The one HDF5 file per run: /meta attributes, /series tables, /frames snapshots.
+// The one HDF5 file per run: /meta attributes, /series tables, /frames snapshots with the
+// /walls and /bodies of each frame, and the XDMF sidecar that lets ParaView open it.
 // Schema and crash behaviour: docs/hdf5.md.
 #include <cstddef>
 #include <memory>
@@ -28,7 +29,43 @@ FrameData read_frame(const std::string& path, int k);
 /// A string attribute of /meta ("" if absent).
 std::string read_meta_string(const std::string& path, const std::string& name);
 
-/// One HDF5 output file for a run (DESIGN.md §6).
+/// One dataset of a group written by H5Run::frame_group: row-major values of one kind.
+struct DatasetSpec {
+  std::string name;
+  std::vector<std::size_t> dims;  ///< 1 to 3 dimensions; their product is the number of values
+  std::vector<double> f64;        ///< float64 values, or
+  std::vector<long long> i64;     ///< int64 values, or
+  std::vector<int> i32;           ///< int32 values (exactly one of the three is used)
+  std::string unit;               ///< its "unit" attribute (empty for labels and indices)
+  /// Link an earlier dataset holding the same bytes instead of writing a copy (a fixed mesh's
+  /// vertices, any mesh's triangles): HDF5 stores it once and every path reads it.
+  bool share = false;
+};
+
+/// A group written by H5Run::frame_group: attributes, datasets and subgroups.
+struct GroupSpec {
+  std::string name;
+  std::vector<std::pair<std::string, double>> numbers;       ///< float64 attributes
+  std::vector<std::pair<std::string, long long>> integers;   ///< int64 attributes
+  std::vector<std::pair<std::string, std::string>> strings;  ///< UTF-8 string attributes
+  std::vector<DatasetSpec> datasets;
+  std::vector<GroupSpec> groups;
+};
+
+/// What a run file holds per frame, for the XDMF sidecar: every dataset written under
+/// /frames/<k>, /walls/<k> and /bodies/<k>, by its full path.
+struct CatalogDataset {
+  std::string path;               ///< e.g. /frames/3/pos, /walls/3/mesh_2/points
+  char kind = 'f';                ///< 'f' float64, 'l' int64, 'i' int32
+  std::vector<std::size_t> dims;  ///< its shape
+};
+struct CatalogFrame {
+  double time = 0;
+  long long step = 0;
+  std::vector<CatalogDataset> datasets;
+};
+
+/// One HDF5 output file for a run (docs/hdf5.md).
 ///
 /// Crash safety: series rows are buffered in memory and only reach the file in flush(); every
 /// call that touches the HDF5 library ends with a global H5Fflush, and HDF5 writes nothing
@@ -37,11 +74,13 @@ std::string read_meta_string(const std::string& path, const std::string& name);
 /// Every failure throws scree::Error naming the file and what failed.
 class H5Run {
  public:
-  /// Creates (or truncates) the file at `path` with empty /meta, /series and /frames groups.
+  /// Creates (or truncates) the file at `path` with empty /meta, /series, /frames, /walls and
+  /// /bodies groups; removes a sidecar left by an earlier run of the same name.
   /// The directory must exist. File locking is off for the writer so that h5py/h5dump can
   /// read the file while the run goes.
   explicit H5Run(const std::string& path);
-  /// Flushes buffered rows and closes the file; never throws (a failed last flush is lost).
+  /// Flushes buffered rows, writes the XDMF sidecar and closes the file; never throws (a failed
+  /// last flush is lost).
   ~H5Run();
   H5Run(const H5Run&) = delete;
   H5Run& operator=(const H5Run&) = delete;
@@ -80,11 +119,25 @@ class H5Run {
   void frame_field_i64(int k, const std::string& name, const long long* data, std::size_t n, const std::string& unit = "");
   /// Number of frames begun so far.
   int frames() const;
+  /// Writes group /<root>/<k> (root "walls" or "bodies"; spec.name is ignored) for frame k with
+  /// attributes time and step as /frames/<k> has them, then the spec's attributes, datasets and
+  /// subgroups. Built unlinked and linked when complete, so a reader sees all of it or none;
+  /// flushed at once.
+  void frame_group(const std::string& root, int k, const GroupSpec& spec);
+  /// What each frame holds so far (the sidecar is made from it).
+  const std::vector<CatalogFrame>& catalog() const;
+  /// The XDMF sidecar's path: the run file's with the extension .xmf (out/run.h5 -> out/run.xmf).
+  std::string xdmf_path() const;
+  /// Rewrites the XDMF sidecar now if frames were added since it was last written.
+  void write_xdmf();
 
-  /// Writes all buffered series rows, then flushes the whole file to the OS (H5Fflush).
+  /// Writes all buffered series rows, then flushes the whole file to the OS (H5Fflush). The
+  /// XDMF sidecar is rewritten too when frames were added and 2 s of wall time passed since it
+  /// last was (the destructor always brings it up to date).
   void flush();
   /// Flushes if rows are buffered and more than `wall_seconds` of wall time passed since the
-  /// last flush, or if the buffer has grown large; cheap to call every step.
+  /// last flush, or if the buffer has grown large, and brings a sidecar that is 2 s behind up to
+  /// date; cheap to call every step.
   void maybe_flush(double wall_seconds = 2.0);
 
  private:
