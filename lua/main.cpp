@@ -93,12 +93,13 @@ int run(int argc, char** argv) {
   luaL_openlibs(L);
   scree::lua::open_scree(L, &ctx);
   {
-    // require() finds modules beside the script and in its lib/ folder before Lua's defaults
+    // require() finds modules beside the script, in its lib/ folder and in the lib/ folder one
+    // level up (scenarios/tutorial/x.lua finds scenarios/lib/args.lua) before Lua's defaults
     std::string dir = std::filesystem::path(ctx.script_path).parent_path().string();
     if (dir.empty()) dir = ".";
     lua_getglobal(L, "package");
     lua_getfield(L, -1, "path");
-    const std::string path = dir + "/?.lua;" + dir + "/lib/?.lua;" + (lua_tostring(L, -1) ? lua_tostring(L, -1) : "");
+    const std::string path = dir + "/?.lua;" + dir + "/lib/?.lua;" + dir + "/../lib/?.lua;" + (lua_tostring(L, -1) ? lua_tostring(L, -1) : "");
     lua_pop(L, 1);
     lua_pushstring(L, path.c_str());
     lua_setfield(L, -2, "path");

@@ -5,8 +5,9 @@
 -- the run, side by side with the time step it costs.
 --
 --   scree run scenarios/01_ball_drop.lua [--set duration=5.5] [--set small=1]
-local small = scree.args.small == 1
-local duration = scree.args.duration or (small and 1.0 or 5.5)
+local args = require("args")                   -- scenarios/lib/args.lua: the --set knobs
+local small = args.flag("small", false)
+local duration = args.positive("duration", small and 1.0 or 5.5)
 local factors = { 0.1, 0.2, 0.4, 0.6, 0.8, 1.0 }
 
 -- the thesis's calibrated rock (chapter 5): kn = ks = 1.75e7 N/m; a 25 mm ball

@@ -3,8 +3,9 @@
 -- writes the settled bed as a frame.
 --
 --   scree run scenarios/02_settle_box.lua [--set n=5000] [--set small=1] [--threads 2]
-local small = scree.args.small == 1
-local n = scree.args.n or (small and 600 or 5000)
+local args = require("args")                   -- scenarios/lib/args.lua: the --set knobs
+local small = args.flag("small", false)
+local n = args.positive("n", small and 600 or 5000)
 local lx, ly = 0.3, 0.3
 if small then lx, ly = 0.12, 0.12 end
 

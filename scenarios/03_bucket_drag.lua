@@ -10,12 +10,13 @@
 --
 -- The bucket, its frame and appendix A's values are in scenarios/lib/bucket.lua. scenarios/dragline.lua
 -- is the full study (clumps, inclination, soil cells, symmetry plane).
-local small = scree.args.small == 1
-local speed = scree.args.speed or 0.2
-local kn = scree.args.kn or 1e6              -- softened from the thesis's 1e7 (table 4.1 trade) to run in minutes
-local distance = scree.args.distance or (small and 0.15 or 0.4)
-local planar = scree.args.planar ~= 0        -- symmetry: no sideways motion, roll or yaw (default on)
-local cable_damping = scree.args.cable_damping or 0   -- 0: the thesis's pure springs (§3.2); 0.5 calms the stick-slip
+local args = require("args")                  -- scenarios/lib/args.lua: the --set knobs
+local small = args.flag("small", false)
+local speed = args.positive("speed", 0.2)
+local kn = args.positive("kn", 1e6)          -- softened from the thesis's 1e7 (table 4.1 trade) to run in minutes
+local distance = args.positive("distance", small and 0.15 or 0.4)
+local planar = args.flag("planar", true)     -- symmetry: no sideways motion, roll or yaw (default on; planar=0 or false frees it)
+local cable_damping = args.number("cable_damping", 0)   -- 0: the thesis's pure springs (§3.2); 0.5 calms the stick-slip
 
 local bucket = require("bucket")              -- scenarios/lib/bucket.lua: the bucket's mesh, volume and body
 local L = bucket.L

@@ -33,19 +33,8 @@
 local bucket = require("bucket")
 local rocks = require("rock")
 
-local A = scree.args
-local function arg(name, default) if A[name] == nil then return default end return A[name] end
-local function bad(name, msg) error(string.format("--set %s=%s: %s", name, tostring(A[name]), msg), 2) end
-local function pick(name, default, choices)
-  local v = arg(name, default)
-  for _, c in ipairs(choices) do if v == c then return v end end
-  bad(name, "expected one of " .. table.concat(choices, ", "))
-end
-local function flag(name, default)
-  local v = arg(name, default)
-  if v ~= 0 and v ~= 1 and v ~= true and v ~= false then bad(name, "expected 1 or 0") end
-  return v == 1 or v == true
-end
+local args = require("args")                    -- scenarios/lib/args.lua: the --set knobs
+local arg, bad, pick, flag = args.get, args.bad, args.choice, args.flag
 
 -- ------------------------------------------------------------------ the case
 local size = pick("size", "small", { "tiny", "small", "full" })

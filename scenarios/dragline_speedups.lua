@@ -6,8 +6,9 @@
 -- output folder (docs/speedups.md is this file from a recorded run) and overlay plots.
 --
 --   scree run scenarios/dragline_speedups.lua [--set size=tiny] [--set time=0.5] [--out speedups]
-local size = scree.args.size or "tiny"
-local time = scree.args.time
+local args = require("args")                    -- scenarios/lib/args.lua: the --set knobs
+local size = args.choice("size", "tiny", { "tiny", "small", "full" })
+local time = args.number("time")
 local here = debug.getinfo(1, "S").source:sub(2):match("(.*/)") or "./"
 
 local variants = {

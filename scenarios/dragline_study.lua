@@ -10,9 +10,11 @@
 -- damping schemes (local 0.05, local 0.15, viscous 0.8) at 1.44 degrees and 0.2 m/s: seven runs,
 -- the 1.44-degree, 0.2 m/s, local 0.15 case serving all three groups. Beds are checkpointed in the
 -- study's folder and reused by every case that shares them. At size small: 35 min on 2 cores.
-local size = scree.args.size or "small"
-local only = scree.args.only
-local extra = scree.args.extra or ""
+local args = require("args")                    -- scenarios/lib/args.lua: the --set knobs
+local size = args.choice("size", "small", { "tiny", "small", "full" })
+local only = args.get("only")
+if only ~= nil then args.choice("only", nil, { "inclination", "speed", "damping" }) end
+local extra = args.get("extra", "")
 local here = debug.getinfo(1, "S").source:sub(2):match("(.*/)") or "./"
 
 local groups = {

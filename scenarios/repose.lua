@@ -12,14 +12,8 @@
 -- (the angle against atan(friction), the dragline's inclination limit) and two side snapshots.
 local rocks = require("rock")
 
-local A = scree.args
-local function arg(name, default) if A[name] == nil then return default end return A[name] end
-local function bad(name, msg) error(string.format("--set %s=%s: %s", name, tostring(A[name]), msg), 2) end
-local function positive(name, default)
-  local v = arg(name, default)
-  if type(v) ~= "number" or v <= 0 then bad(name, "expected a number > 0") end
-  return v
-end
+local args = require("args")                    -- scenarios/lib/args.lua: the --set knobs
+local arg, bad, positive = args.get, args.bad, args.positive
 
 local scheme = arg("damping", "local15")
 if rocks.SCHEMES[scheme] == nil then bad("damping", "expected one of local15, local05, viscous") end
@@ -29,7 +23,7 @@ local coarse = positive("coarse", 1)
 local Hc, Wc, D = positive("height", 0.2), positive("width", 0.2), positive("depth", 0.1)
 local slump_time = positive("time", 1.5)
 local seed = arg("seed", 7)
-local pictures = arg("pictures", 1) ~= 0
+local pictures = args.flag("pictures", true)
 local S = rocks.scheme(scheme, stiff)
 local dmax = rocks.dmax(coarse)
 if Wc < 4 * dmax or D < 2 * dmax or Hc < 4 * dmax then

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -452,4 +453,45 @@ TEST_CASE("deleting a clump removes its members", "[lua]") {
   REQUIRE_THAT(r.out, Catch::Contains("left\t2\tfalse\ttrue\t2\ttrue"));
   REQUIRE_THAT(r.out, Catch::Contains("ke\ttrue"));
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:13: clump 1 was deleted"));
+}
+
+TEST_CASE("scenarios/lib/args.lua reads --set knobs: yes/no values both ways, checked numbers and choices", "[lua]") {
+  const std::string head = std::string("package.path = '") + SCREE_SOURCE_DIR + "/scenarios/lib/?.lua;' .. package.path\n" +  // 1
+                           "local args = require('args')\n";                                                                  // 2
+  const std::string show =
+      "print('flags', args.flag('a', true), args.flag('b', true), args.flag('c', true), args.flag('d', false), args.flag('e', false), "
+      "args.flag('unset', true), args.flag('unset', 0))\n"
+      "print('values', args.positive('speed', 0.2), args.number('seed', 7), args.choice('size', 'small', { 'tiny', 'small' }), "
+      "args.get('cache', 'out'))\n";
+  // false, 0 and no switch a knob off (the bucket scenario's `planar ~= 0` took false for on)
+  Result r = run_script(head + show, "--set a=false --set b=0 --set c=NO --set d=yes --set e=1 --set speed=0.5 --set size=tiny");
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("flags\tfalse\tfalse\tfalse\ttrue\ttrue\ttrue\tfalse"));
+  CHECK_THAT(r.out, Catch::Contains("values\t0.5\t7\ttiny\tout"));
+  // a bad value stops the script at the line that read it, naming the knob, its value and what it takes
+  r = run_script(head + "local planar = args.flag('planar', true)\n", "--set planar=maybe");
+  CHECK(r.code == 1);
+  CHECK_THAT(r.out, Catch::Contains("script.lua:3: --set planar=maybe: expected a yes/no value"));
+  r = run_script(head + "local s = args.positive('speed', 0.2)\n", "--set speed=-1");
+  CHECK_THAT(r.out, Catch::Contains("script.lua:3: --set speed=-1: expected a number > 0"));
+  r = run_script(head + "local s = args.choice('size', 'small', { 'tiny', 'small' })\n", "--set size=huge");
+  CHECK_THAT(r.out, Catch::Contains("script.lua:3: --set size=huge: expected one of tiny, small"));
+  r = run_script(head + "\nargs.bad('kn', 'too soft')\n", "--set kn=10");
+  CHECK_THAT(r.out, Catch::Contains("script.lua:4: --set kn=10: too soft"));
+  // a script in a subfolder finds the lib/ folder one level up (scenarios/tutorial/ -> scenarios/lib/)
+  const fs::path d = temp_dir() / "nested";
+  fs::create_directories(d / "lib");
+  fs::create_directories(d / "tutorial");
+  std::ofstream(d / "lib" / "knob.lua") << "return { answer = 42 }\n";
+  std::ofstream(d / "tutorial" / "lesson.lua") << "print('answer', require('knob').answer)\n";
+  r = run_cmd("cd " + d.string() + " && " + SCREE_BINARY + " run tutorial/lesson.lua --quiet --out out");
+  CHECK_THAT(r.out, Catch::Contains("answer\t42"));
+  // every scenario reads its knobs through the module, none through scree.args directly
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(SCREE_SOURCE_DIR) / "scenarios")) {
+    if (e.path().extension() != ".lua" || e.path().filename() == "args.lua") continue;
+    std::ifstream in(e.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    INFO(e.path().string());
+    CHECK(text.find("scree.args") == std::string::npos);
+  }
 }
