@@ -38,9 +38,9 @@ BANNER = {"liggghts": re.compile(r"^LIGGGHTS \((.*?)(?:, compiled.*)?\)\s*$"),
 CODES = ("liggghts", "lammps", "scree")
 PEERS = ("liggghts", "lammps")
 NAMES = {"liggghts": "LIGGGHTS", "lammps": "LAMMPS", "scree": "Scree"}
-TITLES = {"linear": "scene `linear`, linear spring-dashpot (../shared/peers/PEERS.md §2.2, §2.4)",
-          "settle": "scene `settle`, Hertz-Mindlin (../shared/peers/PEERS.md §2.2, §2.3)",
-          "drum": "scene `drum`, Hertz-Mindlin in a rotating drum (../shared/peers/PEERS.md §2.5)"}
+TITLES = {"linear": "scene `linear`, linear spring-dashpot",
+          "settle": "scene `settle`, Hertz-Mindlin",
+          "drum": "scene `drum`, Hertz-Mindlin in a rotating drum"}
 
 # The peers' physics bands at the end of a full-length run (PEERS.md §6 note 7, with the §5.2
 # medians where the note only says "about"): (scene, N) -> (steps, {figure: (lo, hi)}, source)
@@ -212,7 +212,7 @@ def band_for(scene, n, steps):
     """{figure: (lo, hi)} and a description, or (None, reason)."""
     b = BANDS.get((scene, n))
     if b is not None and steps == b[0]:
-        return b[1], "PEERS.md %s, at step %d" % (b[2], b[0])
+        return b[1], "the peers' band %s, at step %d" % (b[2], b[0])
     ser = SERIES.get(scene, {}).get(steps) if n == 10000 else None
     if ser is not None:
         (z, c), t = ser, SERIES_TOL
@@ -220,10 +220,10 @@ def band_for(scene, n, steps):
         cl = min(min(c) * (1 - t["coord"]), min(c) - t["coord_abs"])
         ch = max(max(c) * (1 + t["coord"]), max(c) + t["coord_abs"])
         return (dict(zcom=(zl, zh), coord=(max(cl, 0.0), ch)),
-                "PEERS.md §5.3 at step %d (1 core): LIGGGHTS..LAMMPS z_com %.6f..%.6f ± 0.5 %%, "
+                "the peers' reference series at step %d (1 core): LIGGGHTS..LAMMPS z_com %.6f..%.6f ± 0.5 %%, "
                 "coord %.3f..%.3f ± max(2 %%, 0.02)" % (steps, min(z), max(z), min(c), max(c)))
     full = "%d steps" % b[0] if b is not None else "no band for this N"
-    return None, "no PEERS.md band at step %d (%s): compare with the peers' rows" % (steps, full)
+    return None, "no peer band at step %d (%s): compare with the peers' rows" % (steps, full)
 
 
 def check(v, band, key, digits):
@@ -372,7 +372,7 @@ def main():
                 for k, (lo, hi) in band.items())
         if line + "." not in out:
             out.append(line + ".")
-    out += ["", "The trajectories are chaotic (PEERS.md §6 note 7): runs of one code on 1 and 2 cores "
+    out += ["", "The trajectories are chaotic: runs of one code on 1 and 2 cores "
             "differ as much as different codes do. \"ok\" is inside the band, \"out\" gives the distance "
             "past its nearer edge.", ""]
     if drum:

@@ -63,7 +63,7 @@ Vec3 at(const Run& r, double t) {
 
 }  // namespace
 
-TEST_CASE("torque-free body, case A (intermediate axis): VALIDATION §6 gates", "[bodies]") {
+TEST_CASE("torque-free body, case A (intermediate axis): the torque-free gates", "[bodies]") {
   const Vec3 I(1, 2, 3), w0(0.01, 1.0, 0.01);
   const double dt = 1e-3;
   const Run r = spin_free(I, w0, dt, 52);

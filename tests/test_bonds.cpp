@@ -169,7 +169,7 @@ TEST_CASE("bond law: a parallel bond's disk, stiffnesses and stresses", "[bonds]
   CHECK_THROWS_WITH(init_bond(b, s, 0.01, 0.01), Catch::Contains("kn must be > 0"));
 }
 
-TEST_CASE("a parallel-bonded pair oscillates axially at sqrt(2 kn A / m) (VALIDATION §8)", "[bonds]") {
+TEST_CASE("a parallel-bonded pair oscillates axially at sqrt(2 kn A / m)", "[bonds]") {
   const double kn = 1e10, A = kPi * 0.01 * 0.01;
   axial_oscillation(BondKind::parallel, kn, kn * A, "bond §8 axial, parallel");
 }
@@ -275,7 +275,7 @@ Deflection cantilever(int N) {
 
 }  // namespace
 
-TEST_CASE("a bonded-sphere cantilever: the exact discrete chain, converging to Euler-Bernoulli as O(1/N^2) (VALIDATION §8)", "[bonds]") {
+TEST_CASE("a bonded-sphere cantilever: the exact discrete chain, converging to Euler-Bernoulli as O(1/N^2)", "[bonds]") {
   std::vector<double> err;
   for (int N : {4, 8, 16}) {
     const Deflection d = cantilever(N);

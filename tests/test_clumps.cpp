@@ -15,14 +15,14 @@ using scree::test::check_rel;
 using scree::test::make_material;
 using scree::test::make_world;
 
-TEST_CASE("two overlapping spheres: the union's exact mass and inertia (VALIDATION §7)", "[bodies]") {
+TEST_CASE("two overlapping spheres: the union's exact mass and inertia", "[bodies]") {
   // R = 0.01 m, d = 0.01 m, rho = 2500: V = 2 (4/3) pi R^3 - pi (4R + d)(2R - d)^2 / 12
   const double R = 0.01, d = 0.01, rho = 2500;
   const UnionProperties u = union_properties({{{-d / 2, 0, 0, R}}, {{d / 2, 0, 0, R}}});
   const double v_exact = 2 * 4.0 / 3.0 * kPi * R * R * R - kPi * (4 * R + d) * (2 * R - d) * (2 * R - d) / 12;
   const std::string c = "clump §7 two spheres";
   check_rel(c, "volume, m^3 (closed form)", u.volume, v_exact, 1e-3);
-  check_rel(c, "volume, m^3 (VALIDATION: 7.068583e-6)", u.volume, 7.068583e-6, 1e-3);
+  check_rel(c, "volume, m^3 (closed form: 7.068583e-6)", u.volume, 7.068583e-6, 1e-3);
   check_rel(c, "mass, kg", rho * u.volume, 1.767146e-2, 1e-3);
   check_rel(c, "I_xx (axis), kg m^2", rho * u.inertia(0, 0), 7.510370e-7, 1e-3);
   check_rel(c, "I_yy, kg m^2", rho * u.inertia(1, 1), 1.303270e-6, 1e-3);

@@ -78,7 +78,7 @@ double drop_energy_error(double steps_per_contact, int bounces) {
 }
 }  // namespace
 
-TEST_CASE("ball-drop energy error falls with steps per contact (VALIDATION §5 gates)", "[physics]") {
+TEST_CASE("ball-drop energy error falls with steps per contact (energy-error gates)", "[physics]") {
   const double e20 = drop_energy_error(20, 100);
   const double e50 = drop_energy_error(50, 100);
   const double e100 = drop_energy_error(100, 100);

@@ -28,9 +28,9 @@ SECTIONS = [
     ("Chung & Ooi T7: opposite and equal spins", lambda c: c.startswith("T7 ")),
     ("Chung & Ooi T8: a bigger, denser partner", lambda c: c.startswith("T8 ")),
     ("Walton-Braun", lambda c: c.startswith("WB ")),
-    ("Rigid bodies: VALIDATION §6 (tests/test_bodies.cpp)", lambda c: c.startswith("body ")),
-    ("Clumps: VALIDATION §7 (tests/test_clumps.cpp)", lambda c: c.startswith("clump ")),
-    ("Bonds: VALIDATION §8 (tests/test_bonds.cpp)", lambda c: c.startswith("bond")),
+    ("Rigid bodies: torque-free motion (tests/test_bodies.cpp)", lambda c: c.startswith("body ")),
+    ("Clumps: unions of spheres (tests/test_clumps.cpp)", lambda c: c.startswith("clump ")),
+    ("Bonds: bonded spheres (tests/test_bonds.cpp)", lambda c: c.startswith("bond")),
     ("Linear model, damping, integration, energy (tests/test_contact_linear.cpp, tests/test_integration.cpp)", lambda c: True),
 ]
 
