@@ -494,6 +494,13 @@ const std::vector<CallSpec>& calls() {
        "A 3-vector: v.x, v[1], + - * /, -v, v:norm(), v:dot(u), v:cross(u), tostring(v). A table {x, y, z} works "
        "wherever a vector is taken.",
        {}},
+      {"read_series",
+       "scree.read_series(file, name) -> { column = { values... }, ... }, { column names }",
+       "Read series /series/<name> back from a run file (another run's .h5, or this run's once flushed): each column as a "
+       "list of numbers, and the column names in their stored order as a second value. Columns of unequal length (a run "
+       "killed inside a flush) are cut to the shortest. A relative file is taken from the working directory; a missing "
+       "series is an error naming the series the file holds.",
+       {}},
   };
   return rows;
 }

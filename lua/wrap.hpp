@@ -15,7 +15,7 @@ void open_body(lua_State* L, int lib);      // w:mesh, w:meshes, w:body, w:cable
 void open_clump(lua_State* L, int lib);     // w:clump_template, w:clump, w:clumps, w:rock_shapes
 void open_bond(lua_State* L, int lib);      // w:bond, w:bond_all, w:bond_breaks
 void open_generate(lua_State* L, int lib);  // w:generate
-void open_output(lua_State* L, int lib);    // w:series, w:frame
+void open_output(lua_State* L, int lib);    // w:series, w:frame, scree.read_series
 void open_render(lua_State* L, int lib);    // w:snapshot, w:plot, scree.plot
 
 }  // namespace scree::lua

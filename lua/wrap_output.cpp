@@ -1,4 +1,4 @@
-// The run file (RunContext::file), w:series with its rows, and w:frame.
+// The run file (RunContext::file), w:series with its rows, w:frame, and scree.read_series.
 #include "lua/wrap.hpp"
 
 #include <algorithm>
@@ -77,15 +77,37 @@ int w_frame(lua_State* L) {
   return 1;
 }
 
+// scree.read_series(file, name): a series of a run file as { column = { values }, ... }, and
+// the column names in their stored order
+int l_read_series(lua_State* L) {
+  if (lua_type(L, 1) != LUA_TSTRING) fail("read_series: file must be a run file's path (got " + describe(L, 1) + ")");
+  if (lua_type(L, 2) != LUA_TSTRING) fail("read_series: name must be a series name, as given to w:series (got " + describe(L, 2) + ")");
+  const io::SeriesData s = io::read_series(lua_tostring(L, 1), lua_tostring(L, 2));
+  lua_createtable(L, 0, static_cast<int>(s.columns.size()));
+  lua_createtable(L, static_cast<int>(s.columns.size()), 0);
+  for (std::size_t c = 0; c < s.columns.size(); ++c) {
+    lua_createtable(L, static_cast<int>(s.values[c].size()), 0);
+    for (std::size_t i = 0; i < s.values[c].size(); ++i) {
+      lua_pushnumber(L, s.values[c][i]);
+      lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+    }
+    lua_setfield(L, -3, s.columns[c].c_str());
+    lua_pushstring(L, s.columns[c].c_str());
+    lua_rawseti(L, -2, static_cast<lua_Integer>(c + 1));
+  }
+  return 2;
+}
+
 }  // namespace
 
-void open_output(lua_State* L, int) {
+void open_output(lua_State* L, int lib) {
   make_meta(L, kSeriesMT, {}, {{"row", guarded<series_row>}});
   luaL_getmetatable(L, kSeriesMT);
   lua_getfield(L, -1, "methods");
   lua_setfield(L, -2, "__index");
   lua_pop(L, 1);
   add_methods(L, kWorldMT, {{"series", guarded<w_series>}, {"frame", guarded<w_frame>}});
+  add_functions(L, lib, {{"read_series", guarded<l_read_series>}});
 }
 
 }  // namespace scree::lua

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -182,6 +183,36 @@ TEST_CASE("H5Run series round trip through flushes and close", "[io]") {
   H5Fclose(f);
   CHECK_FALSE(fs::exists(path + ".partial"));
   if (have_h5dump()) CHECK(std::system(("h5dump -H '" + path + "' >/dev/null 2>&1").c_str()) == 0);
+}
+
+TEST_CASE("read_series gives a series back in its column order, and names what a file holds", "[io]") {
+  TempDir tmp("read_series");
+  const std::string path = tmp.file("run.h5");
+  {
+    H5Run run(path);
+    const int s = run.series("bucket");
+    for (int i = 0; i < 1500; ++i) run.append(s, {{"t", 0.005 * i}, {"force1", std::cos(0.01 * i)}, {"x", -1.0 * i}});
+    run.append(run.series("energy"), {{"kinetic", 1.0}});
+  }
+  const scree::io::SeriesData d = scree::io::read_series(path, "bucket");
+  REQUIRE(d.columns == std::vector<std::string>{"t", "force1", "x"});
+  REQUIRE(d.values.size() == 3);
+  REQUIRE(d.values[1].size() == 1500);
+  bool equal = true;
+  for (int i = 0; i < 1500; ++i) {
+    const auto k = std::size_t(i);
+    equal = equal && d.values[0][k] == 0.005 * i && d.values[1][k] == std::cos(0.01 * i) && d.values[2][k] == -1.0 * i;
+  }
+  CHECK(equal);
+  CHECK_THROWS_WITH(scree::io::read_series(path, "walls"), Catch::Contains("has no series 'walls' (it holds: bucket, energy)"));
+  CHECK_THROWS_WITH(scree::io::read_series(tmp.file("none.h5"), "bucket"), Catch::Contains("no such file"));
+  // and from Lua: the columns by name, and their order
+  std::ofstream(tmp.file("read.lua")) << "local s, names = scree.read_series('" << path << "', 'bucket')\n"
+                                      << "print(table.concat(names, ','), #s.t, s.force1[1], s.x[1500])\n";
+  const auto r = scree::test::run_cmd(std::string(SCREE_BINARY) + " run " + tmp.file("read.lua") + " --quiet --out " + tmp.file("out"));
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("t,force1,x\t1500\t1.0\t-1499.0"));
 }
 
 TEST_CASE("H5Run replaces the file of an earlier run", "[io]") {

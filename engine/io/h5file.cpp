@@ -584,6 +584,53 @@ std::string read_meta_string(const std::string& path, const std::string& name) {
   return s;
 }
 
+SeriesData read_series(const std::string& path, const std::string& name) {
+  Hid f = open_read(path);
+  const std::string where = "series/" + name;
+  std::vector<std::string> held;
+  if (H5Lexists(f.get(), "series", H5P_DEFAULT) > 0) {
+    Hid root(H5Gopen2(f.get(), "series", H5P_DEFAULT), H5Gclose);
+    if (root.valid()) H5Literate(root.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name, &held);
+  }
+  if (name.empty() || name.find('/') != std::string::npos || std::find(held.begin(), held.end(), name) == held.end()) {
+    H5Eclear2(H5E_DEFAULT);
+    std::string list;
+    for (const auto& h : held) list += (list.empty() ? "" : ", ") + h;
+    throw Error("'" + path + "' has no series '" + name + "' (" + (list.empty() ? "it holds none" : "it holds: " + list) + ")");
+  }
+  Hid g(H5Gopen2(f.get(), where.c_str(), H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) throw Error("cannot open /" + where + " in '" + path + "'");
+  SeriesData out;
+  // the column order of the "columns" attribute; without one, the datasets by name
+  if (H5Aexists(g.get(), "columns") > 0) {
+    Hid a(H5Aopen(g.get(), "columns", H5P_DEFAULT), H5Aclose);
+    Hid space(H5Aget_space(a.get()), H5Sclose);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+    Hid type = vlen_utf8_type();
+    std::vector<char*> texts(static_cast<std::size_t>(std::max<hssize_t>(n, 0)), nullptr);
+    if (n > 0 && H5Aread(a.get(), type.get(), texts.data()) < 0) throw Error("cannot read the column list of /" + where + " in '" + path + "'");
+    for (char* t : texts) {
+      if (t) out.columns.emplace_back(t);
+      H5free_memory(t);
+    }
+  } else {
+    H5Literate(g.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name, &out.columns);
+  }
+  std::size_t rows = std::numeric_limits<std::size_t>::max();
+  for (const std::string& c : out.columns) {
+    Hid d(H5Dopen2(g.get(), c.c_str(), H5P_DEFAULT), H5Dclose);
+    if (!d.valid()) throw Error("cannot read column '" + c + "' of /" + where + " in '" + path + "'");
+    Hid space(H5Dget_space(d.get()), H5Sclose);
+    std::vector<double> v(static_cast<std::size_t>(std::max<hssize_t>(H5Sget_simple_extent_npoints(space.get()), 0)));
+    if (!v.empty() && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      throw Error("cannot read column '" + c + "' of /" + where + " in '" + path + "'");
+    rows = std::min(rows, v.size());
+    out.values.push_back(std::move(v));
+  }
+  for (auto& v : out.values) v.resize(rows);
+  return out;
+}
+
 void H5Run::flush() {
   for (auto& s : impl_->series) impl_->flush_series(s);
   impl_->pending_values = 0;

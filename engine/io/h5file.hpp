@@ -28,6 +28,16 @@ FrameData read_frame(const std::string& path, int k);
 /// A string attribute of /meta ("" if absent).
 std::string read_meta_string(const std::string& path, const std::string& name);
 
+/// A series read back from a run file: its columns in their stored order, each as float64.
+struct SeriesData {
+  std::vector<std::string> columns;         ///< the order of the "columns" attribute
+  std::vector<std::vector<double>> values;  ///< values[c][row], every column the same length
+};
+/// Series /series/<name> of a run file. Columns of unequal length (a run killed inside a flush)
+/// are cut to the shortest. Throws naming the file and the series it holds when there is none
+/// of that name.
+SeriesData read_series(const std::string& path, const std::string& name);
+
 /// One HDF5 output file for a run (DESIGN.md §6).
 ///
 /// Crash safety: series rows are buffered in memory and only reach the file in flush(); every
