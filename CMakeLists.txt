@@ -47,10 +47,24 @@ target_include_directories(scree_render PRIVATE $<TARGET_PROPERTY:PkgConfig::OSM
 target_link_libraries(scree_render PUBLIC scree_engine PRIVATE PkgConfig::PNG ${CMAKE_DL_LIBS})
 target_compile_options(scree_render PRIVATE ${SCREE_WARN})
 
+# the Lua modules shipped inside the binary (require("scree.<name>")): lua/modules/<name>.lua
+# turned into a generated C++ source at build time
+file(GLOB SCREE_LUA_MODULES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} lua/modules/*.lua)
+list(SORT SCREE_LUA_MODULES)
+string(REPLACE ";" "|" SCREE_LUA_MODULE_ARG "${SCREE_LUA_MODULES}")
+set(SCREE_LUA_MODULES_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/lua_modules.cpp)
+add_custom_command(
+  OUTPUT ${SCREE_LUA_MODULES_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${SCREE_LUA_MODULES_CPP} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -DMODULES=${SCREE_LUA_MODULE_ARG}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_lua.cmake
+  DEPENDS ${SCREE_LUA_MODULES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_lua.cmake
+  COMMENT "Embedding the Lua modules: ${SCREE_LUA_MODULES}"
+  VERBATIM)
+
 # the Lua binding and CLI host
 file(GLOB SCREE_LUA_SRC CONFIGURE_DEPENDS lua/*.cpp)
 list(REMOVE_ITEM SCREE_LUA_SRC ${CMAKE_CURRENT_SOURCE_DIR}/lua/main.cpp)
-add_library(scree_lua STATIC ${SCREE_LUA_SRC})
+add_library(scree_lua STATIC ${SCREE_LUA_SRC} ${SCREE_LUA_MODULES_CPP})
 target_link_libraries(scree_lua PUBLIC scree_engine scree_render PkgConfig::LUA)
 target_compile_options(scree_lua PRIVATE ${SCREE_WARN})
 target_compile_definitions(scree_lua PRIVATE SCREE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -3,10 +3,13 @@
 
 #include <omp.h>
 
+#include <string>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
+#include "lua/modules.hpp"
 #include "lua/runtime.hpp"
 #include "lua/schema.hpp"
 #include "lua/wrap.hpp"
@@ -18,6 +21,26 @@ namespace {
 int l_help(lua_State* L) {
   const char* topic = lua_tostring(L, 1);
   lua_pushstring(L, help_text(topic ? topic : "").c_str());
+  return 1;
+}
+
+// scree.check_options(call, options): the message check_opts would raise for the table, or nil;
+// for Lua modules (scree.rig) whose option tables the schema documents and which raise the
+// error themselves, at their caller's line
+int l_check_options(lua_State* L) {
+  if (lua_type(L, 1) != LUA_TSTRING) fail("check_options: call must be a call's name, as scree help lists them (got " + describe(L, 1) + ")");
+  const CallSpec* call = find_call(lua_tostring(L, 1));
+  if (!call) fail(std::string("check_options: no call '") + lua_tostring(L, 1) + "' in the schema (scree help lists them)");
+  std::string msg;
+  try {
+    check_opts(L, 2, *call);
+  } catch (const Error& e) {
+    msg = e.what();
+  }
+  if (msg.empty())
+    lua_pushnil(L);
+  else
+    lua_pushstring(L, msg.c_str());
   return 1;
 }
 
@@ -59,7 +82,7 @@ void open_scree(lua_State* L, RunContext* ctx) {
   open_generate(L, lib);
   open_output(L, lib);
   open_render(L, lib);
-  add_functions(L, lib, {{"help", guarded<l_help>}});
+  add_functions(L, lib, {{"help", guarded<l_help>}, {"check_options", guarded<l_check_options>}});
   lua_pushstring(L, SCREE_VERSION);
   lua_setfield(L, -2, "version");
   push_args(L, ctx);
@@ -76,6 +99,7 @@ void open_scree(lua_State* L, RunContext* ctx) {
   lua_pushinteger(L, omp_get_max_threads());
   lua_setfield(L, -2, "threads");
   lua_setglobal(L, "scree");
+  open_modules(L);
 }
 
 }  // namespace scree::lua

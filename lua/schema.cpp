@@ -501,6 +501,136 @@ const std::vector<CallSpec>& calls() {
        "killed inside a flush) are cut to the shortest. A relative file is taken from the working directory; a missing "
        "series is an error naming the series the file holds.",
        {}},
+      {"check_options",
+       "scree.check_options(call, options) -> message or nil",
+       "Check an option table against the schema of a call named as `scree help` lists it (\"ball\", \"rig.reduce\"): "
+       "the message the call would raise (unknown key, type, range, missing required key), or nil. Lua modules use it to "
+       "check their option tables and raise the message at their caller's line.",
+       {}},
+      // the scree.rig module (lua/modules/rig.lua): the test rig's data reduction, docs/rig.md
+      {"rig.load_cell",
+       "rig.load_cell(f, { rated = 2e-3, capacity_kg = 100, g = 9.81 }) -> force",
+       "Eq. C.1.1 times g: a load cell's reading f in mV/V (a number or a list) to the force in N, F = (f x 1e-3 / rated) x "
+       "capacity_kg x g. The options may be left out.",
+       {
+           {"rated", T::number, false, 0, kI, true, false, "the bridge's rated output at capacity, V/V (default 2e-3: 2 mV/V)"},
+           {"capacity_kg", T::number, false, 0, kI, true, false, "the cell's capacity, kg (default 100)"},
+           {"g", T::number, false, 0, kI, true, false, "gravitational acceleration, m/s^2 (default 9.81)"},
+       }},
+      {"rig.piston_speed",
+       "rig.piston_speed(t, dp, c_p) -> { speeds }",
+       "Eqs. B.1.1 / C.2.1: the piston speed v_t = c_p (dp_t - dp_(t-1)) / (t_t - t_(t-1)) from the LVDT's readings dp "
+       "(a list, in the LVDT's unit, e.g. mV/V) at times t (s, increasing), with c_p the cylinder stroke over the LVDT's "
+       "measuring range (m per unit of dp). One speed per sample, m/s; the first sample has no predecessor and takes the "
+       "second's value.",
+       {}},
+      {"rig.pulley_length",
+       "rig.pulley_length{ d12 =, pulley_width =, r1 =, r2 = } -> length",
+       "Eq. B.1.4: the part of the cable in the pulley assembly that changes with the shaft distance d12, m: 2 d12 + 2 D12 "
+       "+ l_t1 + l_t2 + s_t1 + s_t12 + 2 s_t2 with the terms of eq. B.1.5; alpha1 = asin((r2 - r1) / d12) (an open strand "
+       "from an r1 to an r2 pulley) and alpha2 = asin(2 r1 / d12) (a crossed strand between two r1 pulleys).",
+       {
+           {"d12", T::number, true, 0, kI, true, false, "distance between the two shafts, m"},
+           {"pulley_width", T::number, true, 0, kI, false, false, "the sideways step between neighbouring pulleys, m"},
+           {"r1", T::number, true, 0, kI, false, false, "radius of the smaller pulleys, m"},
+           {"r2", T::number, true, 0, kI, false, false, "radius of the larger pulley, m"},
+       }},
+      {"rig.cable_speed_factor",
+       "rig.cable_speed_factor{ d12 =, pulley_width =, r1 =, r2 =, stroke = 0 } -> c_v, { min, max, error, length }",
+       "Eq. B.1.6: c_v = v_cav / v_p, the drag cable's speed over the piston's, from eqs. B.1.3-B.1.5 (rig.pulley_length). "
+       "With a stroke the mean over the shafts moving from d12 to d12 + stroke at constant piston speed, (delta L(d12 + "
+       "stroke) - delta L(d12)) / stroke; without one the value at d12, d(delta L)/d(d12). The second value gives the "
+       "least and greatest c_v over the stroke, the largest relative departure from the returned c_v (the error of "
+       "taking it constant) and delta L at d12.",
+       {
+           {"d12", T::number, true, 0, kI, true, false, "distance between the two shafts at the stroke's start, m"},
+           {"pulley_width", T::number, true, 0, kI, false, false, "the sideways step between neighbouring pulleys, m"},
+           {"r1", T::number, true, 0, kI, false, false, "radius of the smaller pulleys, m"},
+           {"r2", T::number, true, 0, kI, false, false, "radius of the larger pulley, m"},
+           {"stroke", T::number, false, 0, kI, false, false, "how far the shafts move apart, m (default 0: c_v at d12)"},
+       }},
+      {"rig.drag_speed",
+       "rig.drag_speed(V, c_v, { slope = 0.0686, intercept = 0.0115 }) -> speed",
+       "Eq. B.1.2: the drag speed the servo gives for its input voltage V (a number or a list), c_v (slope V + "
+       "intercept), m/s; the fit is the thesis rig's piston speed against voltage (fig. B.3).",
+       {
+           {"slope", T::number, false, -kI, kI, false, false, "piston speed per volt, m/s/V (default 0.0686)"},
+           {"intercept", T::number, false, -kI, kI, false, false, "piston speed at 0 V, m/s (default 0.0115)"},
+       }},
+      {"rig.cable_sensor",
+       "rig.cable_sensor(rv, { range = 2, full_scale = 10 }) -> distance",
+       "Eq. C.3.1: a cable position sensor's reading rv in V (a number or a list) to its cable's length, r = (rv / "
+       "full_scale) x range, m.",
+       {
+           {"range", T::number, false, 0, kI, true, false, "the sensor's measuring length, m (default 2)"},
+           {"full_scale", T::number, false, 0, kI, true, false, "its output at that length, V (default 10)"},
+       }},
+      {"rig.trilaterate",
+       "rig.trilaterate(p1, p2, p3, r1, r2, r3 [, side]) -> vec3",
+       "Section C.3, eqs. C.3.2-C.3.12: the point at distances r1, r2, r3 (m, > 0) from the sensors p1, p2, p3 (vec3 or "
+       "{x, y, z}): the circle where spheres 1 and 2 meet, then its two points at r3 from p3, one each side of the "
+       "sensors' plane. side = 1 (default) takes the one on the side (p2 - p1) x (p3 - p1) points to, -1 the other. "
+       "Sensors in a line, and distances that cannot meet, are errors naming the gap in m.",
+       {}},
+      {"rig.orientation",
+       "rig.orientation({ pitch =, yaw =, roll = }, { pitch =, yaw =, roll = }) -> { pitch, yaw, roll }",
+       "Eq. C.4.1: the inclinometer's angles (degrees, numbers or lists) less its offsets read with the bucket aligned "
+       "with the rig's frame (section B.1.1; a missing offset is 0).",
+       {}},
+      {"rig.sync",
+       "rig.sync({ t =, x = }, { t =, x = }, { quiet = 0.5, k = 8 }) -> lag, { a, b }",
+       "Section C.4: the lag between two loggers from the start spike both record when the bucket starts to move: in "
+       "each signal the first sample after the quiet lead-in that departs from the lead-in's mean by more than k times "
+       "its standard deviation. lag = t_b - t_a at those samples, s (b's clock reads lag more than a's); the second "
+       "value gives their indices.",
+       {
+           {"quiet", T::number, false, 0, kI, true, false, "length of the quiet lead-in at the start of each record, s (default 0.5)"},
+           {"k", T::number, false, 0, kI, true, false, "the spike's threshold in standard deviations of the lead-in (default 8)"},
+       }},
+      {"rig.rotation",
+       "rig.rotation(pitch, yaw, roll) -> {{...}, {...}, {...}}",
+       "R = Rz(yaw) Ry(pitch) Rx(roll) (degrees; rows of the 3x3 matrix), the bucket frame to the rig's: the transpose of "
+       "eq. C.5.2's matrix with the sin(pitch) factors its printed form drops restored; the body convention of w:body.",
+       {}},
+      {"rig.cg",
+       "rig.cg(anchor, pitch, yaw, roll, p_ac) -> vec3",
+       "Eq. C.5.1: the bucket's cg, anchor + R p_ac, with R of rig.rotation (angles in degrees as the inclinometer logs "
+       "them, less their offsets) and p_ac the vector from the arch anchor to the cg in the bucket's frame (m).",
+       {}},
+      {"rig.read",
+       "rig.read(file) -> log",
+       "One logger's CSV file: a header of column names, then a row of numbers per sample (blank lines and lines starting "
+       "with # skipped). A spider log has t, f1, f2 (mV/V), dp (the LVDT), rv1, rv2, rv3 (V); an inclinometer log t, "
+       "pitch, yaw, roll (degrees); t in s, increasing. Returns the columns as lists (log.f1[i]), log.kind (\"spider\", "
+       "\"inclinometer\" or \"both\"), log.n (rows), log.columns and log.file. A missing column is an error naming it "
+       "and the columns the file has.",
+       {}},
+      {"rig.reduce",
+       "rig.reduce{ spider =, inclinometer =, sensors =, p_ac =, c_p =, ... } -> series, info",
+       "The whole chain of appendix C: sync the loggers on the start spike, then per spider sample the forces (C.1.1), "
+       "the drag speed c_v x v_p (B.1.1, B.1.6), the anchor (C.3), the orientation at that instant (C.4.1, interpolated "
+       "in the inclinometer's record) and the cg (C.5.1). Returns a table of columns: t (s from the spike), x, y, z (cg, "
+       "m), pitch, yaw, roll (deg), force1, force2, drag (N), speed (m/s), work (J, the integral of drag x speed), ax, ay, "
+       "az (the anchor, m): the dragline's /series/bucket columns and more. info = { lag, c_v, spike, start, rows }.",
+       {
+           {"spider", T::any, true, 0, 0, false, false, "the spider's log: a CSV file name or a table from rig.read"},
+           {"inclinometer", T::any, false, 0, 0, false, false, "the inclinometer's log, likewise (default: the spider's, when it has every column)"},
+           {"dir", T::string, false, 0, 0, false, false, "folder of relative file names (default: the working directory)"},
+           {"sensors", T::table, true, 0, 0, false, false, "{ p1, p2, p3 }: the cable sensors' positions in the rig's frame, m"},
+           {"side", T::integer, false, -1, 1, false, false, "rig.trilaterate's side (default 1)"},
+           {"p_ac", T::vec3, true, 0, 0, false, false, "arch anchor to cg in the bucket's frame, m"},
+           {"c_p", T::number, true, 0, kI, true, false, "cylinder stroke over the LVDT's range, m per unit of dp"},
+           {"c_v", T::number, false, 0, kI, true, false, "cable speed over piston speed (or give pulleys)"},
+           {"pulleys", T::table, false, 0, 0, false, false, "rig.cable_speed_factor's options, for c_v"},
+           {"load_cell", T::table, false, 0, 0, false, false, "rig.load_cell's options"},
+           {"cable_sensor", T::table, false, 0, 0, false, false, "rig.cable_sensor's options"},
+           {"offsets", T::table, false, 0, 0, false, false, "{ pitch =, yaw =, roll = }: the inclinometer's offsets, degrees (default 0)"},
+           {"lag", T::number, false, -kI, kI, false, false, "the inclinometer's clock less the spider's, s (default: from the start spike)"},
+           {"sync", T::table, false, 0, 0, false, false,
+            "{ spider = \"f1\", inclinometer = \"pitch\", quiet = 0.5, k = 8 }: the columns and rig.sync's options for the spike"},
+           {"skip", T::integer, false, 0, 1e9, false, false, "samples left out after the spike (default 1: the spike's own)"},
+           {"log", T::any, false, 0, 0, false, false, "a series (w:series) that receives each row as well"},
+       }},
   };
   return rows;
 }
@@ -532,6 +662,21 @@ std::string models_text(bool md) {
   }
   return s.str();
 }
+
+// the module a call belongs to ("rig" for "rig.cg"), or "" for the scree table and the world
+std::string_view module_of(const CallSpec& c) {
+  const auto dot = c.name.find('.');
+  return dot == std::string_view::npos ? std::string_view() : c.name.substr(0, dot);
+}
+
+// what the reference says before a module's calls (scree.rig is the only module so far)
+std::string module_text(bool md) {
+  if (md)
+    return "`local rig = require(\"scree.rig\")` in any script: the test rig's data reduction of thesis appendices B and C, "
+           "shipped inside the scree binary (lua/modules/rig.lua). [rig.md](rig.md) has the equations and their use on a rig's "
+           "logs. Bad input is an error at the caller's line naming the function and the value.";
+  return " (local rig = require(\"scree.rig\"); docs/rig.md)";
+}
 }  // namespace
 
 std::string help_text(std::string_view topic) {
@@ -541,7 +686,12 @@ std::string help_text(std::string_view topic) {
       << "usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet]\n"
       << "       scree render run.h5 --frame K [--out file.png] [--camera iso] [--color speed] [--size WxH]\n"
       << "       scree help [topic]\n\ncalls (scree help <name> for options):\n";
-    for (const CallSpec& c : calls()) s << "  " << c.signature << "\n";
+    std::string_view module;
+    for (const CallSpec& c : calls()) {
+      if (module_of(c) != module && !module_of(c).empty()) s << "\nmodule scree." << module_of(c) << module_text(false) << ":\n";
+      module = module_of(c);
+      s << "  " << c.signature << "\n";
+    }
     s << "\nother topics: models (contact models and their parameters)\n";
     return s.str();
   }
@@ -569,8 +719,11 @@ std::string reference_markdown() {
   s << "# Lua API reference\n\n"
     << "Generated by `scree help --markdown` from the schema that validates every option table "
        "(lua/schema.cpp); a test keeps this file equal to that output. Units are SI, z is up.\n\n";
+  std::string_view module;
   for (const CallSpec& c : calls()) {
-    s << "## `" << c.signature << "`\n\n" << c.doc << "\n\n";
+    if (module_of(c) != module && !module_of(c).empty()) s << "## Module `scree." << module_of(c) << "`\n\n" << module_text(true) << "\n\n";
+    module = module_of(c);
+    s << (module.empty() ? "## `" : "### `") << c.signature << "`\n\n" << c.doc << "\n\n";
     if (!c.opts.empty()) {
       s << "| option | type | required | range | meaning |\n|---|---|---|---|---|\n";
       for (const OptSpec& o : c.opts)
