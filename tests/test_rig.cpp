@@ -1,6 +1,6 @@
 // The scree.rig module (lua/modules/rig.lua) as a script meets it: require works with no file
 // beside the script, each reduction against a case worked by hand or computed here
-// independently, and bad input named at the script's line.
+// independently, bad input named at the script's line, and the virtual rig's round trip.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -266,4 +266,50 @@ TEST_CASE("rig: the module is documented in scree help", "[rig]") {
   CHECK_THAT(h.out, Catch::Contains("C.3.2-C.3.12"));
   const CmdResult i = scree::test::run_cmd(std::string(SCREE_BINARY) + " help");
   CHECK_THAT(i.out, Catch::Contains("module scree.rig") && Catch::Contains("rig.reduce{"));
+}
+
+TEST_CASE("rig: the virtual rig's round trip at size tiny recovers what it was given", "[rig]") {
+  const auto out = scree::test::temp_dir("rig_roundtrip");
+  const std::string exe = std::string(SCREE_BINARY) + " run " + SCREE_SOURCE_DIR + "/scenarios/";
+  const CmdResult r = scree::test::run_cmd(exe + "rig_roundtrip.lua --quiet --threads 2 --out " + out.string() + " --set size=tiny --set pictures=0");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  // the script asserts each error below 2 x what its noise predicts (and above 0.3 x); here the
+  // result line's values are checked once more against the noise stated in docs/rig.md
+  REQUIRE_THAT(r.out, Catch::Contains("result: force_rms="));
+  const auto v = values(r.out.substr(r.out.rfind("result:")));
+  CHECK(at(v, "force_rms") < 2 * 0.981);
+  CHECK(at(v, "speed_rms") < 0.01);
+  CHECK(at(v, "anchor_rms") < 0.005);
+  CHECK(at(v, "cg_rms") < 0.005);
+  CHECK(at(v, "pitch_rms") < 0.21);
+  const std::string run = (out / "dragline" / "dragline.h5").string();
+  REQUIRE(fs::exists(run));
+  REQUIRE(fs::exists(out / "rig" / "setup.lua"));
+
+  // noise-free, the reduction is exact but for the CSV's ten digits and c_v taken constant
+  const auto quiet = scree::test::temp_dir("rig_quiet");
+  const CmdResult q =
+      scree::test::run_cmd(exe + "rig_roundtrip.lua --quiet --out " + quiet.string() + " --set run=" + run + " --set noise=0 --set pictures=0");
+  INFO(q.out);
+  REQUIRE(q.code == 0);
+  const auto u = values(q.out.substr(q.out.rfind("result:")));
+  CHECK(at(u, "force_rms") < 1e-6);
+  CHECK(at(u, "anchor_rms") < 1e-8);
+  CHECK(at(u, "cg_rms") < 1e-8);
+  CHECK(at(u, "pitch_rms") < 1e-8);
+  CHECK(at(u, "speed_rms") > 0);  // the pulleys' c_v is not constant over the stroke...
+  CHECK(at(u, "speed_rms") < 2e-3);
+
+  // the overlay of the run on the virtual rig's log: the same data, so the cg path agrees to the noise
+  const CmdResult c = scree::test::run_cmd(exe + "rig_compare.lua --quiet --out " + out.string() +
+                                           " --set rig=" + (out / "rig" / "setup.lua").string() + " --set run=" + run);
+  INFO(c.out);
+  REQUIRE(c.code == 0);
+  const auto w = values(c.out.substr(c.out.rfind("result:")));
+  CHECK(at(w, "distance") > 0.05);
+  CHECK(at(w, "cg_rms") < 0.005);
+  CHECK(at(w, "pitch_rms") < 0.5);
+  CHECK(fs::exists(out / "rig_compare_force.png"));
+  CHECK(fs::exists(out / "rig_compare_cg.png"));
 }
