@@ -22,12 +22,13 @@
 -- the rig's frame and the run's need not share an origin.
 local rig = require("scree.rig")
 
-local A = scree.args
+local args = require("args")                  -- scenarios/lib/args.lua: the --set knobs
 local fmt = string.format
-local function bad(name, msg) error(fmt("--set %s=%s: %s", name, tostring(A[name]), msg), 2) end
+local bad = args.bad
+local A = { rig = args.get("rig"), run = args.get("run"), series = args.get("series") }
 if type(A.rig) ~= "string" then bad("rig", "give the rig's setup file, --set rig=out/rig/setup.lua") end
 if type(A.run) ~= "string" then bad("run", "give a run file, --set run=out/dragline/dragline.h5") end
-local pictures = (A.pictures or 1) ~= 0
+local pictures = args.flag("pictures", true)
 
 -- the rig: its setup is data only (no globals), its files beside it
 local chunk, err = loadfile(A.rig, "t", {})

@@ -27,9 +27,8 @@
 -- normal to the bed's floor); the bucket frame is scenarios/lib/bucket.lua's.
 local rig = require("scree.rig")
 
-local A = scree.args
-local function arg(name, default) if A[name] == nil then return default end return A[name] end
-local function bad(name, msg) error(string.format("--set %s=%s: %s", name, tostring(A[name]), msg), 2) end
+local args = require("args")                  -- scenarios/lib/args.lua: the --set knobs
+local arg, bad = args.get, args.bad
 local function number(name, default, lo)
   local v = arg(name, default)
   if type(v) ~= "number" or v < lo then bad(name, string.format("expected a number >= %g", lo)) end
@@ -43,7 +42,7 @@ local rate = number("rate", 25, 1)
 local DT = 1 / rate
 local noise = number("noise", 1, 0)
 local seed = arg("seed", 1)
-local pictures = arg("pictures", 1) ~= 0
+local pictures = args.flag("pictures", true)
 local RIG = {
   load_cell = { rated = 2e-3, capacity_kg = 100 },            -- 2 mV/V at 100 kg (§C.1)
   lvdt_range = 100, stroke = 0.4,                              -- the LVDT reads 100 mV/V over the 400 mm stroke
