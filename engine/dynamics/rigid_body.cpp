@@ -94,12 +94,16 @@ void RigidBody::first_half(double dt, const Vec3& gravity) {
   // h |w| is small against 1, which the time step guarantees by far)
   const Vec3 m_body = q_.conjugate() * torque_;
   const Vec3 w0 = omega_;
-  Vec3 w = w0 + h * euler_rhs(w0, m_body);
+  const Vec3 inv = moments_.cwiseInverse();
+  auto rhs = [&](const Vec3& v) { return Vec3((m_body - v.cross(moments_.cwiseProduct(v))).cwiseProduct(inv)); };
+  Vec3 w = w0 + h * rhs(w0);
+  // each pass shrinks the error by about h |w| (I_max / I_min): a few passes reach rounding;
+  // stop there (a change within a few ulps of w), not at a bound rounding may never meet
   for (int it = 0; it < 50; ++it) {
-    const Vec3 next = w0 + h * euler_rhs(w, m_body);
+    const Vec3 next = w0 + h * rhs(w);
     const double change = (next - w).squaredNorm();
     w = next;
-    if (change <= 1e-32 * (1 + w.squaredNorm())) break;
+    if (change <= 1e-30 * w.squaredNorm()) break;
   }
   omega_ = w;
   lock_velocities();
