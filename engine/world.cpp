@@ -119,23 +119,23 @@ void World::set_dt_auto(double safety) {
 
 CriticalStep World::critical_step() {
   if (mats_.changed()) mats_.resolve();
-  // the materials present: every ball material and every wall material
+  // the materials present: every ball material and every wall material (walls that touch)
   const std::int32_t nm = mats_.size();
-  std::vector<std::uint8_t> present(static_cast<std::size_t>(nm), 0);
+  std::vector<std::uint8_t> present(static_cast<std::size_t>(nm), 0), on_wall(static_cast<std::size_t>(nm), 0);
   std::vector<std::size_t> count(static_cast<std::size_t>(nm), 0);
   for (std::int32_t m : balls_.material) {
     present[static_cast<std::size_t>(m)] = 1;
     ++count[static_cast<std::size_t>(m)];
   }
-  for (const Plane& p : pw_.planes) present[static_cast<std::size_t>(p.material)] = 1;
+  for (const Plane& p : pw_.planes) present[static_cast<std::size_t>(p.material)] = on_wall[static_cast<std::size_t>(p.material)] = 1;
   for (const MeshWall& m : bo_.meshes)
-    if (m.contact) present[static_cast<std::size_t>(m.material)] = 1;
-  // a pair can occur between two present materials, and within one only if two objects have it
+    if (m.contact) present[static_cast<std::size_t>(m.material)] = on_wall[static_cast<std::size_t>(m.material)] = 1;
+  // a pair occurs only where a ball is involved: a ball of a against a wall or a ball of b (two
+  // balls when a == b), or the other way round; walls never touch walls
   auto can_meet = [&](std::int32_t a, std::int32_t b) {
-    return present[static_cast<std::size_t>(a)] && present[static_cast<std::size_t>(b)] &&
-           (a != b || count[static_cast<std::size_t>(a)] >= 2 ||
-            std::any_of(pw_.planes.begin(), pw_.planes.end(), [&](const Plane& p) { return p.material == a; }) ||
-            std::any_of(bo_.meshes.begin(), bo_.meshes.end(), [&](const MeshWall& m) { return m.contact && m.material == a; }));
+    const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+    if (a == b) return count[ua] >= 2 || (count[ua] >= 1 && on_wall[ua]);
+    return (count[ua] > 0 && (count[ub] > 0 || on_wall[ub])) || (count[ub] > 0 && on_wall[ua]);
   };
   // stiffest contact each material can make, with the dashpot's reduction of the stable step
   std::vector<double> kn_max(static_cast<std::size_t>(nm), 0), ks_max(static_cast<std::size_t>(nm), 0);

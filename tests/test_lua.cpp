@@ -102,6 +102,42 @@ TEST_CASE("contact-model bad input is named with the script line", "[lua]") {
   REQUIRE(r.code == 0);
 }
 
+TEST_CASE("a material used only by walls needs no parameters for pairs that never touch", "[lua]") {
+  // Hertzian rock and steel (no kn): the pair table names no steel-steel or glass-steel entry, whose
+  // default linear model would need kn; walls never touch walls, so the run starts
+  const std::string head =
+      "local w = scree.world{}\n"
+      "local rock = w:material{ name = 'rock', density = 2650, young = 1e8, poisson = 0.25 }\n"
+      "local steel = w:material{ name = 'steel', density = 7850, young = 2e11, poisson = 0.3 }\n"
+      "local glass = w:material{ name = 'glass', density = 2500, kn = 1e7 }\n"
+      "w:contact{ between = { rock, steel }, model = 'hertz_mindlin', restitution = 0.5 }\n";
+  const std::string walls =
+      "w:box{ min = {0, 0, 0}, max = {0.1, 0.1, 0.1}, material = steel, open = 'top' }\n"
+      "w:mesh{ triangles = { { {0, 0, 0.05}, {0.1, 0, 0.05}, {0, 0.1, 0.05} } }, material = glass, contact = false }\n"
+      "w:plane{ point = {0, 0, 0.2}, normal = {0, 0, 1}, material = glass }\n";
+  // one ball: rock meets steel and glass (rock-glass is linear, from rock's missing kn: refused)
+  Result r = run_script(head + walls + "w:ball{ pos = {0.05, 0.05, 0.05}, radius = 0.01, material = rock }\nw:run{ steps = 5 }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:10: contact rock-glass uses model 'linear', which needs kn and ks"));
+  // the glass plane gone (the virtual glass mesh touches nothing): steel-steel and glass-steel are never checked
+  r = run_script(head +
+                 "w:box{ min = {0, 0, 0}, max = {0.1, 0.1, 0.1}, material = steel, open = 'top' }\n"                                // 6
+                 "w:mesh{ triangles = { { {0, 0, 0.05}, {0.1, 0, 0.05}, {0, 0.1, 0.05} } }, material = glass, contact = false }\n"  // 7
+                 "w:ball{ pos = {0.05, 0.05, 0.05}, radius = 0.01, material = rock }\n"                                             // 8
+                 "w:run{ steps = 5 }\nprint('ran', w.step)\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("ran\t5"));
+  // a second rock ball: the rock-rock pair (linear, no kn) can occur and is still refused at the start
+  r = run_script(head +
+                 "w:box{ min = {0, 0, 0}, max = {0.1, 0.1, 0.1}, material = steel, open = 'top' }\n"  // 6
+                 "w:ball{ pos = {0.05, 0.05, 0.05}, radius = 0.01, material = rock }\n"               // 7
+                 "w:ball{ pos = {0.02, 0.05, 0.05}, radius = 0.01, material = rock }\n"               // 8
+                 "w:run{ steps = 5 }\n");                                                             // 9
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:9: contact rock-rock uses model 'linear', which needs kn and ks (give material 'rock' kn"));
+}
+
 TEST_CASE("a region too small for the count is a clear error", "[lua]") {
   const Result r =
       run_script(std::string(kHead) + "w:generate{ region = { min = {0,0,0}, max = {0.05,0.05,0.05} }, material = m, radius = 0.01, count = 100 }\n");
