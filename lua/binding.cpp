@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 
 #include "lua/runtime.hpp"
@@ -42,7 +43,69 @@ void push_args(lua_State* L, const RunContext* ctx) {
   }
 }
 
+// ---------------------------------------------------------------- strict globals
+
+constexpr const char* kStrictMT = "scree.strict_globals";
+constexpr const char* kLooseHint = "scree.globals(\"loose\") or --loose-globals turns this check off";
+
+// the key as a message names it: a global's name, or what else it is
+const char* global_name(lua_State* L, int idx) { return lua_type(L, idx) == LUA_TSTRING ? lua_tostring(L, idx) : luaL_typename(L, idx); }
+
+// _G.__index: only reached for a name that holds nothing; luaL_error prefixes the reading line
+int strict_index(lua_State* L) { return luaL_error(L, "global '%s' is not defined (declare it with local; %s)", global_name(L, 2), kLooseHint); }
+
+// _G.__newindex: only reached for a name that holds nothing yet
+int strict_newindex(lua_State* L) {
+  const char* name = global_name(L, 2);
+  return luaL_error(L, "assignment to undeclared global '%s' (declare it with local, or make a global on purpose with rawset(_G, \"%s\", value); %s)",
+                    name, name, kLooseHint);
+}
+
+bool strict_on(lua_State* L) {
+  lua_pushglobaltable(L);
+  const bool has = lua_getmetatable(L, -1) != 0;
+  bool ours = false;
+  if (has) {
+    luaL_getmetatable(L, kStrictMT);
+    ours = lua_rawequal(L, -1, -2) != 0;
+    lua_pop(L, 2);
+  }
+  lua_pop(L, 1);
+  return ours;
+}
+
+// scree.globals([mode]) -> the mode before the call
+int l_globals(lua_State* L) {
+  const bool was = strict_on(L);
+  if (!lua_isnoneornil(L, 1)) {
+    const char* mode = lua_type(L, 1) == LUA_TSTRING ? lua_tostring(L, 1) : nullptr;
+    if (!mode || (std::strcmp(mode, "strict") != 0 && std::strcmp(mode, "loose") != 0))
+      fail("globals: expected \"strict\" or \"loose\" (got " + describe(L, 1) + ")");
+    set_strict_globals(L, std::strcmp(mode, "strict") == 0);
+  }
+  lua_pushstring(L, was ? "strict" : "loose");
+  return 1;
+}
+
 }  // namespace
+
+void set_strict_globals(lua_State* L, bool strict) {
+  const bool on = strict_on(L);
+  if (strict == on) return;
+  lua_pushglobaltable(L);
+  if (strict) {
+    if (luaL_newmetatable(L, kStrictMT)) {
+      lua_pushcfunction(L, strict_index);
+      lua_setfield(L, -2, "__index");
+      lua_pushcfunction(L, strict_newindex);
+      lua_setfield(L, -2, "__newindex");
+    }
+  } else {
+    lua_pushnil(L);
+  }
+  lua_setmetatable(L, -2);
+  lua_pop(L, 1);
+}
 
 void open_scree(lua_State* L, RunContext* ctx) {
   g_ctx = ctx;
@@ -59,7 +122,7 @@ void open_scree(lua_State* L, RunContext* ctx) {
   open_generate(L, lib);
   open_output(L, lib);
   open_render(L, lib);
-  add_functions(L, lib, {{"help", guarded<l_help>}});
+  add_functions(L, lib, {{"help", guarded<l_help>}, {"globals", guarded<l_globals>}});
   lua_pushstring(L, SCREE_VERSION);
   lua_setfield(L, -2, "version");
   push_args(L, ctx);

@@ -31,4 +31,8 @@ struct RunContext {
 /// Register the `scree` library in L (scree.world, scree.vec3, scree.args, ...).
 void open_scree(lua_State* L, RunContext* ctx);
 
+/// Strict globals on (a metatable on _G: reading an unset global or assigning a new one is an
+/// error naming the line) or off. Install after the libraries and `scree` are loaded.
+void set_strict_globals(lua_State* L, bool strict);
+
 }  // namespace scree::lua

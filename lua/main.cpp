@@ -21,7 +21,7 @@ namespace {
 
 int usage(FILE* f) {
   std::fputs(
-      "usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet]\n"
+      "usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet] [--loose-globals]\n"
       "       scree render run.h5 [--frame K] [--out file.png] [--camera iso] [--color speed] [--colormap viridis]\n"
       "                    [--size 1280x720]   draw a saved frame (default: the last) without rerunning\n"
       "       scree help [topic]        documentation of every call (scree help --markdown: the API reference)\n"
@@ -41,6 +41,7 @@ int msghandler(lua_State* L) {
 int run(int argc, char** argv) {
   scree::lua::RunContext ctx;
   int threads = 0;
+  bool loose = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&](const char* what) -> std::string {
@@ -70,6 +71,8 @@ int run(int argc, char** argv) {
       ctx.args.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     } else if (a == "--quiet") {
       ctx.quiet = true;
+    } else if (a == "--loose-globals") {
+      loose = true;
     } else if (ctx.script_path.empty() && a.rfind("--", 0) != 0) {
       ctx.script_path = a;
     } else {
@@ -105,6 +108,8 @@ int run(int argc, char** argv) {
     lua_setfield(L, -2, "path");
     lua_pop(L, 1);
   }
+  // last, so that only the script's own globals are checked
+  scree::lua::set_strict_globals(L, !loose);
   int rc = 0;
   lua_pushcfunction(L, msghandler);
   const int base = lua_gettop(L);

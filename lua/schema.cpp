@@ -494,6 +494,13 @@ const std::vector<CallSpec>& calls() {
        "Wall-clock seconds spent in each phase of the step so far (time-stamp counter, calibrated against the steady clock).",
        {}},
       {"clock", "scree.clock() -> seconds", "Wall-clock seconds (monotonic) for timing a script.", {}},
+      {"globals",
+       "scree.globals([\"strict\" | \"loose\"]) -> mode",
+       "Strict globals (the default of scree run): reading a global that was never set, or assigning a new one, is an error naming "
+       "the line, so a typo fails loudly; declare variables with local, and make a global on purpose with rawset(_G, name, value). "
+       "\"loose\" turns the check off (as --loose-globals does, and as scree repl starts), \"strict\" turns it on; returns the mode in "
+       "force before the call.",
+       {}},
       {"vec3",
        "scree.vec3(x, y, z) -> vec3",
        "A 3-vector: v.x, v[1], + - * /, -v, v:norm(), v:dot(u), v:cross(u), tostring(v). A table {x, y, z} works "

@@ -138,6 +138,54 @@ TEST_CASE("a material used only by walls needs no parameters for pairs that neve
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:9: contact rock-rock uses model 'linear', which needs kn and ks (give material 'rock' kn"));
 }
 
+TEST_CASE("strict globals: an unset global or a new one is an error naming the line", "[lua]") {
+  // a read of a name never set (a typo) and an assignment of a new global both stop the script
+  Result r = run_script("local speed = 0.2\nlocal v = 2 * sped\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: global 'sped' is not defined (declare it with local;"));
+  r = run_script("local w = scree.world{}\nn = 5\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: assignment to undeclared global 'n' (declare it with local, or make a global on purpose "
+                                      "with rawset(_G, \"n\", value); scree.globals(\"loose\") or --loose-globals turns this check off)"));
+  r = run_script("function helper() end\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:1: assignment to undeclared global 'helper'"));
+  // the same inside a callback (with the callback's own report) and inside a required module
+  r = run_script(std::string(kHead) +
+                 "w:ball{ pos = {0, 0, 1}, radius = 0.01, material = m }\n"  // 3
+                 "w:every(10, function(w)\n"                                 // 4
+                 "  count = (count or 0) + 1\n"                              // 5
+                 "end)\n"                                                    // 6
+                 "w:run{ steps = 20 }\n");                                   // 7
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: global 'count' is not defined"));
+  REQUIRE_THAT(r.out, Catch::Contains("(in the callback registered at script.lua:4, at step 10)"));
+  const auto d = temp_dir();
+  std::ofstream(d / "strict_mod.lua") << "local M = {}\nfunction M.f() return missing_name end\nreturn M\n";
+  r = run_script("local mod = require('strict_mod')\nmod.f()\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("strict_mod.lua:2: global 'missing_name' is not defined"));
+  // locals, the libraries, scree and globals made on purpose are unaffected
+  r = run_script(
+      "local x = 1\nlocal function f() return x + math.pi end\nrawset(_G, 'shared', 2)\nshared = shared + f()\n"
+      "print(string.format('%.4f', shared), type(scree.world), scree.globals())\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("6.1416\tfunction\tstrict"));
+}
+
+TEST_CASE("strict globals can be turned off by the script or on the command line", "[lua]") {
+  Result r = run_script("print(scree.globals('loose'))\nn = 5\nprint(n, undefined, scree.globals())\nscree.globals('strict')\nq = 1\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("strict\n5\tnil\tloose\n"));
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: assignment to undeclared global 'q'"));
+  r = run_script("n = 5\nprint(n, undefined, scree.globals())\n", "--loose-globals");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("5\tnil\tloose"));
+  r = run_script("scree.globals('lax')\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:1: globals: expected \"strict\" or \"loose\" (got \"lax\")"));
+}
+
 TEST_CASE("a region too small for the count is a clear error", "[lua]") {
   const Result r =
       run_script(std::string(kHead) + "w:generate{ region = { min = {0,0,0}, max = {0.05,0.05,0.05} }, material = m, radius = 0.01, count = 100 }\n");
