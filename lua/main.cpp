@@ -7,8 +7,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "engine/core/error.hpp"
 #include "engine/io/h5file.hpp"
@@ -22,6 +24,8 @@ namespace {
 int usage(FILE* f) {
   std::fputs(
       "usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet] [--loose-globals]\n"
+      "       scree repl [--threads N] [--out DIR] [--set name=value ...]   an interactive Lua prompt with the API loaded\n"
+      "                    (also plain `scree` on a terminal)\n"
       "       scree render run.h5 [--frame K] [--out file.png] [--camera iso] [--color speed] [--colormap viridis]\n"
       "                    [--size 1280x720]   draw a saved frame (default: the last) without rerunning\n"
       "       scree help [topic]        documentation of every call (scree help --markdown: the API reference)\n"
@@ -38,11 +42,15 @@ int msghandler(lua_State* L) {
   return 1;
 }
 
-int run(int argc, char** argv) {
-  scree::lua::RunContext ctx;
+// The options of `scree run` and `scree repl`, from argv[first] on; a script name only where
+// `script` is set. Returns -1 when they are good, else the exit status.
+struct RunOptions {
   int threads = 0;
   bool loose = false;
-  for (int i = 2; i < argc; ++i) {
+};
+
+int parse_run_options(int argc, char** argv, int first, bool script, scree::lua::RunContext& ctx, RunOptions& o) {
+  for (int i = first; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&](const char* what) -> std::string {
       if (i + 1 >= argc) {
@@ -54,8 +62,8 @@ int run(int argc, char** argv) {
     if (a == "--threads") {
       const std::string v = next("--threads");
       char* end = nullptr;
-      threads = static_cast<int>(std::strtol(v.c_str(), &end, 10));
-      if (!end || *end || threads < 1) {
+      o.threads = static_cast<int>(std::strtol(v.c_str(), &end, 10));
+      if (!end || *end || o.threads < 1) {
         std::fprintf(stderr, "scree: --threads must be a positive integer (got '%s')\n", v.c_str());
         return 2;
       }
@@ -72,26 +80,22 @@ int run(int argc, char** argv) {
     } else if (a == "--quiet") {
       ctx.quiet = true;
     } else if (a == "--loose-globals") {
-      loose = true;
-    } else if (ctx.script_path.empty() && a.rfind("--", 0) != 0) {
+      o.loose = true;
+    } else if (script && ctx.script_path.empty() && a.rfind("--", 0) != 0) {
       ctx.script_path = a;
     } else {
       std::fprintf(stderr, "scree: unknown option '%s'\n", a.c_str());
       return usage(stderr);
     }
   }
-  if (ctx.script_path.empty()) return usage(stderr);
-  if (threads > 0) omp_set_num_threads(threads);
-  std::ifstream in(ctx.script_path, std::ios::binary);
-  if (!in) {
-    std::fprintf(stderr, "scree: cannot open script '%s'\n", ctx.script_path.c_str());
-    return 1;
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  ctx.script_text = ss.str();
+  if (o.threads > 0) omp_set_num_threads(o.threads);
   ctx.progress_tty = isatty(2) != 0;
+  return -1;
+}
 
+// A Lua state with the standard libraries and scree, require() searching the script's folders,
+// and strict globals unless asked otherwise
+lua_State* open_lua(scree::lua::RunContext& ctx, bool strict) {
   lua_State* L = luaL_newstate();
   luaL_openlibs(L);
   scree::lua::open_scree(L, &ctx);
@@ -109,17 +113,13 @@ int run(int argc, char** argv) {
     lua_pop(L, 1);
   }
   // last, so that only the script's own globals are checked
-  scree::lua::set_strict_globals(L, !loose);
-  int rc = 0;
-  lua_pushcfunction(L, msghandler);
-  const int base = lua_gettop(L);
-  if (luaL_loadbufferx(L, ctx.script_text.data(), ctx.script_text.size(), ("@" + ctx.script_path).c_str(), "t") != LUA_OK ||
-      lua_pcall(L, 0, 0, base) != LUA_OK) {
-    const char* msg = lua_tostring(L, -1);
-    std::fprintf(stderr, "%s\n", msg ? msg : "(error)");
-    rc = 1;
-  }
-  // close the run file before Lua (the worlds) goes: everything written so far stays readable
+  scree::lua::set_strict_globals(L, strict);
+  return L;
+}
+
+// Close the run file before Lua (the worlds) goes, so that everything written so far stays
+// readable; then the state. Returns rc, or 1 when the file could not be flushed.
+int close_lua(lua_State* L, scree::lua::RunContext& ctx, int rc) {
   try {
     if (ctx.h5) ctx.h5->flush();
   } catch (const std::exception& e) {
@@ -129,6 +129,110 @@ int run(int argc, char** argv) {
   lua_close(L);
   ctx.h5.reset();
   return rc;
+}
+
+int run(int argc, char** argv) {
+  scree::lua::RunContext ctx;
+  RunOptions o;
+  if (const int rc = parse_run_options(argc, argv, 2, true, ctx, o); rc >= 0) return rc;
+  if (ctx.script_path.empty()) return usage(stderr);
+  std::ifstream in(ctx.script_path, std::ios::binary);
+  if (!in) {
+    std::fprintf(stderr, "scree: cannot open script '%s'\n", ctx.script_path.c_str());
+    return 1;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  ctx.script_text = ss.str();
+
+  lua_State* L = open_lua(ctx, !o.loose);
+  int rc = 0;
+  lua_pushcfunction(L, msghandler);
+  const int base = lua_gettop(L);
+  if (luaL_loadbufferx(L, ctx.script_text.data(), ctx.script_text.size(), ("@" + ctx.script_path).c_str(), "t") != LUA_OK ||
+      lua_pcall(L, 0, 0, base) != LUA_OK) {
+    const char* msg = lua_tostring(L, -1);
+    std::fprintf(stderr, "%s\n", msg ? msg : "(error)");
+    rc = 1;
+  }
+  return close_lua(L, ctx, rc);
+}
+
+// Whether a chunk failed to compile only because it is not finished yet (lua.c's test: the
+// message ends at <eof>), so the prompt reads another line
+bool incomplete(lua_State* L, int status) {
+  if (status != LUA_ERRSYNTAX) return false;
+  std::size_t n = 0;
+  const char* msg = lua_tolstring(L, -1, &n);
+  constexpr std::string_view mark = "<eof>";
+  return msg && n >= mark.size() && std::string_view(msg + n - mark.size()) == mark;
+}
+
+// Compile a chunk typed at the prompt: as an expression first (`return chunk`, so that `w.dt`
+// prints its value), else as statements. Leaves the function or the error message on the stack.
+int load_line(lua_State* L, const std::string& chunk) {
+  const std::string ret = "return " + chunk + ";";
+  if (luaL_loadbufferx(L, ret.data(), ret.size(), "=stdin", "t") == LUA_OK) return LUA_OK;
+  lua_pop(L, 1);
+  return luaL_loadbufferx(L, chunk.data(), chunk.size(), "=stdin", "t");
+}
+
+// scree repl: an interactive Lua prompt with the API loaded. Each line (or each group of lines
+// that completes a statement) runs at once; the values of an expression are printed as print()
+// would; an error is shown and the prompt goes on; end of input (Ctrl-D) quits.
+int repl(int argc, char** argv, int first) {
+  scree::lua::RunContext ctx;
+  RunOptions o;
+  o.loose = true;  // each line is its own chunk: `w = scree.world{}` must leave a global behind
+  if (const int rc = parse_run_options(argc, argv, first, false, ctx, o); rc >= 0) return rc;
+  ctx.script_path = "repl";  // the run file is <out>/repl.h5; its /meta script is the lines typed
+  lua_State* L = open_lua(ctx, false);
+  const bool tty = isatty(0) != 0;
+  if (tty)
+    std::printf("scree %s, Lua 5.4 with the scree API loaded: w = scree.world{}, then w:ball{ ... }; scree.help() lists every call. Ctrl-D quits.\n",
+                SCREE_VERSION);
+  std::string chunk, line;
+  for (;;) {
+    if (tty) {
+      std::fputs(chunk.empty() ? "> " : ">> ", stdout);
+      std::fflush(stdout);
+    }
+    const bool eof = !std::getline(std::cin, line);
+    if (eof && chunk.empty()) break;
+    if (!eof) chunk += (chunk.empty() ? "" : "\n") + line;
+    const int status = load_line(L, chunk);
+    if (!eof && incomplete(L, status)) {
+      lua_pop(L, 1);
+      continue;
+    }
+    if (status == LUA_OK) {
+      ctx.script_text += chunk + "\n";
+      const int fn = lua_gettop(L);
+      lua_pushcfunction(L, msghandler);
+      lua_insert(L, fn);
+      if (lua_pcall(L, 0, LUA_MULTRET, fn) == LUA_OK) {
+        const int results = lua_gettop(L) - fn;
+        if (results > 0) {
+          // the results through print, as lua.c does
+          lua_getglobal(L, "print");
+          lua_insert(L, fn + 1);
+          if (lua_pcall(L, results, 0, fn) != LUA_OK) std::fprintf(stderr, "%s\n", lua_tostring(L, -1));
+        }
+      } else {
+        std::fprintf(stderr, "%s\n", lua_tostring(L, -1));
+      }
+      lua_settop(L, fn - 1);
+    } else {
+      std::fprintf(stderr, "%s\n", lua_tostring(L, -1));
+      lua_pop(L, 1);
+    }
+    std::fflush(stdout);
+    std::fflush(stderr);
+    chunk.clear();
+    if (eof) break;  // an unfinished statement at the end of input is reported, as lua.c does
+  }
+  if (tty) std::fputs("\n", stdout);
+  return close_lua(L, ctx, 0);
 }
 
 // scree render run.h5 --frame K ...: a saved frame to PNG
@@ -208,7 +312,11 @@ int main(int argc, char** argv) {
     ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
     ::execv("/proc/self/exe", argv);  // returns only on failure: then carry on as we are
   }
-  if (argc < 2) return usage(stderr);
+  if (argc < 2) {
+    // bare `scree` on a terminal: the prompt
+    if (isatty(0) && isatty(1)) return repl(argc, argv, 1);
+    return usage(stderr);
+  }
   const std::string cmd = argv[1];
   if (cmd == "--version") {
     std::printf("scree %s\n", SCREE_VERSION);
@@ -226,6 +334,14 @@ int main(int argc, char** argv) {
   if (cmd == "run") {
     try {
       return run(argc, argv);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "scree: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (cmd == "repl") {
+    try {
+      return repl(argc, argv, 2);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "scree: %s\n", e.what());
       return 1;
