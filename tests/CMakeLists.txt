@@ -37,3 +37,13 @@ endif()
 add_test(NAME hdf5_recipe COMMAND ${SCREE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/hdf5_recipe.py --scree $<TARGET_FILE:scree>
                                   --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(paraview hdf5_recipe PROPERTIES LABELS io ENVIRONMENT "OMP_NUM_THREADS=2;MPLBACKEND=Agg")
+
+# the teaching track (docs/tutorial/): every lesson runs as a student runs it, one entry each; the
+# script checks what its page says the student should see and fails with a message when it does not
+file(GLOB SCREE_LESSONS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/tutorial/[0-9][0-9]_*.lua)
+foreach(lesson ${SCREE_LESSONS})
+  get_filename_component(name ${lesson} NAME_WE)
+  add_test(NAME tutorial_${name} COMMAND $<TARGET_FILE:scree> run ${lesson} --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/tutorial/${name})
+  set_tests_properties(tutorial_${name} PROPERTIES LABELS tutorial ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
