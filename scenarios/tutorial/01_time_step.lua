@@ -95,11 +95,14 @@ print(string.format("with a dashpot (zeta %.2f, e = %.3f): first rebound to %.4f
                     duration, 100 * damped.worst))
 
 -- the pictures: the energy error over time, and the bounces
+local function percent(list)
+  local p = {}
+  for i, v in ipairs(list) do p[i] = 100 * v end
+  return p
+end
 scree.plot{ file = "01_energy.png", title = "ball drop: (E - E0) / E0 at two safety factors", xlabel = "t [s]", ylabel = "energy error [%]",
-            series = { { x = ref.t, y = (function() local p = {} for i, v in ipairs(ref.err) do p[i] = 100 * v end return p end)(),
-                         label = string.format("safety %.2f", REFERENCE) },
-                       { x = run.t, y = (function() local p = {} for i, v in ipairs(run.err) do p[i] = 100 * v end return p end)(),
-                         label = string.format("safety %.2f", safety) } } }
+            series = { { x = ref.t, y = percent(ref.err), label = string.format("safety %.2f", REFERENCE) },
+                       { x = run.t, y = percent(run.err), label = string.format("safety %.2f", safety) } } }
 scree.plot{ file = "01_height.png", title = "ball drop: height of the ball's centre", xlabel = "t [s]", ylabel = "z [m]",
             series = { { x = run.t, y = run.z, label = string.format("no damping, safety %.2f", safety) },
                        { x = damped.t, y = damped.z, label = string.format("dashpot zeta %.2f", zeta) } } }
