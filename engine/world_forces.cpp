@@ -92,10 +92,10 @@ void World::pair_forces(double dt_hist) {
     const Lanes zero = splat<Lanes>(0), one = splat<Lanes>(1), half_ = splat<Lanes>(0.5);
     const Lanes rsum = ri + rj;
     const Lanes dist = vsqrt(dx * dx + dy * dy + dz * dz);
-    const LaneMask apart = dist > zero;
-    const Lanes dd = sel(apart, dist, one);
+    const LaneMask spaced = dist > zero;  // centres apart (coincident ones take n = z, as pair_contact does)
+    const Lanes dd = sel(spaced, dist, one);
     FrameOf<Lanes> f;
-    f.n = {sel(apart, dx / dd, zero), sel(apart, dy / dd, zero), sel(apart, dz / dd, one)};
+    f.n = {sel(spaced, dx / dd, zero), sel(spaced, dy / dd, zero), sel(spaced, dz / dd, one)};
     f.overlap = rsum - dist;
     const Lanes ci = ri - half_ * f.overlap, cj = rj - half_ * f.overlap;
     const V3<Lanes> vrel{vx, vy, vz};

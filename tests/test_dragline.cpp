@@ -55,7 +55,9 @@ double mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
 
 TEST_CASE("dragline: the bucket advances, fills, and the soil cells balance their mass", "[dragline]") {
   const auto out = scree::test::temp_dir("dragline_cells");
-  const CmdResult r = dragline(out.string(), "--set time=0.6");
+  // 1 s of drag: in a tiny bed the first grains enter after ~0.6-0.9 s (one pour: 0 grains at
+  // 0.6 s, 96 at 1 s), so a shorter drag tests the pour, not the filling
+  const CmdResult r = dragline(out.string(), "--set time=1.0");
   INFO(r.out);
   REQUIRE(r.code == 0);
   REQUIRE_THAT(r.out, Catch::Contains("dragline: OK"));
