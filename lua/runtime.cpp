@@ -141,7 +141,7 @@ bool to_vec(lua_State* L, int idx, Vec3& out) {
 Vec3 check_vec(lua_State* L, int idx, const std::string& what) {
   Vec3 v;
   if (!to_vec(L, idx, v)) fail(what + " must be a vector {x, y, z} (got " + describe(L, idx) + ")");
-  if (!v.allFinite()) fail(what + " must be finite");
+  if (!v.allFinite()) fail(what + " must be finite (got {" + fmt_num(v.x()) + ", " + fmt_num(v.y()) + ", " + fmt_num(v.z()) + "})");
   return v;
 }
 
@@ -257,8 +257,10 @@ bool type_ok(lua_State* L, OptType type, std::string& want) {
   return true;
 }
 
-// the bound a number breaks ("> 0", "<= 1"), or "" within the option's range
+// the bound a number breaks ("finite", "> 0", "<= 1"), or "" within the option's range; every
+// number must be finite (math.huge and NaN are refused whatever the range)
 std::string range_rule(const OptSpec& o, double v) {
+  if (!std::isfinite(v)) return "finite";
   const bool below = o.lo_open ? !(v > o.lo) : !(v >= o.lo);
   const bool above = o.hi_open ? !(v < o.hi) : !(v <= o.hi);
   if (below) return std::string(o.lo_open ? "> " : ">= ") + fmt_num(o.lo);
@@ -313,6 +315,16 @@ void check_opts(lua_State* L, int idx, const CallSpec& spec) {
 }
 
 const CallSpec& spec_of(const char* name) { return *find_call(name); }
+
+void check_value(const CallSpec& spec, std::string_view key, double v, const std::string& what) {
+  for (const OptSpec& o : spec.opts) {
+    if (o.key != key) continue;
+    const std::string rule = range_rule(o, v);
+    if (!rule.empty()) fail(what + " must be " + rule + " (got " + fmt_num(v) + ")");
+    return;
+  }
+  fail(what + ": no such option in the schema of " + std::string(spec.name));
+}
 
 bool has(lua_State* L, int idx, const char* key) {
   lua_getfield(L, idx, key);

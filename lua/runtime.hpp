@@ -182,6 +182,9 @@ void each_value(lua_State* L, int idx, F&& f) {
 /// Check an option table against its schema: unknown keys, types, ranges, required keys.
 void check_opts(lua_State* L, int idx, const CallSpec& spec);
 const CallSpec& spec_of(const char* name);
+/// Check one number against the range of option `key` of `spec` (a field written outside an
+/// option table, such as w.safety = x): fails with "`what` must be RULE (got V)".
+void check_value(const CallSpec& spec, std::string_view key, double v, const std::string& what);
 /// Unknown keys of a nested option table (camera, cut, color) are errors naming the accepted ones.
 void check_keys(lua_State* L, int idx, const std::string& what, std::initializer_list<const char*> keys);
 bool has(lua_State* L, int idx, const char* key);

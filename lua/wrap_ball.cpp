@@ -147,6 +147,7 @@ int ball_newindex(lua_State* L) {
   check_free_ball(*b->w, b->h);
   if (key == "radius") {
     if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("ball.radius must be a number > 0 (got " + describe(L, 3) + ")");
+    check_value(spec_of("ball"), "radius", lua_tonumber(L, 3), "ball.radius");
     set_ball_radius(*b->w, b->h, lua_tonumber(L, 3));
     return 0;
   }

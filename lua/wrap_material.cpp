@@ -151,14 +151,15 @@ int mat_newindex(lua_State* L) {
   if (lua_type(L, 3) != LUA_TNUMBER) fail("material." + k + " must be a number (got " + describe(L, 3) + ")");
   const double v = lua_tonumber(L, 3);
   Material& x = m->w->materials().mutable_material(m->idx);
+  // the ranges of w:material's options
   if (k == "friction") {
-    if (!(v >= 0)) fail("material.friction must be >= 0 (got " + fmt_num(v) + ")");
+    check_value(spec_of("material"), k, v, "material." + k);
     x.friction = v;
   } else if (k == "local_damping") {
-    if (!(v >= 0 && v < 1)) fail("material.local_damping must be in [0, 1) (got " + fmt_num(v) + ")");
+    check_value(spec_of("material"), k, v, "material." + k);
     x.local_damping = v;
   } else if (k == "kn" || k == "ks") {
-    if (!(v > 0)) fail("material." + k + " must be > 0 (got " + fmt_num(v) + ")");
+    check_value(spec_of("material"), k, v, "material." + k);
     (k == "kn" ? x.kn : x.ks) = v;
   } else {
     fail("material field '" + k + "' cannot be set (settable: friction, local_damping, kn, ks)");

@@ -368,12 +368,14 @@ int world_newindex(lua_State* L) {
     if (lua_type(L, 3) == LUA_TSTRING && std::string(lua_tostring(L, 3)) == "auto")
       lw->w->set_dt_auto(lw->w->safety());
     else if (lua_type(L, 3) == LUA_TNUMBER) {
-      if (!(lua_tonumber(L, 3) > 0)) fail("dt must be > 0 (got " + fmt_num(lua_tonumber(L, 3)) + ")");
+      // the range of scree.world{ dt = }, so that both ways take the same values
+      check_value(spec_of("world"), "dt", lua_tonumber(L, 3), "dt");
       lw->w->set_dt(lua_tonumber(L, 3));
     } else
       fail("dt must be a number or \"auto\" (got " + describe(L, 3) + ")");
   } else if (k == "safety") {
-    if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("safety must be a number > 0 (got " + describe(L, 3) + ")");
+    if (lua_type(L, 3) != LUA_TNUMBER) fail("safety must be a number (got " + describe(L, 3) + ")");
+    check_value(spec_of("world"), "safety", lua_tonumber(L, 3), "safety");
     lw->w->set_dt_auto(lua_tonumber(L, 3));
   } else if (k == "gravity") {
     lw->w->set_gravity(check_vec(L, 3, "gravity"));

@@ -65,6 +65,7 @@ const ContactParam& param_of(std::string_view key, ParamKind kind) {
 
 // the range check of the Lua validator, in its words
 void check_range(const ContactParam& p, std::string_view what, double v) {
+  if (!std::isfinite(v)) throw Error("contact: " + std::string(what) + " must be finite (got " + num_text(v) + ")");
   const bool below = p.lo_open ? !(v > p.lo) : !(v >= p.lo);
   const bool above = p.hi_open ? !(v < p.hi) : !(v <= p.hi);
   if (!below && !above) return;

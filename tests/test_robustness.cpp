@@ -1,0 +1,78 @@
+// Hostile but fair input: values that used to hang a run, pass a documented range or get a vague
+// report are refused with the script line and the value, or work. The hangs run under `timeout`,
+// so that a regression fails the test instead of stalling the suite.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "engine/core/scheduler.hpp"
+#include "engine/state/materials.hpp"
+#include "host.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Result = scree::test::CmdResult;
+using scree::test::run_cmd;
+
+const char* kTag = "robustness";
+
+// write `text` to script.lua in the test folder and run it, stopped after a minute
+Result run_script(const std::string& text, const std::string& extra = "") { return scree::test::run_script_in(kTag, text, extra, "timeout 60"); }
+
+const char* kHead =
+    "local w = scree.world{ dt = 1e-4, gravity = {0, 0, 0} }\n"                           // 1
+    "local m = w:material{ name = 'rock', density = 2650, kn = 1e5, friction = 0.5 }\n";  // 2
+
+}  // namespace
+
+// ---------------------------------------------------------------- hangs
+
+TEST_CASE("infinite stiffnesses are refused, naming the value", "[robustness]") {
+  const std::string world = "local w = scree.world{}\n";
+  Result r = run_script(world + "w:material{ name = 'x', density = 2650, kn = math.huge }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: material: kn must be finite (got inf)"));
+  r = run_script(world + "w:material{ name = 'x', density = 2650, kn = 1e6, ks = math.huge }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: material: ks must be finite (got inf)"));
+  r = run_script(world + "w:material{ name = 'x', density = 2650, young = math.huge, poisson = 0.3 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: material: young must be finite (got inf)"));
+  r = run_script(std::string(kHead) + "m.kn = math.huge\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: material.kn must be finite (got inf)"));
+  r = run_script(std::string(kHead) + "w:contact{ between = { m, m }, kn = math.huge }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: kn must be finite (got inf)"));
+}
+
+TEST_CASE("w.safety and w.dt take the values scree.world takes", "[robustness]") {
+  Result r = run_script("local w = scree.world{ safety = 100 }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:1: world: safety must be <= 2 (got 100)"));
+  r = run_script("local w = scree.world{}\nw.safety = 100\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: safety must be <= 2 (got 100)"));
+  r = run_script("local w = scree.world{}\nw.safety = 0\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: safety must be > 0 (got 0)"));
+  r = run_script("local w = scree.world{}\nw.dt = math.huge\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: dt must be finite (got inf)"));
+  r = run_script("local w = scree.world{}\nw.safety = 2\nw.dt = 1e-5\nprint(w.dt)\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+}
+
+// ---------------------------------------------------------------- messages that say what is wrong
+
+TEST_CASE("an infinite radius or density is refused where it is given", "[robustness]") {
+  Result r = run_script(std::string(kHead) + "w:ball{ pos = {0, 0, 0}, radius = math.huge, material = m }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ball: radius must be finite (got inf)"));
+  r = run_script("local w = scree.world{}\nw:material{ name = 'x', density = math.huge, kn = 1e6 }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:2: material: density must be finite (got inf)"));
+  r = run_script(std::string(kHead) + "local b = w:ball{ pos = {0, 0, 0}, radius = 0.01, material = m }\nb.radius = math.huge\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:4: ball.radius must be finite (got inf)"));
+  // a vector names its value
+  r = run_script(std::string(kHead) + "w:ball{ pos = {0, 0, 0}, radius = 0.01, vel = {0, 0/0, 0}, material = m }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ball: vel must be finite (got {0, "));
+}
