@@ -378,7 +378,7 @@ const std::vector<CallSpec>& calls() {
        "objects from fn is allowed and takes effect at the next step.",
        {
            {"steps", T::integer, false, 1, 1e15, false, false, "interval in steps"},
-           {"time", T::number, false, 0, kI, true, false, "interval in simulated seconds"},
+           {"time", T::number, false, 0, kI, true, false, "interval in simulated seconds (one shorter than the time step calls fn once per step)"},
        }},
       {"series",
        "w:series(name) -> series; series:row{ col = value, ... }",

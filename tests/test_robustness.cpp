@@ -31,6 +31,34 @@ const char* kHead =
 
 // ---------------------------------------------------------------- hangs
 
+TEST_CASE("a time schedule is advanced past the current time, once per step at most", "[robustness]") {
+  using scree::Scheduler;
+  // the old catch-up loop could not move 1.0 by 1e-14 in reasonable time, nor at all by 1e-17
+  for (const double interval : {1e-14, 1e-17, 1e-320}) {
+    const double next = Scheduler::next_after(interval, interval, 1.0);
+    INFO(interval);
+    REQUIRE(next > 1.0);
+    REQUIRE(next < 1.0 + 1e-12);  // due again at the next step of any time step above 1e-12 s
+  }
+  // ordinary intervals keep the times they always had: the sum of the intervals
+  REQUIRE(Scheduler::next_after(0.25, 0.25, 0.6) == 0.75);
+  REQUIRE(Scheduler::next_after(0.1, 0.1, 0.25) == 0.1 + 0.1 + 0.1);
+}
+
+TEST_CASE("w:every with an interval below the time step runs once per step and returns", "[robustness]") {
+  Result r = run_script(std::string(kHead) +
+                        "w:ball{ pos = {0, 0, 0}, radius = 0.01, material = m }\n"  // 3
+                        "local n, k = 0, 0\n"
+                        "w:every({ time = 1e-14 }, function() n = n + 1 end)\n"
+                        "w:every({ time = 2.5e-4 }, function() k = k + 1 end)\n"
+                        "w:run{ steps = 20 }\n"
+                        "print('calls ' .. n .. ' ' .. k)\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  // every step; and 2.5 steps apart: steps 3, 5, 8, 10, 13, 15, 18, 20
+  REQUIRE_THAT(r.out, Catch::Contains("calls 20 8"));
+}
+
 TEST_CASE("infinite stiffnesses are refused, naming the value", "[robustness]") {
   const std::string world = "local w = scree.world{}\n";
   Result r = run_script(world + "w:material{ name = 'x', density = 2650, kn = math.huge }\n");

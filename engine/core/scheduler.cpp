@@ -1,8 +1,20 @@
 #include "engine/core/scheduler.hpp"
 
+#include <cmath>
+
 #include "engine/core/error.hpp"
+#include "engine/core/types.hpp"
 
 namespace scree {
+
+double Scheduler::next_after(double next, double interval, double now) {
+  // step by step while that is short (the times of a schedule as they always were), then in one jump
+  for (int k = 0; k < 64 && next <= now; ++k) next += interval;
+  if (next <= now) next += interval * (std::floor((now - next) / interval) + 1);
+  // an interval below the rounding of `now` (or an overflowing jump): the next step is due
+  if (!(next > now) || !std::isfinite(next)) next = std::nextafter(now, kInf);
+  return next;
+}
 
 int Scheduler::add(const Schedule& s, std::function<void()> fn, std::int64_t step, double time) {
   if (s.steps <= 0 && !(s.time > 0)) throw Error("every: give a positive step count or { time = seconds }");
@@ -27,7 +39,7 @@ void Scheduler::run_due(std::int64_t step, double time, double dt) {
       }
     } else if (time >= callbacks_[c].next_time - 1e-9 * dt) {
       due = true;
-      while (callbacks_[c].next_time <= time + 1e-9 * dt) callbacks_[c].next_time += callbacks_[c].when.time;
+      callbacks_[c].next_time = next_after(callbacks_[c].next_time, callbacks_[c].when.time, time + 1e-9 * dt);
     }
     if (due) {
       auto fn = callbacks_[c].fn;  // the callback may add callbacks (reallocating the vector)

@@ -1,6 +1,6 @@
 #pragma once
 // The scheduler: the callbacks registered with w:every, each due every so many steps or every so
-// many simulated seconds, run after a step in registration order. Callbacks are Lua functions
+// many simulated seconds, run after a step in registration order (at most once per step). Callbacks are Lua functions
 // and are not saved in checkpoints.
 #include <cstdint>
 #include <functional>
@@ -23,6 +23,9 @@ class Scheduler {
   /// Run the callbacks due at (step, time); `dt` sets the tolerance of the time schedule. Callbacks
   /// added meanwhile wait for the next call.
   void run_due(std::int64_t step, double time, double dt);
+  /// The first time of a schedule `next` + k `interval` (k >= 0) later than `now`; a callback due
+  /// more often than the steps come runs once per step.
+  static double next_after(double next, double interval, double now);
 
  private:
   struct Callback {
