@@ -221,9 +221,34 @@ CriticalStep World::critical_step() {
   return best;
 }
 
+namespace {
+// why no time step is stable: what limits the critical step that came out 0 (or NaN)
+std::string zero_step_text(const CriticalStep& c, const MaterialTable& mats, const Balls& balls) {
+  const std::string head = strf("the critical time step is %g s, so no time step is stable: ", c.dt);
+  if (c.body >= 0) return head + strf("the cables of body %d (%g N/m in all) are too stiff for its mass", c.body + 1, c.stiffness);
+  double mass = 0, radius = 0;
+  for (std::size_t i = 0; i < balls.size(); ++i)
+    if (balls.id[i] == c.ball_id) {
+      mass = balls.mass[i];
+      radius = balls.radius[i];
+    }
+  const std::string ball = strf("ball %lld (material '%s', radius %g m, mass %g kg)", static_cast<long long>(c.ball_id),
+                                c.material >= 0 ? mats[c.material].name.c_str() : "?", radius, mass);
+  if (c.bond >= 0) return head + ball + strf(" and its bond %lld (stiffness %g)", static_cast<long long>(c.bond), c.stiffness);
+  if (c.stiffness == 0) return head + "the Rayleigh time of " + ball + ". Check the material's young, poisson and density";
+  return head + ball +
+         strf(" against '%s', %s stiffness %g N/m", c.other >= 0 ? mats[c.other].name.c_str() : "?", c.rotational ? "shear" : "normal", c.stiffness) +
+         ". Give finite, smaller stiffnesses (kn, ks, young), a restitution well above 0, or larger balls";
+}
+}  // namespace
+
 void World::recompute_dt() {
   dt_dirty_ = false;
   const CriticalStep c = critical_step();
+  if (!(c.dt > 0)) {
+    dt_dirty_ = true;  // asked again at the next run
+    throw Error(zero_step_text(c, mats_, balls_));
+  }
   if (opt_.dt_auto) {
     if (!std::isfinite(c.dt)) {
       dt_ = 1e-4;  // nothing to limit it yet (no balls); any value will be recomputed
@@ -522,6 +547,8 @@ std::int64_t World::advance(const Until& u) {
     if (by_steps && s >= u.steps) break;
     if (by_time && !(time_ < u.time - 1e-9 * dt())) break;
     if (by_ratio && s >= u.max_steps) break;
+    if (by_time && !(time_ + dt_ > time_))
+      throw Error(strf("run: the time step %g s no longer advances the time %.17g s (it is below the time's rounding)", dt_, time_));
     step();
     ++s;
     if (!sched_.empty()) {

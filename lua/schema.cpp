@@ -363,7 +363,7 @@ const std::vector<CallSpec>& calls() {
        "Advance the world, running callbacks between steps.",
        {
            {"steps", T::integer, false, 0, 1e15, false, false, "number of steps"},
-           {"time", T::number, false, 0, kI, false, false, "simulated seconds"},
+           {"time", T::number, false, 0, kI, false, false, "simulated seconds (at most 1e15 steps of the current dt)"},
        }},
       {"solve",
        "w:solve{ ratio = 1e-5 } -> steps",

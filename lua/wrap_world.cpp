@@ -164,10 +164,18 @@ int w_run(lua_State* L) {
       if (lw->ctx && lw->ctx->h5) lw->ctx->h5->maybe_flush(0.0);
     }
   } restore{lw, prev};
-  if (s)
+  if (s) {
     lw->w->run_steps(static_cast<std::int64_t>(opt_num(L, 2, "steps", 0)));
-  else
-    lw->w->run_time(opt_num(L, 2, "time", 0));
+  } else {
+    // a time takes at most as many steps of the current dt as steps = N may give
+    const double duration = opt_num(L, 2, "time", 0), step = lw->w->dt();
+    double most = 0;
+    for (const OptSpec& o : spec_of("run").opts)
+      if (o.key == "steps") most = o.hi;
+    if (duration / step > most)
+      fail(strf("run: time = %g s is %.3g steps of dt = %.4g s, more than the %g steps a run may take", duration, duration / step, step, most));
+    lw->w->run_time(duration);
+  }
   return 0;
 }
 

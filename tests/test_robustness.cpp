@@ -74,6 +74,51 @@ TEST_CASE("infinite stiffnesses are refused, naming the value", "[robustness]") 
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: kn must be finite (got inf)"));
 }
 
+TEST_CASE("finite stiffnesses that leave no stable time step are refused, naming the value", "[robustness]") {
+  Result r = run_script(std::string(kHead) + "w:contact{ between = { m, m }, model = 'walton_braun', restitution = 1e-300 }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: contact: restitution = 1e-300 is too small: the unloading stiffness k2 = k1/e^2 overflows"));
+  // two large finite stiffnesses in series stay finite (their product overflows)
+  REQUIRE(scree::series(1e300, 1e300) == 5e299);
+  REQUIRE(scree::series(1e6, 1e6) == 5e5);
+  // finite values whose critical step still comes out 0 (the mass over the stiffness underflows):
+  // refused at the run, automatic or fixed dt, instead of a run that never ends
+  for (const char* dt : {"", "dt = 1e-4"}) {
+    r = run_script(std::string("local w = scree.world{ ") + dt +
+                   " }\n"
+                   "local m = w:material{ name = 'rock', density = 2650, kn = 1e300 }\n"
+                   "w:ball{ pos = {0, 0, 0}, radius = 1e-60, material = m }\n"
+                   "w:run{ time = 0.01 }\n");  // 4
+    INFO(r.out);
+    REQUIRE(r.code == 1);
+    REQUIRE_THAT(r.out, Catch::Contains("script.lua:4: the critical time step is 0 s, so no time step is stable: ball 1 (material 'rock', radius "
+                                        "1e-60 m") &&
+                            Catch::Contains("normal stiffness 5e+299 N/m"));
+  }
+}
+
+TEST_CASE("w:run{ time } is capped as steps is", "[robustness]") {
+  Result r = run_script(std::string(kHead) + "w:run{ time = 1e300 }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out,
+               Catch::Contains("script.lua:3: run: time = 1e+300 s is 1e+304 steps of dt = 0.0001 s, more than the 1e+15 steps a run may take"));
+  r = run_script(std::string(kHead) + "w:run{ time = math.huge }\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: run: time must be finite (got inf)"));
+  // a stiffness whose step is tiny but not 0: the run would take forever
+  r = run_script(
+      "local w = scree.world{}\n"
+      "local m = w:material{ name = 'rock', density = 2650, kn = 1e300 }\n"
+      "w:ball{ pos = {0, 0, 0}, radius = 0.01, material = m }\n"
+      "w:run{ time = 0.01 }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:4: run: time = 0.01 s is") && Catch::Contains("more than the 1e+15 steps a run may take"));
+  // within the cap it runs
+  r = run_script(std::string(kHead) + "w:ball{ pos = {0, 0, 0}, radius = 0.01, material = m }\nw:run{ time = 1e-3 }\nprint('step ' .. w.step)\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("step 10"));
+}
+
 TEST_CASE("w.safety and w.dt take the values scree.world takes", "[robustness]") {
   Result r = run_script("local w = scree.world{ safety = 100 }\n");
   REQUIRE(r.code == 1);

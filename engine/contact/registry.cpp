@@ -117,7 +117,7 @@ void apply_contact_param(ContactSpec& s, std::string_view key, std::string_view 
 void check_contact_spec(const ContactSpec& s) {
   const ContactModelInfo& m = kContactModels[static_cast<std::size_t>(contact_model_index(s.model))];
   if (!m.conflict) return;
-  const std::string_view what = m.conflict(s);
+  const std::string what = m.conflict(s);
   if (!what.empty()) throw Error("contact: " + std::string(what));
 }
 

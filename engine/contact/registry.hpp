@@ -82,8 +82,9 @@ struct ContactModelInfo {
   /// nullptr, or the critical step of a ball of `radius` made of `m`; it replaces the spring rule
   /// for the balls of every material that has a pair of this model.
   double (*ball_step)(const Material& m, double radius);
-  /// nullptr, or a check across the parameters of a spec: what is wrong, or empty.
-  std::string_view (*conflict)(const ContactSpec& s);
+  /// nullptr, or a check across the parameters of a spec (and of values the model cannot use):
+  /// what is wrong, or empty.
+  std::string (*conflict)(const ContactSpec& s);
 };
 
 /// All registered contact models, in table order: the order is the model index, and row 0 is the

@@ -12,6 +12,8 @@
 // Walton & Braun's (F' - F) is used. In 3-D the force and F' are measured along the stored
 // force, and the whole increment is scaled (F' changes sign when the force passes through 0).
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <string_view>
 
 #include "engine/contact/frame.hpp"
@@ -84,9 +86,16 @@ inline double walton_braun_tangential(Vec3& fs, const Vec3& ds, double ks0, doub
 /// uses k1 (wb_ratio stays 1).
 inline double walton_braun_stiffening(const PairParams& p) { return std::sqrt(p.wb_ratio); }
 
-/// The two modes exclude each other.
-inline std::string_view walton_braun_conflict(const ContactSpec& s) {
-  return s.unload_growth && s.restitution ? "give restitution (mode 1) or unload_growth (mode 2), not both" : "";
+/// The two modes exclude each other, and mode 1's k2 = k1/e^2 must stay finite.
+inline std::string walton_braun_conflict(const ContactSpec& s) {
+  if (s.unload_growth && s.restitution) return "give restitution (mode 1) or unload_growth (mode 2), not both";
+  if (s.restitution && !std::isfinite(1.0 / (*s.restitution * *s.restitution))) {
+    char b[200];
+    std::snprintf(b, sizeof b, "restitution = %.6g is too small: the unloading stiffness k2 = k1/e^2 overflows (e must be at least 1e-154)",
+                  *s.restitution);
+    return b;
+  }
+  return "";
 }
 
 }  // namespace scree

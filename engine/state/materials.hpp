@@ -34,11 +34,13 @@ double effective_young(const Material& a, const Material& b);
 /// Effective shear modulus of two materials; NaN if one is missing.
 double effective_shear(const Material& a, const Material& b);
 
-/// Series combination k_a k_b / (k_a + k_b), with an infinite stiffness acting as rigid.
+/// Series combination k_a k_b / (k_a + k_b), with an infinite stiffness acting as rigid (and
+/// without the product's overflow for stiffnesses above 1e154).
 inline double series(double ka, double kb) {
   if (std::isinf(ka)) return kb;
   if (std::isinf(kb)) return ka;
-  return ka * kb / (ka + kb);
+  const double product = ka * kb;
+  return std::isfinite(product) ? product / (ka + kb) : ka / (1 + ka / kb);
 }
 
 /// All materials and the pair table, resolved into a dense matrix.
