@@ -203,8 +203,14 @@ int w_every(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   Schedule sched;
   if (lua_type(L, 2) == LUA_TNUMBER) {
+    // the range of { steps = N }, checked before the conversion (a larger count would overflow)
+    const OptSpec* range = nullptr;
+    for (const OptSpec& o : spec_of("every").opts)
+      if (o.key == "steps") range = &o;
     const double n = lua_tonumber(L, 2);
-    if (!(n >= 1) || std::floor(n) != n) fail("every: the step interval must be an integer >= 1 (got " + fmt_num(n) + ")");
+    if (!(n >= range->lo && n <= range->hi) || std::floor(n) != n)
+      fail("every: the step interval must be an integer in [" + fmt_num(range->lo) + ", " + fmt_num(range->hi) + "] (got " +
+           (lua_isinteger(L, 2) ? std::to_string(lua_tointeger(L, 2)) : fmt_num(n)) + ")");
     sched.steps = static_cast<std::int64_t>(n);
   } else if (lua_type(L, 2) == LUA_TTABLE) {
     check_opts(L, 2, spec_of("every"));

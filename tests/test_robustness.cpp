@@ -135,6 +135,22 @@ TEST_CASE("w.safety and w.dt take the values scree.world takes", "[robustness]")
   REQUIRE(r.code == 0);
 }
 
+TEST_CASE("w:every's step count is checked against its range before it is converted", "[robustness]") {
+  Result r = run_script(std::string(kHead) + "w:every(2^63 - 2048, function() end)\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: every: the step interval must be an integer in [1, 1e+15] (got 9.22337e+18)"));
+  r = run_script(std::string(kHead) + "w:every(1 << 62, function() end)\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: every: the step interval must be an integer in [1, 1e+15] (got 4611686018427387904)"));
+  r = run_script(std::string(kHead) + "w:every(0.5, function() end)\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: every: the step interval must be an integer in [1, 1e+15] (got 0.5)"));
+  // the largest count is taken, and never fires within a short run
+  r = run_script(std::string(kHead) + "local n = 0\nw:every(1e15, function() n = n + 1 end)\nw:run{ steps = 5 }\nprint('calls ' .. n)\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("calls 0"));
+}
+
 // ---------------------------------------------------------------- messages that say what is wrong
 
 TEST_CASE("an infinite radius or density is refused where it is given", "[robustness]") {
