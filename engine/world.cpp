@@ -30,10 +30,30 @@ void World::set_contact(const ContactSpec& spec) {
   forces_valid_ = false;
 }
 
+void check_position(const std::string& what, const Vec3& p) {
+  if (!p.allFinite()) throw Error(strf("%s (%g, %g, %g) must be finite", what.c_str(), p.x(), p.y(), p.z()));
+  if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate))
+    throw Error(strf("%s (%g, %g, %g) is beyond %g m from the origin: each coordinate of a position must stay within %g m of it", what.c_str(), p.x(),
+                     p.y(), p.z(), kMaxCoordinate, kMaxCoordinate));
+}
+
+void check_ball_mass(const std::string& what, double r, const Material& m) {
+  const double mass = 4.0 / 3.0 * kPi * r * r * r * m.density, inertia = 0.4 * mass * r * r;
+  if (!(mass > 0) || !(inertia > 0) || !std::isfinite(mass) || !std::isfinite(inertia))
+    throw Error(
+        strf("%s: radius %g m and density %g kg/m^3 (material '%s') give a mass of %g kg and a moment of inertia of %g kg m^2: "
+             "both must be finite and > 0",
+             what.c_str(), r, m.density, m.name.c_str(), mass, inertia));
+}
+
 Handle World::add_ball(const BallSpec& s) {
   if (!(s.radius > 0)) throw Error(strf("ball: radius must be > 0 (got %g)", s.radius));
+  if (!std::isfinite(s.radius)) throw Error(strf("ball: radius must be finite (got %g)", s.radius));
   if (s.material <= 0 || s.material >= mats_.size()) throw Error("ball: a ball needs a material (not 'rigid')");
   const Material& m = mats_[s.material];
+  check_position("ball: pos", s.pos);
+  check_ball_mass("ball", s.radius, m);
+  if (!s.vel.allFinite() || !s.spin.allFinite()) throw Error("ball: vel and spin must be finite");
   const std::size_t i = balls_.add_row();
   balls_.pos[i] = s.pos;
   balls_.vel[i] = s.vel;
@@ -65,6 +85,7 @@ void World::set_ball_material(Handle h, std::int32_t material) {
   const double r = balls_.radius[i];
   const double mass = 4.0 / 3.0 * kPi * r * r * r * mats_[material].density;
   if (!(mass > 0)) throw Error("set_material: material '" + mats_[material].name + "' needs a density > 0");
+  check_ball_mass("set_material", r, mats_[material]);
   balls_.material[i] = material;
   balls_.mass[i] = mass;
   balls_.inv_mass[i] = 1.0 / mass;
@@ -404,12 +425,17 @@ void World::integrate_velocities(double dt) {
           place_members(c, false);
         },
         kClumpParMin);
-  // the first row with a non-finite state (as a max of -row, to reuse the reduction)
+  // a row's state is fit to go on: squares of velocity and spin that do not overflow (no NaN or
+  // inf either), a position within kMaxCoordinate (check_state says which)
+  auto state_ok = [&](std::size_t i) {
+    return std::isfinite(balls_.vel[i].squaredNorm() + balls_.spin[i].squaredNorm()) && balls_.pos[i].cwiseAbs().maxCoeff() <= kMaxCoordinate;
+  };
+  // the first row with a state unfit to go on (as a max of -row, to reuse the reduction)
   const double neg_bad = par_max(n, [&](std::size_t i) -> double {
     Vec3 f = balls_.force[i], t = balls_.torque[i];
     if (clumps && balls_.owner[i] >= 0) {
       // its velocity was set by its clump: check it, change nothing
-      if (!std::isfinite(balls_.vel[i].squaredNorm() + balls_.spin[i].squaredNorm() + balls_.pos[i].squaredNorm())) return static_cast<double>(n - i);
+      if (!state_ok(i)) return static_cast<double>(n - i);
       return 0.0;
     }
     if (damp) {
@@ -419,7 +445,7 @@ void World::integrate_velocities(double dt) {
     balls_.vel[i] += h * balls_.inv_mass[i] * f;
     balls_.spin[i] += h * balls_.inv_inertia[i] * t;
     // NaN/inf anywhere in the state shows up in the velocity or the force
-    if (!std::isfinite(balls_.vel[i].squaredNorm() + balls_.spin[i].squaredNorm() + balls_.pos[i].squaredNorm())) return static_cast<double>(n - i);
+    if (!state_ok(i)) return static_cast<double>(n - i);
     return 0.0;
   });
   first_bad_ = neg_bad > 0 ? n - static_cast<std::size_t>(neg_bad) : n;
@@ -433,11 +459,24 @@ void World::check_state() {
   const std::size_t n = balls_.size();
   const std::size_t bad = first_bad_;
   if (bad < n) {
+    const Vec3 &p = balls_.pos[bad], &v = balls_.vel[bad], &w = balls_.spin[bad];
+    const std::string state = strf("pos %g %g %g, vel %g %g %g, spin %g %g %g", p.x(), p.y(), p.z(), v.x(), v.y(), v.z(), w.x(), w.y(), w.z());
+    const auto id = static_cast<long long>(balls_.id[bad]);
+    const char* mat = mats_[balls_.material[bad]].name.c_str();
+    if (!p.allFinite() || !v.allFinite() || !w.allFinite())
+      throw Error(
+          strf("step %lld: ball %lld has a non-finite position or velocity (%s). "
+               "Likely fix: a smaller time step (safety), or check the stiffness, density and radius of material '%s'",
+               static_cast<long long>(step_), id, state.c_str(), mat));
+    if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate))
+      throw Error(
+          strf("step %lld: ball %lld is beyond %g m from the origin (%s): each coordinate of a position must stay within %g m of it. "
+               "Likely fix: walls that hold the balls, or delete the balls that leave the scene",
+               static_cast<long long>(step_), id, kMaxCoordinate, state.c_str(), kMaxCoordinate));
     throw Error(
-        strf("step %lld: ball %lld has a non-finite position or velocity (pos %g %g %g, vel %g %g %g). "
+        strf("step %lld: ball %lld moves so fast that the square of its velocity or spin overflows (%s). "
              "Likely fix: a smaller time step (safety), or check the stiffness, density and radius of material '%s'",
-             static_cast<long long>(step_), static_cast<long long>(balls_.id[bad]), balls_.pos[bad].x(), balls_.pos[bad].y(), balls_.pos[bad].z(),
-             balls_.vel[bad].x(), balls_.vel[bad].y(), balls_.vel[bad].z(), mats_[balls_.material[bad]].name.c_str()));
+             static_cast<long long>(step_), id, state.c_str(), mat));
   }
   if (max_rel_overlap_ > opt_.max_overlap) {
     // find the offending contact (rare path: sequential)

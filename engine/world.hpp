@@ -40,6 +40,18 @@ struct WorldOptions {
   std::uint8_t unused[6] = {};  ///< explicit padding: checkpoints and the state hash read every byte
 };
 
+/// How far from the origin a ball's centre may be on any axis, m. Beyond it the rounding of a
+/// position (1e-7 m at 1e9 m) spoils contacts between millimetre balls, and squares overflow
+/// long before a coordinate does; a ball placed there is refused, one that gets there stops the run.
+inline constexpr double kMaxCoordinate = 1e9;
+
+/// Throws scree::Error ("`what` (x, y, z) is beyond ...") unless every coordinate of `p` is within
+/// kMaxCoordinate of the origin.
+void check_position(const std::string& what, const Vec3& p);
+/// Throws scree::Error naming the radius, the density and the material unless a ball of
+/// `radius` made of `m` has a finite mass and moment of inertia above 0.
+void check_ball_mass(const std::string& what, double radius, const Material& m);
+
 /// Arguments of w:ball{...}.
 struct BallSpec {
   Vec3 pos = Vec3::Zero();

@@ -134,7 +134,7 @@ const std::vector<CallSpec>& calls() {
        "Create one ball. Fields are properties: pos vel spin force torque radius mass id material; pos, vel, "
        "spin and radius are writable.",
        {
-           {"pos", T::vec3, true, 0, 0, false, false, "centre, m"},
+           {"pos", T::vec3, true, 0, 0, false, false, "centre, m (each coordinate within 1e9 m of the origin)"},
            {"radius", T::number, true, 0, kI, true, false, "m"},
            {"material", T::material, true, 0, 0, false, false, "material handle or name"},
            {"vel", T::vec3, false, 0, 0, false, false, "velocity, m/s (default 0)"},

@@ -151,6 +151,7 @@ int ball_newindex(lua_State* L) {
     set_ball_radius(*b->w, b->h, lua_tonumber(L, 3));
     return 0;
   }
+  if (key == "pos") check_position("ball.pos", check_vec(L, 3, "ball.pos"));
   // the fields flagged Lua-write are the settable ones
   const std::size_t r = b->w->row(b->h);
   Balls& bs = b->w->balls();

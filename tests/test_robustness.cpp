@@ -165,3 +165,33 @@ TEST_CASE("an infinite radius or density is refused where it is given", "[robust
   r = run_script(std::string(kHead) + "w:ball{ pos = {0, 0, 0}, radius = 0.01, vel = {0, 0/0, 0}, material = m }\n");
   REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ball: vel must be finite (got {0, "));
 }
+
+TEST_CASE("a position out of bounds or a mass that overflows is named as such, not as non-finite", "[robustness]") {
+  // finite, but the mass overflows
+  Result r = run_script(std::string(kHead) + "w:ball{ pos = {0, 0, 0}, radius = 1e200, material = m }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ball: radius 1e+200 m and density 2650 kg/m^3 (material 'rock') give a mass of inf kg"));
+  r = run_script(std::string(kHead) + "w:ball{ pos = {0, 0, 1e300}, radius = 0.01, material = m }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:3: ball: pos (0, 0, 1e+300) is beyond 1e+09 m from the origin: each coordinate of a position "
+                                      "must stay within 1e+09 m of it"));
+  r = run_script(std::string(kHead) + "local b = w:ball{ pos = {0, 0, 0}, radius = 0.01, material = m }\nb.pos = {-1e12, 0, 0}\n");
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:4: ball.pos (-1e+12, 0, 0) is beyond 1e+09 m from the origin"));
+  // a ball that gets there stops the run, named with its state
+  r = run_script(std::string(kHead) +
+                 "w:ball{ pos = {0, 0, 9.99e8}, vel = {0, 0, 1e11}, radius = 0.01, material = m }\n"
+                 "w:run{ steps = 10 }\n");  // 4
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:4: step 1: ball 1 is beyond 1e+09 m from the origin (pos 0 0 1.009e+09, vel 0 0 1e+11"));
+  REQUIRE_THAT(r.out, !Catch::Contains("non-finite"));
+  // finite velocities whose squares overflow
+  r = run_script(
+      "local w = scree.world{ dt = 1e-250, gravity = {0, 0, 0} }\n"
+      "local m = w:material{ name = 'rock', density = 2650, kn = 1e6 }\n"
+      "w:ball{ pos = {0, 0, 0}, vel = {1e200, 0, 0}, radius = 0.01, material = m }\n"
+      "w:run{ steps = 1 }\n");  // 4
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out,
+               Catch::Contains("script.lua:4: step 1: ball 1 moves so fast that the square of its velocity or spin overflows (pos 1e-50 0 0, vel "
+                               "1e+200 0 0"));
+}

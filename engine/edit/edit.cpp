@@ -1,5 +1,7 @@
 #include "engine/edit/edit.hpp"
 
+#include <cmath>
+
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
 #include "engine/world.hpp"
@@ -17,8 +19,10 @@ void check_free_ball(const World& w, Handle h) {
 void set_ball_radius(World& w, Handle h, double r) {
   check_free_ball(w, h);
   if (!(r > 0)) throw Error(strf("ball radius must be > 0 (got %g)", r));
+  if (!std::isfinite(r)) throw Error(strf("ball radius must be finite (got %g)", r));
   const std::size_t i = w.row(h);
   Balls& b = w.balls();
+  check_ball_mass("ball.radius", r, w.materials()[b.material[i]]);
   const double m = 4.0 / 3.0 * kPi * r * r * r * w.materials()[b.material[i]].density;
   b.radius[i] = r;
   b.mass[i] = m;
