@@ -2,11 +2,15 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -19,6 +23,9 @@
 
 namespace {
 
+constexpr int kMaxThreads = 1024;                     // --threads
+constexpr long long kMinSize = 16, kMaxSize = 16384;  // --size, as w:snapshot's width and height
+
 int usage(FILE* f) {
   std::fputs(
       "usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet]\n"
@@ -28,6 +35,17 @@ int usage(FILE* f) {
       "       scree --version\n",
       f);
   return f == stderr ? 2 : 0;
+}
+
+// an option's whole value as an integer in [lo, hi], or nullopt: digits and nothing else, and a
+// value past the range is refused, not wrapped
+std::optional<long long> parse_int(const std::string& v, long long lo, long long hi) {
+  if (v.empty() || !std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; })) return std::nullopt;
+  errno = 0;
+  char* end = nullptr;
+  const long long n = std::strtoll(v.c_str(), &end, 10);
+  if (errno == ERANGE || !end || *end || n < lo || n > hi) return std::nullopt;
+  return n;
 }
 
 // appends a traceback to errors that carry no location (runtime errors in scripts do)
@@ -52,12 +70,12 @@ int run(int argc, char** argv) {
     };
     if (a == "--threads") {
       const std::string v = next("--threads");
-      char* end = nullptr;
-      threads = static_cast<int>(std::strtol(v.c_str(), &end, 10));
-      if (!end || *end || threads < 1) {
-        std::fprintf(stderr, "scree: --threads must be a positive integer (got '%s')\n", v.c_str());
+      const auto n = parse_int(v, 1, kMaxThreads);
+      if (!n) {
+        std::fprintf(stderr, "scree: --threads must be an integer from 1 to %d (got '%s')\n", kMaxThreads, v.c_str());
         return 2;
       }
+      threads = static_cast<int>(*n);
     } else if (a == "--out") {
       ctx.out_dir = next("--out");
     } else if (a == "--set") {
@@ -79,6 +97,11 @@ int run(int argc, char** argv) {
   }
   if (ctx.script_path.empty()) return usage(stderr);
   if (threads > 0) omp_set_num_threads(threads);
+  std::error_code ec;
+  if (std::filesystem::is_directory(ctx.script_path, ec)) {
+    std::fprintf(stderr, "scree: '%s' is a directory, not a script\n", ctx.script_path.c_str());
+    return 1;
+  }
   std::ifstream in(ctx.script_path, std::ios::binary);
   if (!in) {
     std::fprintf(stderr, "scree: cannot open script '%s'\n", ctx.script_path.c_str());
@@ -138,9 +161,9 @@ int render_cmd(int argc, char** argv) {
     };
     if (a == "--frame") {
       const std::string v = next("--frame");
-      char* end = nullptr;
-      frame = static_cast<int>(std::strtol(v.c_str(), &end, 10));
-      if (v.empty() || !end || *end || frame < 0) throw scree::Error("--frame must be an integer >= 0 (got '" + v + "')");
+      const auto n = parse_int(v, 0, std::numeric_limits<int>::max());
+      if (!n) throw scree::Error("--frame must be an integer from 0 to " + std::to_string(std::numeric_limits<int>::max()) + " (got '" + v + "')");
+      frame = static_cast<int>(*n);
     } else if (a == "--out") {
       out = next("--out");
     } else if (a == "--camera") {
@@ -150,9 +173,16 @@ int render_cmd(int argc, char** argv) {
     } else if (a == "--colormap") {
       map = next("--colormap");
     } else if (a == "--size") {
+      // WIDTHxHEIGHT and nothing else, each in the range w:snapshot takes
       const std::string v = next("--size");
-      if (std::sscanf(v.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16)
-        throw scree::Error("--size must be WIDTHxHEIGHT, each at least 16 (got '" + v + "')");
+      const auto x = v.find('x');
+      const auto w = x == std::string::npos ? std::nullopt : parse_int(v.substr(0, x), kMinSize, kMaxSize);
+      const auto h = x == std::string::npos ? std::nullopt : parse_int(v.substr(x + 1), kMinSize, kMaxSize);
+      if (!w || !h)
+        throw scree::Error("--size must be WIDTHxHEIGHT, each an integer from " + std::to_string(kMinSize) + " to " + std::to_string(kMaxSize) +
+                           " (got '" + v + "')");
+      width = static_cast<int>(*w);
+      height = static_cast<int>(*h);
     } else if (file.empty() && a.rfind("--", 0) != 0) {
       file = a;
     } else {

@@ -151,6 +151,45 @@ TEST_CASE("w:every's step count is checked against its range before it is conver
   REQUIRE_THAT(r.out, Catch::Contains("calls 0"));
 }
 
+// ---------------------------------------------------------------- command-line numbers
+
+TEST_CASE("command-line numbers are whole, in range and named when not", "[robustness]") {
+  const fs::path d = scree::test::temp_dir(kTag);
+  Result r = run_script("local w = scree.world{}\nprint('ran')\n", "--threads 4294967297");
+  REQUIRE(r.code == 2);
+  REQUIRE_THAT(r.out, Catch::Contains("scree: --threads must be an integer from 1 to 1024 (got '4294967297')"));
+  REQUIRE_THAT(r.out, !Catch::Contains("ran"));
+  r = run_script("print('ran')\n", "--threads 2x");
+  REQUIRE_THAT(r.out, Catch::Contains("--threads must be an integer from 1 to 1024 (got '2x')"));
+  r = run_script("print('ran')\n", "--threads 2");
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("ran"));
+  // a directory is not a script
+  fs::create_directories(d / "adir");
+  r = run_cmd("cd " + d.string() + " && " + SCREE_BINARY + " run adir --quiet --out out");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("scree: 'adir' is a directory, not a script"));
+  // a run file with one frame
+  r = run_script(std::string(kHead) + "w:ball{ pos = {0, 0, 0}, radius = 0.01, material = m }\nw:frame()\n");
+  REQUIRE(r.code == 0);
+  const std::string render = std::string(SCREE_BINARY) + " render " + (d / "out" / "script.h5").string() + " --out " + (d / "f.png").string();
+  r = run_cmd(render + " --frame 4294967296");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("scree render: --frame must be an integer from 0 to 2147483647 (got '4294967296')"));
+  r = run_cmd(render + " --size 64x64garbage");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("scree render: --size must be WIDTHxHEIGHT, each an integer from 16 to 16384 (got '64x64garbage')"));
+  for (const char* bad : {"64", "x64", "64x", "-64x64", "64x+64", "64x99999999999999999999", "8x8"}) {
+    r = run_cmd(render + " --size " + bad);
+    INFO(bad);
+    REQUIRE(r.code == 1);
+    REQUIRE_THAT(r.out, Catch::Contains("--size must be WIDTHxHEIGHT"));
+  }
+  r = run_cmd(render + " --frame 0 --size 64x48");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+}
+
 // ---------------------------------------------------------------- messages that say what is wrong
 
 TEST_CASE("an infinite radius or density is refused where it is given", "[robustness]") {
