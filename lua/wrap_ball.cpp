@@ -147,9 +147,11 @@ int ball_newindex(lua_State* L) {
   check_free_ball(*b->w, b->h);
   if (key == "radius") {
     if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("ball.radius must be a number > 0 (got " + describe(L, 3) + ")");
+    check_value(spec_of("ball"), "radius", lua_tonumber(L, 3), "ball.radius");
     set_ball_radius(*b->w, b->h, lua_tonumber(L, 3));
     return 0;
   }
+  if (key == "pos") check_position("ball.pos", check_vec(L, 3, "ball.pos"));
   // the fields flagged Lua-write are the settable ones
   const std::size_t r = b->w->row(b->h);
   Balls& bs = b->w->balls();

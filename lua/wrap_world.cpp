@@ -164,10 +164,18 @@ int w_run(lua_State* L) {
       if (lw->ctx && lw->ctx->h5) lw->ctx->h5->maybe_flush(0.0);
     }
   } restore{lw, prev};
-  if (s)
+  if (s) {
     lw->w->run_steps(static_cast<std::int64_t>(opt_num(L, 2, "steps", 0)));
-  else
-    lw->w->run_time(opt_num(L, 2, "time", 0));
+  } else {
+    // a time takes at most as many steps of the current dt as steps = N may give
+    const double duration = opt_num(L, 2, "time", 0), step = lw->w->dt();
+    double most = 0;
+    for (const OptSpec& o : spec_of("run").opts)
+      if (o.key == "steps") most = o.hi;
+    if (duration / step > most)
+      fail(strf("run: time = %g s is %.3g steps of dt = %.4g s, more than the %g steps a run may take", duration, duration / step, step, most));
+    lw->w->run_time(duration);
+  }
   return 0;
 }
 
@@ -195,8 +203,14 @@ int w_every(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   Schedule sched;
   if (lua_type(L, 2) == LUA_TNUMBER) {
+    // the range of { steps = N }, checked before the conversion (a larger count would overflow)
+    const OptSpec* range = nullptr;
+    for (const OptSpec& o : spec_of("every").opts)
+      if (o.key == "steps") range = &o;
     const double n = lua_tonumber(L, 2);
-    if (!(n >= 1) || std::floor(n) != n) fail("every: the step interval must be an integer >= 1 (got " + fmt_num(n) + ")");
+    if (!(n >= range->lo && n <= range->hi) || std::floor(n) != n)
+      fail("every: the step interval must be an integer in [" + fmt_num(range->lo) + ", " + fmt_num(range->hi) + "] (got " +
+           (lua_isinteger(L, 2) ? std::to_string(lua_tointeger(L, 2)) : fmt_num(n)) + ")");
     sched.steps = static_cast<std::int64_t>(n);
   } else if (lua_type(L, 2) == LUA_TTABLE) {
     check_opts(L, 2, spec_of("every"));
@@ -368,12 +382,14 @@ int world_newindex(lua_State* L) {
     if (lua_type(L, 3) == LUA_TSTRING && std::string(lua_tostring(L, 3)) == "auto")
       lw->w->set_dt_auto(lw->w->safety());
     else if (lua_type(L, 3) == LUA_TNUMBER) {
-      if (!(lua_tonumber(L, 3) > 0)) fail("dt must be > 0 (got " + fmt_num(lua_tonumber(L, 3)) + ")");
+      // the range of scree.world{ dt = }, so that both ways take the same values
+      check_value(spec_of("world"), "dt", lua_tonumber(L, 3), "dt");
       lw->w->set_dt(lua_tonumber(L, 3));
     } else
       fail("dt must be a number or \"auto\" (got " + describe(L, 3) + ")");
   } else if (k == "safety") {
-    if (lua_type(L, 3) != LUA_TNUMBER || !(lua_tonumber(L, 3) > 0)) fail("safety must be a number > 0 (got " + describe(L, 3) + ")");
+    if (lua_type(L, 3) != LUA_TNUMBER) fail("safety must be a number (got " + describe(L, 3) + ")");
+    check_value(spec_of("world"), "safety", lua_tonumber(L, 3), "safety");
     lw->w->set_dt_auto(lua_tonumber(L, 3));
   } else if (k == "gravity") {
     lw->w->set_gravity(check_vec(L, 3, "gravity"));

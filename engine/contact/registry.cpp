@@ -65,6 +65,7 @@ const ContactParam& param_of(std::string_view key, ParamKind kind) {
 
 // the range check of the Lua validator, in its words
 void check_range(const ContactParam& p, std::string_view what, double v) {
+  if (!std::isfinite(v)) throw Error("contact: " + std::string(what) + " must be finite (got " + num_text(v) + ")");
   const bool below = p.lo_open ? !(v > p.lo) : !(v >= p.lo);
   const bool above = p.hi_open ? !(v < p.hi) : !(v <= p.hi);
   if (!below && !above) return;
@@ -116,7 +117,7 @@ void apply_contact_param(ContactSpec& s, std::string_view key, std::string_view 
 void check_contact_spec(const ContactSpec& s) {
   const ContactModelInfo& m = kContactModels[static_cast<std::size_t>(contact_model_index(s.model))];
   if (!m.conflict) return;
-  const std::string_view what = m.conflict(s);
+  const std::string what = m.conflict(s);
   if (!what.empty()) throw Error("contact: " + std::string(what));
 }
 
