@@ -126,17 +126,12 @@ void World::pair_forces(double dt_hist) {
     }
     return row_max;
   };
-  // one ball-ball contact: pair k of row i; false when apart
-  auto pair_contact = [&](std::size_t i, std::size_t k, Vec3& F, Vec3& ti, Vec3& tj, double& fn, double& row_max) -> bool {
+  // one touching ball-ball contact, pair k of row i (the row loop has tested the overlap)
+  auto pair_contact = [&](std::size_t i, std::size_t k, Vec3& F, Vec3& ti, Vec3& tj, double& fn, double& row_max) {
     const auto j = static_cast<std::size_t>(pc_.list.other[k]);
     const Vec3 d = pos[i] - pos[j];
     const double rsum = rad[i] + rad[j];
-    const double d2 = d.squaredNorm();
-    if (d2 >= rsum * rsum) {
-      forget_pair(k, track);
-      return false;
-    }
-    const double dist = std::sqrt(d2);
+    const double dist = std::sqrt(d.squaredNorm());
     ContactFrame f;
     f.n = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
     f.overlap = rsum - dist;
@@ -166,7 +161,6 @@ void World::pair_forces(double dt_hist) {
       pc_.e_fric[k] += r.friction_work;
     }
     row_max = std::max(row_max, f.overlap / std::min(rad[i], rad[j]));
-    return true;
   };
   const Vec3 g = opt_.gravity;
   const std::size_t m = std::min(pc_.split, n);
@@ -221,7 +215,7 @@ void World::pair_forces(double dt_hist) {
           continue;
         }
         double fn = 0;
-        if (!pair_contact(i, k, F, ti, tj, fn, row_max)) continue;
+        pair_contact(i, k, F, ti, tj, fn, row_max);
         apply(i, j, k, F, ti, tj, fn);
       }
     }
