@@ -54,6 +54,7 @@ Handle World::add_ball(const BallSpec& s) {
   check_position("ball: pos", s.pos);
   check_ball_mass("ball", s.radius, m);
   if (!s.vel.allFinite() || !s.spin.allFinite()) throw Error("ball: vel and spin must be finite");
+  if (balls_.size() >= ball_limit_) throw LimitReached(strf("the limit of %zu balls is reached (--max-balls)", ball_limit_));
   const std::size_t i = balls_.add_row();
   balls_.pos[i] = s.pos;
   balls_.vel[i] = s.vel;
@@ -595,6 +596,7 @@ std::int64_t World::advance(const Until& u) {
       sched_.run_due(step_, time_, dt_);
     }
     if (by_ratio && (s % 10) == 0 && unbalanced_ratio() < u.ratio) break;
+    if (poll && (s & 15) == 0) poll();
     if (progress && (s & 63) == 1) {
       const auto now = std::chrono::steady_clock::now();
       if (std::chrono::duration<double>(now - last).count() > 1.0) {

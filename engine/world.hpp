@@ -221,6 +221,12 @@ class World {
   int every(const Schedule& s, std::function<void()> fn);
   /// Called about once a second of wall time while running (progress output).
   std::function<void(std::int64_t done, std::int64_t total)> progress;
+  /// Called between steps (every few steps) while running; may throw LimitReached to stop the
+  /// run (the host's wall-time and memory limits, signals).
+  std::function<void()> poll;
+  /// The most balls this world may hold; add_ball beyond it throws LimitReached.
+  void set_ball_limit(std::size_t n) { ball_limit_ = n; }
+  std::size_t ball_limit() const { return ball_limit_; }
 
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
@@ -335,6 +341,7 @@ class World {
   double dt_ = 0;
   double time_ = 0;
   std::int64_t step_ = 0;
+  std::size_t ball_limit_ = static_cast<std::size_t>(-1);
   std::int64_t builds_ = 0;
   std::int64_t next_wall_id_ = 1;
   double max_rel_overlap_ = 0;

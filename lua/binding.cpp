@@ -153,6 +153,13 @@ void open_scree(lua_State* L, RunContext* ctx) {
   lua_pushstring(L, ctx ? ctx->out_dir.c_str() : "out");
   lua_setfield(L, -2, "out");
   {
+    // the script's folder, for files that travel with it ("" in the prompt)
+    std::string dir = ctx ? std::filesystem::path(ctx->script_path).parent_path().string() : "";
+    if (dir.empty() && ctx && ctx->script_path != "repl") dir = ".";
+    lua_pushstring(L, dir.c_str());
+    lua_setfield(L, -2, "script_dir");
+  }
+  {
     // the running binary, so that a driver script can start further runs (os.execute)
     std::error_code ec;
     const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -19,6 +20,8 @@
 #include "engine/core/error.hpp"
 #include "engine/io/h5file.hpp"
 #include "lua/binding.hpp"
+#include "lua/guards.hpp"
+#include "lua/sandbox.hpp"
 #include "lua/schema.hpp"
 #include "render/draw.hpp"
 #include "render/scene.hpp"
@@ -27,10 +30,12 @@ namespace {
 
 constexpr int kMaxThreads = 1024;                     // --threads
 constexpr long long kMinSize = 16, kMaxSize = 16384;  // --size, as w:snapshot's width and height
+constexpr long long kMaxBalls = 1000000000000LL;      // --max-balls
 
 int usage(FILE* f) {
   std::fputs(
       "usage: scree run script.lua [--threads N] [--out DIR] [--set name=value ...] [--quiet] [--loose-globals]\n"
+      "                    [--sandbox] [--time-limit SECONDS] [--memory-limit MB] [--max-balls N] [--allow-debug]\n"
       "       scree repl [--threads N] [--out DIR] [--set name=value ...]   an interactive Lua prompt with the API loaded\n"
       "                    (also plain `scree` on a terminal)\n"
       "       scree render run.h5 [--frame K] [--out file.png] [--camera iso] [--color speed] [--colormap viridis]\n"
@@ -50,6 +55,15 @@ std::optional<long long> parse_int(const std::string& v, long long lo, long long
   const long long n = std::strtoll(v.c_str(), &end, 10);
   if (errno == ERANGE || !end || *end || n < lo || n > hi) return std::nullopt;
   return n;
+}
+
+// an option's whole value as a finite number > 0, or nullopt
+std::optional<double> parse_positive(const std::string& v) {
+  char* end = nullptr;
+  errno = 0;
+  const double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || errno == ERANGE || !end || *end || !std::isfinite(d) || !(d > 0)) return std::nullopt;
+  return d;
 }
 
 // appends a traceback to errors that carry no location (runtime errors in scripts do)
@@ -99,6 +113,26 @@ int parse_run_options(int argc, char** argv, int first, bool script, scree::lua:
       ctx.quiet = true;
     } else if (a == "--loose-globals") {
       o.loose = true;
+    } else if (a == "--sandbox") {
+      ctx.sandbox = true;
+    } else if (a == "--allow-debug") {
+      ctx.allow_debug = true;
+    } else if (a == "--time-limit" || a == "--memory-limit") {
+      const std::string v = next(a.c_str());
+      const auto d = parse_positive(v);
+      if (!d) {
+        std::fprintf(stderr, "scree: %s must be a number > 0 (%s; got '%s')\n", a.c_str(), a == "--time-limit" ? "seconds" : "MB", v.c_str());
+        return 2;
+      }
+      (a == "--time-limit" ? ctx.limits.time_s : ctx.limits.memory_mb) = *d;
+    } else if (a == "--max-balls") {
+      const std::string v = next("--max-balls");
+      const auto n = parse_int(v, 1, kMaxBalls);
+      if (!n) {
+        std::fprintf(stderr, "scree: --max-balls must be an integer from 1 to %lld (got '%s')\n", kMaxBalls, v.c_str());
+        return 2;
+      }
+      ctx.limits.max_balls = *n;
     } else if (script && ctx.script_path.empty() && a.rfind("--", 0) != 0) {
       ctx.script_path = a;
     } else {
@@ -106,16 +140,22 @@ int parse_run_options(int argc, char** argv, int first, bool script, scree::lua:
       return usage(stderr);
     }
   }
+  if (ctx.sandbox && ctx.allow_debug) {
+    std::fprintf(stderr, "scree: --allow-debug cannot be combined with --sandbox (the debug library can corrupt the host)\n");
+    return 2;
+  }
   if (o.threads > 0) omp_set_num_threads(o.threads);
   ctx.progress_tty = isatty(2) != 0;
   return -1;
 }
 
-// A Lua state with the standard libraries and scree, require() searching the script's folders,
-// and strict globals unless asked otherwise
-lua_State* open_lua(scree::lua::RunContext& ctx, bool strict) {
+// A Lua state with the standard libraries (text chunks only, debug restricted, unless
+// --allow-debug) and scree, require() searching the script's folders, the guards (limits,
+// signals where `signals`, os.exit closing the run file), the sandbox if asked, and strict
+// globals unless asked otherwise
+lua_State* open_lua(scree::lua::RunContext& ctx, bool strict, bool signals) {
   lua_State* L = luaL_newstate();
-  luaL_openlibs(L);
+  scree::lua::open_libraries(L, ctx);
   scree::lua::open_scree(L, &ctx);
   {
     // require() finds modules beside the script, in its lib/ folder and in the lib/ folder one
@@ -130,6 +170,8 @@ lua_State* open_lua(scree::lua::RunContext& ctx, bool strict) {
     lua_setfield(L, -2, "path");
     lua_pop(L, 1);
   }
+  scree::lua::install_guards(L, ctx, signals);
+  if (ctx.sandbox) scree::lua::apply_sandbox(L, ctx);
   // last, so that only the script's own globals are checked
   scree::lua::set_strict_globals(L, strict);
   return L;
@@ -168,7 +210,7 @@ int run(int argc, char** argv) {
   ss << in.rdbuf();
   ctx.script_text = ss.str();
 
-  lua_State* L = open_lua(ctx, !o.loose);
+  lua_State* L = open_lua(ctx, !o.loose, true);
   int rc = 0;
   lua_pushcfunction(L, msghandler);
   const int base = lua_gettop(L);
@@ -177,6 +219,11 @@ int run(int argc, char** argv) {
     const char* msg = lua_tostring(L, -1);
     std::fprintf(stderr, "%s\n", msg ? msg : "(error)");
     rc = 1;
+    // an error that a guard caused (Lua's capped memory ran out): say which limit
+    if (const std::string why = scree::lua::guard_message(ctx); !why.empty()) {
+      std::fprintf(stderr, "scree: stopped: %s\n", why.c_str());
+      rc = ctx.stop_code;
+    }
   }
   return close_lua(L, ctx, rc);
 }
@@ -209,7 +256,7 @@ int repl(int argc, char** argv, int first) {
   o.loose = true;  // each line is its own chunk: `w = scree.world{}` must leave a global behind
   if (const int rc = parse_run_options(argc, argv, first, false, ctx, o); rc >= 0) return rc;
   ctx.script_path = "repl";  // the run file is <out>/repl.h5; its /meta script is the lines typed
-  lua_State* L = open_lua(ctx, false);
+  lua_State* L = open_lua(ctx, false, false);
   const bool tty = isatty(0) != 0;
   if (tty)
     std::printf("scree %s, Lua 5.4 with the scree API loaded: w = scree.world{}, then w:ball{ ... }; scree.help() lists every call. Ctrl-D quits.\n",

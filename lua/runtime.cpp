@@ -416,6 +416,10 @@ void make_meta(lua_State* L, const char* name, std::initializer_list<luaL_Reg> m
     lua_setfield(L, -2, r.name);
   }
   lua_setfield(L, -2, "methods");
+  // getmetatable() on a handle gives its type name, not the table (whose functions check
+  // their arguments, but a script has no business rewiring them)
+  lua_pushstring(L, name);
+  lua_setfield(L, -2, "__metatable");
   lua_pop(L, 1);
 }
 

@@ -31,18 +31,26 @@ extern thread_local char g_errbuf[4096];
 /// Raise g_errbuf as a Lua error, prefixed with the script position unless it is `located`.
 int raise_errbuf(lua_State* L, bool located);
 
+/// A limit of the run was reached inside a call (LimitReached): the run ends cleanly, naming
+/// the script line (lua/guards.cpp); without a run, an ordinary Lua error.
+[[noreturn]] void stop_limit(lua_State* L, const char* why);
+
 /// A C function whose C++ exceptions become Lua errors naming the script line.
 template <int (*F)(lua_State*)>
 int guarded(lua_State* L) {
-  bool located = false;
+  bool located = false, limit = false;
   try {
     return F(L);
+  } catch (const LimitReached& e) {
+    std::snprintf(g_errbuf, sizeof g_errbuf, "%s", e.what());
+    limit = true;
   } catch (const LocatedError& e) {
     std::snprintf(g_errbuf, sizeof g_errbuf, "%s", e.what());
     located = true;
   } catch (const std::exception& e) {
     std::snprintf(g_errbuf, sizeof g_errbuf, "%s", e.what());
   }
+  if (limit) stop_limit(L, g_errbuf);
   return raise_errbuf(L, located);
 }
 

@@ -10,6 +10,7 @@
 #include "engine/geometry/mesh.hpp"
 #include "engine/query/summary.hpp"
 #include "lua/runtime.hpp"
+#include "lua/sandbox.hpp"
 
 namespace scree::lua {
 
@@ -45,6 +46,7 @@ TriangleSoup stl_file(lua_State* L, double scale, std::string& name) {
     const std::filesystem::path near = std::filesystem::path(g_ctx->script_path).parent_path() / path;
     if (std::filesystem::exists(near)) path = near.string();
   }
+  check_read(path, "mesh: file");
   TriangleSoup soup = read_stl(path, scale);
   name = std::filesystem::path(path).filename().string();
   return soup;

@@ -9,6 +9,7 @@
 #include "engine/geometry/mesh.hpp"
 #include "engine/query/summary.hpp"
 #include "lua/runtime.hpp"
+#include "lua/sandbox.hpp"
 
 namespace scree::lua {
 
@@ -27,7 +28,9 @@ std::shared_ptr<const TriMesh> fill_spheres(lua_State* L, ClumpTemplate& t) {
     mesh = lm->w->meshes()[lm->idx].mesh;
     lua_pop(L, 1);
   } else if (has(L, -1, "file")) {
-    mesh = std::make_shared<TriMesh>(make_mesh(read_stl(opt_str(L, -1, "file", ""), opt_num(L, -1, "scale", 1.0))));
+    const std::string file = opt_str(L, -1, "file", "");
+    check_read(file, "clump_template: fill.file");
+    mesh = std::make_shared<TriMesh>(make_mesh(read_stl(file, opt_num(L, -1, "scale", 1.0))));
   } else {
     fail("clump_template: fill needs mesh = m or file = \"name.stl\"");
   }

@@ -6,6 +6,7 @@
 
 #include "engine/io/frames.hpp"
 #include "lua/runtime.hpp"
+#include "lua/sandbox.hpp"
 
 namespace scree::lua {
 
@@ -82,6 +83,7 @@ int w_frame(lua_State* L) {
 int l_read_series(lua_State* L) {
   if (lua_type(L, 1) != LUA_TSTRING) fail("read_series: file must be a run file's path (got " + describe(L, 1) + ")");
   if (lua_type(L, 2) != LUA_TSTRING) fail("read_series: name must be a series name, as given to w:series (got " + describe(L, 2) + ")");
+  check_read(lua_tostring(L, 1), "read_series");
   const io::SeriesData s = io::read_series(lua_tostring(L, 1), lua_tostring(L, 2));
   lua_createtable(L, 0, static_cast<int>(s.columns.size()));
   lua_createtable(L, static_cast<int>(s.columns.size()), 0);

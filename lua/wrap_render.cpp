@@ -11,6 +11,7 @@
 
 #include "engine/core/log.hpp"
 #include "lua/runtime.hpp"
+#include "lua/sandbox.hpp"
 #include "render/draw.hpp"
 #include "render/plot.hpp"
 #include "render/scene.hpp"
@@ -40,6 +41,7 @@ bool to_color(lua_State* L, int idx, render::Rgb& out) {
 std::string out_path(RunContext* ctx, const std::string& name) {
   std::filesystem::path p(name);
   if (p.is_relative()) p = std::filesystem::path(ctx ? ctx->out_dir : std::string("out")) / p;
+  check_write(p.string(), "output file");
   std::error_code ec;
   if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path(), ec);
   return p.string();

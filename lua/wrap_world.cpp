@@ -11,7 +11,9 @@
 
 #include "engine/core/log.hpp"
 #include "engine/query/summary.hpp"
+#include "lua/guards.hpp"
 #include "lua/runtime.hpp"
+#include "lua/sandbox.hpp"
 
 namespace scree::lua {
 
@@ -24,6 +26,16 @@ void push_world(lua_State* L, World* world) {
   luaL_setmetatable(L, kWorldMT);
   lw->w = world;
   lw->ctx = g_ctx;
+  if (g_ctx) {
+    RunContext* c = g_ctx;
+    world->poll = [c] { poll_guards(*c); };
+    if (c->limits.max_balls > 0) {
+      const auto most = static_cast<std::size_t>(c->limits.max_balls);
+      world->set_ball_limit(most);
+      if (world->balls().size() > most)
+        throw LimitReached(strf("the world holds %zu balls, more than the limit of %zu (--max-balls)", world->balls().size(), most));
+    }
+  }
   if (g_ctx) {
     // progress on the terminal, or plain lines every 10 s in a log
     RunContext* ctx = g_ctx;
@@ -116,6 +128,7 @@ int w_checkpoint(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   if (lua_type(L, 2) != LUA_TSTRING) fail("checkpoint: give a file name, w:checkpoint(\"settled.h5\") (got " + describe(L, 2) + ")");
   const std::string path = checkpoint_path(lua_tostring(L, 2));
+  check_write(path, "checkpoint");
   lw->w->checkpoint(path, lua_isnoneornil(L, 3) ? io::SceneTags{} : check_scene(L, 3, "checkpoint"));
   lua_pushstring(L, path.c_str());
   return 1;
@@ -126,6 +139,7 @@ int l_restore(lua_State* L) {
   std::string path = lua_tostring(L, 1);
   // as given (relative to the working folder), else in the run's output folder
   if (!std::filesystem::exists(path)) path = checkpoint_path(path);
+  check_read(path, "restore");
   if (lua_isnoneornil(L, 2)) {
     push_world(L, World::restore(path).release());
   } else {
@@ -148,22 +162,37 @@ int world_gc(lua_State* L) {
   return 0;
 }
 
+// For the scope of w:run or w:solve: callbacks find the running thread, a stop (a limit, a
+// signal) names this world's step, and the rows logged by callbacks are flushed at the end.
+struct Running {
+  LWorld* lw;
+  lua_State* prev;
+  World* prev_world;
+  Running(LWorld* l, lua_State* L) : lw(l), prev(l->running), prev_world(l->ctx ? l->ctx->running : nullptr) {
+    lw->running = L;
+    if (lw->ctx) lw->ctx->running = lw->w;
+  }
+  Running(const Running&) = delete;
+  Running& operator=(const Running&) = delete;
+  ~Running() {
+    lw->running = prev;
+    if (!lw->ctx) return;
+    lw->ctx->running = prev_world;
+    try {
+      if (lw->ctx->h5) lw->ctx->h5->maybe_flush(0.0);
+    } catch (const std::exception& e) {
+      log_line(LogLevel::warn, std::string("flushing the run file: ") + e.what());
+    }
+  }
+};
+
 int w_run(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   check_opts(L, 2, spec_of("run"));
   const bool s = has(L, 2, "steps"), t = has(L, 2, "time");
   if (s == t) fail("run: give exactly one of steps and time");
   write_tables_meta(*lw->w, lw->ctx);  // the pair table may have changed since the last run
-  lua_State* prev = lw->running;
-  lw->running = L;
-  struct Restore {
-    LWorld* lw;
-    lua_State* prev;
-    ~Restore() {
-      lw->running = prev;
-      if (lw->ctx && lw->ctx->h5) lw->ctx->h5->maybe_flush(0.0);
-    }
-  } restore{lw, prev};
+  const Running running(lw, L);
   if (s) {
     lw->w->run_steps(static_cast<std::int64_t>(opt_num(L, 2, "steps", 0)));
   } else {
@@ -185,13 +214,7 @@ int w_solve(lua_State* L) {
   const double ratio = opt_num(L, 2, "ratio", 1e-5);
   const auto max_steps = static_cast<std::int64_t>(opt_num(L, 2, "max_steps", 1e7));
   write_tables_meta(*lw->w, lw->ctx);  // the pair table may have changed since the last run
-  lua_State* prev = lw->running;
-  lw->running = L;
-  struct Restore {
-    LWorld* lw;
-    lua_State* prev;
-    ~Restore() { lw->running = prev; }
-  } restore{lw, prev};
+  const Running running(lw, L);
   const std::int64_t n = lw->w->solve(ratio, max_steps);
   const double r = lw->w->unbalanced_ratio();
   if (r >= ratio) log_line(LogLevel::warn, strf("solve: ratio %.3g not reached after %lld steps (now %.3g)", ratio, static_cast<long long>(n), r));

@@ -9,7 +9,7 @@
 local args = require("args")                    -- scenarios/lib/args.lua: the --set knobs
 local size = args.choice("size", "tiny", { "tiny", "small", "full" })
 local time = args.number("time")
-local here = debug.getinfo(1, "S").source:sub(2):match("(.*/)") or "./"
+local here = scree.script_dir .. "/"
 
 local variants = {
   { name = "plain", set = "--set cells=0 --set symmetry=0 --set removal=0 --set planar=1" },

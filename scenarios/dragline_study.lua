@@ -15,7 +15,7 @@ local size = args.choice("size", "small", { "tiny", "small", "full" })
 local only = args.get("only")
 if only ~= nil then args.choice("only", nil, { "inclination", "speed", "damping" }) end
 local extra = args.get("extra", "")
-local here = debug.getinfo(1, "S").source:sub(2):match("(.*/)") or "./"
+local here = scree.script_dir .. "/"
 
 local groups = {
   { name = "inclination", label = function(c) return string.format("%.3g deg", c.inclination) end,

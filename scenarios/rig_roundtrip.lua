@@ -34,7 +34,7 @@ local function number(name, default, lo)
   if type(v) ~= "number" or v < lo then bad(name, string.format("expected a number >= %g", lo)) end
   return v
 end
-local here = debug.getinfo(1, "S").source:sub(2):match("(.*/)") or "./"
+local here = scree.script_dir .. "/"
 local fmt = string.format
 
 -- ------------------------------------------------------------------ the rig (stated, docs/rig.md)

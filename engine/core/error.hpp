@@ -11,4 +11,12 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& what) : std::runtime_error(what) {}
 };
 
+/// A limit the host set on the run (a number of balls, wall time, memory) is reached, or the
+/// process was asked to stop (a signal). Not a mistake in the script: the host stops the run
+/// cleanly, keeping what it wrote, instead of letting the script catch it.
+class LimitReached : public Error {
+ public:
+  explicit LimitReached(const std::string& what) : Error(what) {}
+};
+
 }  // namespace scree
