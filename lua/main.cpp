@@ -40,6 +40,7 @@ int usage(FILE* f) {
       "                    (also plain `scree` on a terminal)\n"
       "       scree render run.h5 [--frame K] [--out file.png] [--camera iso] [--color speed] [--colormap viridis]\n"
       "                    [--size 1280x720]   draw a saved frame (default: the last) without rerunning\n"
+      "       scree advise [--error 0.05]   the cheapest knob settings the measured trade-off table says stay within an error\n"
       "       scree help [topic]        documentation of every call (scree help --markdown: the API reference)\n"
       "       scree --version\n",
       f);
@@ -305,6 +306,44 @@ int repl(int argc, char** argv, int first) {
   return close_lua(L, ctx, 0);
 }
 
+// scree advise --error E: the embedded scree.advise module's report on the measured knob table
+int advise_cmd(int argc, char** argv) {
+  double error = 0.05;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--error" && i + 1 < argc) {
+      const auto d = parse_positive(argv[++i]);
+      if (!d || *d >= 10) {
+        std::fprintf(stderr, "scree: --error must be a number > 0 and < 10, a relative error such as 0.05 (got '%s')\n", argv[i]);
+        return 2;
+      }
+      error = *d;
+    } else {
+      std::fprintf(stderr, "scree: unknown option '%s'\n", a.c_str());
+      return usage(stderr);
+    }
+  }
+  scree::lua::RunContext ctx;
+  ctx.script_path = "advise";
+  lua_State* L = luaL_newstate();
+  scree::lua::open_libraries(L, ctx);
+  scree::lua::open_scree(L, nullptr);
+  lua_pushcfunction(L, msghandler);
+  const int base = lua_gettop(L);
+  const std::string chunk = "local e = ... return require('scree.advise').report{ error = e }";
+  luaL_loadbufferx(L, chunk.data(), chunk.size(), "=advise", "t");
+  lua_pushnumber(L, error);
+  int rc = 0;
+  if (lua_pcall(L, 1, 1, base) == LUA_OK) {
+    std::printf("%s\n", lua_tostring(L, -1));
+  } else {
+    std::fprintf(stderr, "scree advise: %s\n", lua_tostring(L, -1));
+    rc = 1;
+  }
+  lua_close(L);
+  return rc;
+}
+
 // scree render run.h5 --frame K ...: a saved frame to PNG
 int render_cmd(int argc, char** argv) {
   std::string file, out, camera = "iso", color = "speed", map = "viridis";
@@ -424,6 +463,7 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  if (cmd == "advise") return advise_cmd(argc, argv);
   if (cmd == "render") {
     try {
       return render_cmd(argc, argv);

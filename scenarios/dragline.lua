@@ -61,6 +61,13 @@ local seed = arg("seed", 7)
 local drag_time = arg("time", P.time)
 local window = arg("window", 4)
 if type(drag_time) ~= "number" or drag_time <= 0 then bad("time", "the drag time must be a number > 0 s") end
+-- --set distance=N: drag N bucket lengths of reeled-in cable instead of a time, so that runs at
+-- different speeds cover the same ground (the speed series)
+local distance = arg("distance", nil)
+if distance ~= nil then
+  if args.get("time") ~= nil then bad("distance", "give time or distance, not both") end
+  if type(distance) ~= "number" or distance <= 0 then bad("distance", "the drag distance must be a number of bucket lengths > 0") end
+end
 if type(window) ~= "number" then bad("window", "expected a number of bucket lengths") end
 if cells and window < 3 then
   bad("window", string.format("the soil-cell window (%.3g bucket lengths = %.3f m) must hold the bucket with one length behind and at least one ahead (>= 3)",
@@ -75,6 +82,7 @@ local S = rocks.scheme(scheme, stiff)
 local inclination = arg("inclination", 1.44)
 local speed = arg("speed", 0.2)
 if type(inclination) ~= "number" then bad("inclination", "expected degrees") end
+if distance ~= nil and type(speed) == "number" and speed > 0 then drag_time = distance * require("bucket").L / speed end
 -- a cohesionless bed stands at most at its angle of repose; for these rocks about atan(friction)
 local repose = math.deg(math.atan(S.friction))
 if inclination < 0 or inclination >= repose then
@@ -213,6 +221,11 @@ if exists(bed_path) then
 else
   w = make_bed()
 end
+-- --set pour_only=1: stop once the tile and the bed are saved (a study pours its beds first)
+if flag("pour_only", 0) then
+  print("dragline: bed ready in " .. bed_path)
+  return
+end
 set_damping(w, false)
 local meshes = w:meshes()
 local front_wall = meshes[#meshes]                -- the bed's last mesh is its front wall
@@ -243,7 +256,19 @@ for k, h in ipairs(B.hitches) do
   cables[k] = w:cable{ body = body, hitch = h, anchor = { hx + ORIGIN.x, h[2], H + ORIGIN.z }, stiffness = 2e5 / double,
                        speed = 0, damping = arg("cable_damping", 0) }
 end
-w:run{ time = size == "tiny" and 0.03 or 0.08 }
+-- the bucket settles into the bed on slack cables, then its cg height is averaged over 20 ms
+-- (it rattles on the rock at tens of hertz, a millimetre or so): the reference of the cg drop
+local z_settled
+do
+  w:run{ time = size == "tiny" and 0.03 or 0.08 }
+  local sum, k = 0, 0
+  for _ = 1, 20 do
+    w:run{ time = 0.001 }
+    sum, k = sum + body.pos.z, k + 1
+  end
+  z_settled = sum / k
+  print(string.format("bucket: settled, cg height %.4f m (mean of 20 ms; now %.4f m)", z_settled, body.pos.z))
+end
 
 -- mass bookkeeping: what the bed holds now, and every clump inserted or deleted from here on
 local function present()
@@ -281,7 +306,10 @@ end
 -- 5. logging: against the cg x-coordinate, as thesis figures 7.2-7.9 and 8.1-8.7
 local log = w:series("bucket")
 local rows = {}
-local x0, z0 = body.pos.x, body.pos.z
+local x0, z0 = body.pos.x, z_settled            -- the settled bucket
+-- the bucket's weight along the slope, which the cables also work against (thesis §7.1, the
+-- second fig. 7.5: "calculated using the inclination angle and initial weight of the bucket")
+local slope_weight = double * body.mass * 9.81 * math.sin(math.rad(inclination))
 local taut_positive, slack_zero = true, true
 local function record(w)
   local f1 = cables[1].tension
@@ -293,7 +321,8 @@ local function record(w)
   local work = 0
   for _, c in ipairs(cables) do work = work + double * c.work end
   local r = { t = w.time, x = body.pos.x, z = body.pos.z, pitch = math.deg(body.pitch), roll = math.deg(body.roll), force1 = f1, force2 = f2,
-              drag = f1 + f2, work = work, mass = double * inside.mass,
+              drag = f1 + f2, work = work, work_corrected = work - slope_weight * (body.pos.x - x0), lengths = (body.pos.x - x0) / L,
+              mass = double * inside.mass,
               count = double * inside.count, balls = w.ball_count, front = front_wall.force.x, inserted = book.inserted, deleted = book.deleted }
   rows[#rows + 1] = r
   log:row(r)
@@ -356,12 +385,13 @@ side("dragline_end.png")
 if pictures then
   bucket.pictures(w, { prefix = "dragline", width = PW, height = PH, body = body, inside = inside, series = "bucket",
                        plots = { { { "force1", "force2" }, "forces", "cable force [N]" }, { { "pitch", "roll" }, "orientation", "angle [deg]" },
-                                 { "z", "cgz", "cg z [m]" }, { "work", "work", "work done by the cables [J]" },
+                                 { "z", "cgz", "cg z [m]" }, { { "work", "work_corrected" }, "work", "work done by the cables [J]" },
                                  { "mass", "mass", "mass inside the bucket [kg]" } } })
 end
 
 -- the series as CSV too, for the study and speed-up drivers (scenarios/dragline_study.lua)
-local COLS = { "t", "x", "z", "pitch", "roll", "force1", "force2", "drag", "work", "mass", "count", "balls", "front", "inserted", "deleted" }
+local COLS = { "t", "x", "z", "pitch", "roll", "force1", "force2", "drag", "work", "work_corrected", "lengths", "mass", "count", "balls", "front",
+               "inserted", "deleted" }
 do
   local f = assert(io.open(scree.out .. "/dragline.csv", "w"))
   f:write(table.concat(COLS, ","), "\n")
@@ -373,9 +403,15 @@ do
   f:close()
 end
 
--- classification (thesis §7.1): engaged when the drag force rises, the cg falls (the teeth dig in)
--- and the bucket fills; partly engaged when the force rises or some rock enters but the bucket does
--- not dig; not engaged when it slides over the surface
+-- classification. Thesis §7.1 words the three classes so: engaged, "the bucket will not lift and
+-- the soil will flow over the teeth into the bucket"; partially engaged, the bucket lifts
+-- "pivoting around the bucket teeth" until the soil shears, and with each cycle "the teeth
+-- penetrate further into the soil ... increasing the drag force required"; not engaged, "the
+-- teeth will slide over the surface of the material, resulting in little or no flow of material
+-- into the bucket". The thesis read them off the drag force, pitch and cg curves by eye; the
+-- thresholds below are Scree's own: engaged when the late drag is > 1.2x the early drag, the cg
+-- fell > 5 mm below the settled bucket's and the fill is > 25 % of the bucket's capacity; partly
+-- engaged when the drag rises or the fill is > 5 %; not engaged otherwise.
 local n = #rows
 local peak, zmin, first, last = 0, math.huge, {}, {}
 for _, r in ipairs(rows) do peak = math.max(peak, r.drag); zmin = math.min(zmin, r.z) end
@@ -396,9 +432,10 @@ local report = {
   string.format("dragline: size %s, bed %s, inclination %.3g deg, speed %.3g m/s, damping %s", size, bedshape, inclination, speed, scheme),
   string.format("speed-ups: soil cells %s, symmetry plane %s, obsolete-ball removal %s, planar lock %s",
                 cells and ("on (window " .. window .. " bucket lengths)") or "off", half and "on" or "off", removal and "on" or "off", planar and "on" or "off"),
-  string.format("classification: %s (thesis §7.1: drag rising %s [%.0f N -> %.0f N], cg fell %.1f mm, fill %.2f kg = %.0f %% of the bucket's %.1f kg)",
+  string.format("classification: %s (the classes of thesis §7.1, with Scree's thresholds: drag rising %s [%.0f N -> %.0f N], cg fell %.1f mm below the settled bucket, fill %.2f kg = %.0f %% of the bucket's %.1f kg)",
                 class, rising and "yes" or "no", drag_early, drag_late, 1e3 * dug, fill, 100 * fill / capacity, capacity),
-  string.format("fill mass %.3f kg (%d grains), peak drag force %.1f N, work %.2f J", fill, rows[n].count, peak, rows[n].work),
+  string.format("fill mass %.3f kg (%d grains) after %.2f bucket lengths, peak drag force %.1f N, mean %.1f N, work %.2f J (%.2f J less the bucket's weight along the slope)",
+                fill, rows[n].count, rows[n].lengths, peak, mean(1, n, "drag"), rows[n].work, rows[n].work_corrected),
   string.format("pitch %.1f deg early -> %.1f deg late; cg moved %.3f m forward, cg z %.3f -> min %.3f -> %.3f m",
                 pitch_early, pitch_late, moved, z0, zmin, body.pos.z),
   string.format("cost: %.3g s simulated in %.1f s wall (%.1f s wall per simulated second), dt %.3g s, %d balls at the end",
@@ -422,6 +459,8 @@ do
   for _, line in ipairs(report) do print(line); f:write(line, "\n") end
   f:write(string.format("wall_per_second %.6g\nsimulated %.6g\nwall %.6g\npeak %.6g\nfill %.6g\nclass %s\n", wall / simulated, simulated, wall,
                         peak, fill, class))
+  f:write(string.format("mean_drag %.6g\nwork %.6g\nwork_corrected %.6g\ncg_drop %.6g\nlengths %.6g\npitch_late %.6g\nseed %s\n", mean(1, n, "drag"),
+                        rows[n].work, rows[n].work_corrected, dug, rows[n].lengths, pitch_late, tostring(seed)))
   f:close()
 end
 

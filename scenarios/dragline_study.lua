@@ -1,37 +1,183 @@
--- The thesis's study matrix (chapters 7 and 8), one `scree run scenarios/dragline.lua` per case,
--- each into its own folder (one HDF5 run file, plots, snapshots, report and CSV per case), then
--- overlay plots per quantity against the cg x-coordinate, like thesis figures 7.2-7.9 and 8.1-8.7,
--- and a summary table (study.md) beside them.
+-- The thesis's study matrix (chapters 7 and 8) with repeats: every case from several seeds (beds
+-- poured apart), one `scree run scenarios/dragline.lua` per case and seed, each into its own
+-- folder, so the matrix resumes where it stopped and can be finished over several sittings.
 --
---   scree run scenarios/dragline_study.lua [--set size=small] [--set only=inclination|speed|damping]
---                                          [--set extra="--set cells=0"] [--out study]
+--   scree run scenarios/dragline_study.lua [--set size=small] [--set seeds=3] [--set distance=3]
+--       [--set runner=serial|parallel|slurm|list|merge] [--set jobs=2] [--set only=GROUP]
+--       [--set matrix=thesis|check] [--set extra="--set stiffness=1"] [--out study]
 --
--- The cases: 1.44, 15 and 25 degrees at 0.2 m/s; 0.1, 0.16 and 0.2 m/s at 1.44 degrees; the three
--- damping schemes (local 0.05, local 0.15, viscous 0.8) at 1.44 degrees and 0.2 m/s: seven runs,
--- the 1.44-degree, 0.2 m/s, local 0.15 case serving all three groups. Beds are checkpointed in the
--- study's folder and reused by every case that shares them. At size small: 35 min on 2 cores.
+-- The groups (thesis §7.1-7.2, §8.2-8.4), all at table 5.1's rock as scenarios/lib/rock.lua has it:
+--   damping          1.44 deg, 0.2 m/s: local 0.05, local 0.15 and viscous 0.8 (PFC's "global"
+--                    damping is Scree's local damping)
+--   inclination      1.44, 15 and 25 deg at 0.2 m/s with viscous 0.8 (§8.4)
+--   inclination_local the same with local 0.15 (§7.1)
+--   speed            0.1, 0.16 and 0.2 m/s at 1.44 deg, local 0.15, over the same drag distance
+-- Shared cases run once: 9 cases per seed. `matrix=check` is a two-case matrix (0.1 and 0.2 m/s,
+-- one bed) for trying the runners.
+--
+-- The runners: `list` writes the job lists (jobs_beds.txt, jobs_cases.txt: one shell command per
+-- line) and the Slurm scripts and stops; `serial` runs the lines one after the other; `parallel`
+-- runs them with GNU parallel (`--set jobs=N` at once; `--set sshlogin=host1,host2` spreads them
+-- over hosts that see the same folders); `slurm` submits two job arrays (the beds, then the cases
+-- after them) with sbatch; `merge` gathers what the case folders hold into study.md and the
+-- plots. serial and parallel merge at the end; a finished run leaves `done` in its folder and is
+-- skipped from then on, so a rerun finishes only what is missing. The beds are poured first, one job per bed, because cases that
+-- share a bed would otherwise pour it at the same time.
 local args = require("args")                    -- scenarios/lib/args.lua: the --set knobs
 local size = args.choice("size", "small", { "tiny", "small", "full" })
 local only = args.get("only")
-if only ~= nil then args.choice("only", nil, { "inclination", "speed", "damping" }) end
+local GROUPS = { "damping", "inclination", "inclination_local", "speed" }
+if only ~= nil then args.choice("only", nil, GROUPS) end
+local matrix = args.choice("matrix", "thesis", { "thesis", "check" })
+local runner = args.choice("runner", "serial", { "serial", "parallel", "slurm", "list", "merge" })
+local nseeds = args.get("seeds", 3)
+if math.type(nseeds) ~= "integer" or nseeds < 1 then args.bad("seeds", "expected a whole number of seeds >= 1") end
+local distance = args.positive("distance", matrix == "check" and 0.1 or 3)   -- bucket lengths of drag
+local jobs = args.get("jobs", 2)
+if math.type(jobs) ~= "integer" or jobs < 1 then args.bad("jobs", "expected a whole number of jobs >= 1") end
+local threads = args.get("threads_per_job", runner == "serial" and scree.threads or 1)
+local sshlogin = args.get("sshlogin")
 local extra = args.get("extra", "")
 local here = scree.script_dir .. "/"
 
-local groups = {
-  { name = "inclination", label = function(c) return string.format("%.3g deg", c.inclination) end,
-    cases = { { inclination = 1.44, speed = 0.2 }, { inclination = 15, speed = 0.2 }, { inclination = 25, speed = 0.2 } } },
-  { name = "speed", label = function(c) return string.format("%.3g m/s", c.speed) end,
-    cases = { { inclination = 1.44, speed = 0.1 }, { inclination = 1.44, speed = 0.16 }, { inclination = 1.44, speed = 0.2 } } },
-  { name = "damping", label = function(c) return c.damping end,
-    cases = { { inclination = 1.44, speed = 0.2, damping = "local05" }, { inclination = 1.44, speed = 0.2, damping = "local15" },
-              { inclination = 1.44, speed = 0.2, damping = "viscous" } } },
-}
+local function sh(s) return "'" .. tostring(s):gsub("'", "'\\''") .. "'" end
+local CWD = (function()
+  local p = io.popen("pwd")
+  local d = p:read("l")
+  p:close()
+  return d or "."
+end)()
+local function abs(p)
+  if p:sub(1, 1) == "/" then return p end
+  return CWD .. "/" .. p
+end
+local ROOT = abs(scree.out)
+local EXE, DRAGLINE = abs(scree.exe), abs(here .. "dragline.lua")
 
-local function case_name(c)
-  return string.format("i%.4g_v%.3g_%s", c.inclination, c.speed, c.damping or "local15")
+-- ------------------------------------------------------------------ the matrix
+local function group_cases(name)
+  if matrix == "check" then
+    return name == "speed" and { { inclination = 1.44, speed = 0.1 }, { inclination = 1.44, speed = 0.2 } } or {}
+  end
+  if name == "damping" then
+    return { { inclination = 1.44, speed = 0.2, damping = "local05" }, { inclination = 1.44, speed = 0.2, damping = "local15" },
+             { inclination = 1.44, speed = 0.2, damping = "viscous" } }
+  elseif name == "inclination" then
+    return { { inclination = 1.44, speed = 0.2, damping = "viscous" }, { inclination = 15, speed = 0.2, damping = "viscous" },
+             { inclination = 25, speed = 0.2, damping = "viscous" } }
+  elseif name == "inclination_local" then
+    return { { inclination = 1.44, speed = 0.2, damping = "local15" }, { inclination = 15, speed = 0.2, damping = "local15" },
+             { inclination = 25, speed = 0.2, damping = "local15" } }
+  else
+    return { { inclination = 1.44, speed = 0.1, damping = "local15" }, { inclination = 1.44, speed = 0.16, damping = "local15" },
+             { inclination = 1.44, speed = 0.2, damping = "local15" } }
+  end
+end
+local LABEL = {
+  damping = function(c) return c.damping end,
+  inclination = function(c) return string.format("%.3g deg", c.inclination) end,
+  inclination_local = function(c) return string.format("%.3g deg", c.inclination) end,
+  speed = function(c) return string.format("%.3g m/s", c.speed) end,
+}
+local function case_name(c) return string.format("i%.4g_v%.3g_%s", c.inclination, c.speed, c.damping or "local15") end
+
+local cases, by_name = {}, {}
+for _, g in ipairs(GROUPS) do
+  if not only or only == g then
+    for _, c in ipairs(group_cases(g)) do
+      c.damping = c.damping or "local15"
+      local n = case_name(c)
+      if not by_name[n] then
+        by_name[n] = c
+        cases[#cases + 1] = n
+      end
+    end
+  end
 end
 
--- the series a case wrote (dragline.csv): a table of columns
+local function dir_of(name, seed) return string.format("%s/%s_s%d", ROOT, name, seed) end
+local function common(c, seed)
+  return string.format("--quiet --threads %d --set size=%s --set inclination=%g --set speed=%g --set damping=%s --set seed=%d --set cache=%s %s",
+                       threads, size, c.inclination, c.speed, c.damping, seed, sh(ROOT .. "/beds"), extra)
+end
+-- one line per bed (a scheme, an inclination and a seed): pour and settle it
+local bed_lines, case_lines, seen = {}, {}, {}
+for seed = 1, nseeds do
+  for _, name in ipairs(cases) do
+    local c = by_name[name]
+    local bed = string.format("bed_%s_i%.4g_s%d", c.damping, c.inclination, seed)
+    if not seen[bed] then
+      seen[bed] = true
+      local d = ROOT .. "/beds/" .. bed
+      bed_lines[#bed_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s --set pour_only=1 --out %s > %s 2>&1 && touch %s; }",
+                                                sh(d .. "/done"), sh(d), sh(EXE), sh(DRAGLINE), common(c, seed), sh(d), sh(d .. "/log.txt"), sh(d .. "/done"))
+    end
+    local d = dir_of(name, seed)
+    case_lines[#case_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s --set distance=%g --out %s > %s 2>&1 && touch %s; }",
+                                                sh(d .. "/done"), sh(d), sh(EXE), sh(DRAGLINE), common(c, seed), distance, sh(d),
+                                                sh(d .. "/log.txt"), sh(d .. "/done"))
+  end
+end
+
+local function write_lines(path, lines)
+  local f = assert(io.open(path, "w"))
+  for _, l in ipairs(lines) do f:write(l, "\n") end
+  f:close()
+end
+os.execute("mkdir -p " .. sh(ROOT .. "/beds"))
+local BEDS, CASES = ROOT .. "/jobs_beds.txt", ROOT .. "/jobs_cases.txt"
+write_lines(BEDS, bed_lines)
+write_lines(CASES, case_lines)
+-- Slurm: one array task per line of a job list
+for _, s in ipairs({ { "beds", BEDS, #bed_lines }, { "cases", CASES, #case_lines } }) do
+  write_lines(string.format("%s/study_%s.sbatch", ROOT, s[1]), {
+    "#!/bin/bash",
+    string.format("#SBATCH --job-name=scree-%s", s[1]),
+    string.format("#SBATCH --array=1-%d", s[3]),
+    string.format("#SBATCH --cpus-per-task=%d", threads),
+    string.format("#SBATCH --output=%s/slurm_%s_%%a.txt", ROOT, s[1]),
+    string.format("line=$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" %s)", sh(s[2])),
+    "exec bash -c \"$line\"",
+  })
+end
+print(string.format("study: %d cases x %d seeds = %d runs, %d beds; job lists %s and %s", #cases, nseeds, #case_lines, #bed_lines, BEDS, CASES))
+
+-- ------------------------------------------------------------------ running
+local function run(cmd)
+  local ok, how, code = os.execute(cmd)
+  return ok, how, code
+end
+if runner == "list" then
+  print("study: run them with   parallel -j " .. jobs .. " < " .. BEDS .. " && parallel -j " .. jobs .. " < " .. CASES)
+  print("study: or with Slurm   sbatch " .. ROOT .. "/study_beds.sbatch, then study_cases.sbatch after it (--dependency=afterok:ID)")
+  print("study: then merge      scree run " .. here .. "dragline_study.lua --set runner=merge (with the same --set values) --out " .. scree.out)
+  return
+elseif runner == "serial" then
+  for _, l in ipairs(bed_lines) do run(l) end
+  for i, l in ipairs(case_lines) do
+    print(string.format("study: run %d/%d", i, #case_lines))
+    run(l)
+  end
+elseif runner == "parallel" then
+  if not run("command -v parallel > /dev/null") then error("study: runner=parallel needs GNU parallel (apt-get install parallel)") end
+  local where = sshlogin and (" --sshlogin " .. sh(sshlogin) .. " --workdir " .. sh(ROOT)) or ""
+  for _, list in ipairs({ BEDS, CASES }) do
+    run(string.format("parallel --will-cite -j %d%s --joblog %s < %s", jobs, where, sh(list .. ".log"), sh(list)))
+  end
+elseif runner == "slurm" then
+  if not run("command -v sbatch > /dev/null") then error("study: runner=slurm needs Slurm's sbatch (apt-get install slurm-wlm, and a cluster)") end
+  local p = io.popen("sbatch --parsable " .. sh(ROOT .. "/study_beds.sbatch"))
+  local id = p:read("l")
+  p:close()
+  if not id or not id:match("^%d+") then error("study: sbatch did not give a job id for the beds (got " .. tostring(id) .. ")") end
+  local q = io.popen(string.format("sbatch --parsable --dependency=afterok:%s %s", id:match("^%d+"), sh(ROOT .. "/study_cases.sbatch")))
+  local id2 = q:read("l")
+  q:close()
+  print(string.format("study: submitted beds as job %s and cases as job %s; merge when they are done (runner=merge)", id, tostring(id2)))
+  return
+end
+
+-- ------------------------------------------------------------------ merging
 local function read_csv(path)
   local f = io.open(path, "r")
   if not f then return nil end
@@ -50,9 +196,9 @@ local function read_csv(path)
   return cols
 end
 local function read_report(path)
-  local r = {}
   local f = io.open(path, "r")
-  if not f then return r end
+  if not f then return nil end
+  local r = {}
   for line in f:lines() do
     local k, v = line:match("^(%w[%w_]*) (.+)$")
     if k and not line:find(":") then r[k] = tonumber(v) or v end
@@ -60,46 +206,84 @@ local function read_report(path)
   f:close()
   return r
 end
+-- mean and sample standard deviation of what is there
+local function stats(xs)
+  local n, s = #xs, 0
+  for _, x in ipairs(xs) do s = s + x end
+  local m = n > 0 and s / n or 0 / 0
+  local v = 0
+  for _, x in ipairs(xs) do v = v + (x - m) ^ 2 end
+  return m, n > 1 and math.sqrt(v / (n - 1)) or 0 / 0, n
+end
+local function pm(xs, fmt)
+  local m, sd, n = stats(xs)
+  if n == 0 then return "-" end
+  if n == 1 then return string.format(fmt, m) end
+  return string.format(fmt .. " ± " .. fmt, m, sd)
+end
 
-local done, rows = {}, {}
-for _, g in ipairs(groups) do
-  if not only or only == g.name then
-    local runs = {}
-    for _, c in ipairs(g.cases) do
-      local name = case_name(c)
-      local dir = scree.out .. "/" .. name
-      if not done[name] then
-        -- every case shares the study folder's beds: --set bed_checkpoint is left to the case's own naming
-        local cmd = string.format("%q run %q --quiet --threads %d --out %q --set size=%s --set inclination=%g --set speed=%g --set damping=%s --set cache=%q %s",
-                                  scree.exe, here .. "dragline.lua", scree.threads, dir, size, c.inclination, c.speed, c.damping or "local15", scree.out, extra)
-        print("study: " .. name)
-        local t0 = scree.clock()
-        local ok = os.execute(cmd)
-        if not ok then error("study: case " .. name .. " failed (see " .. dir .. "/dragline_report.txt and the command's output): " .. cmd) end
-        done[name] = scree.clock() - t0
-        local rep = read_report(dir .. "/dragline_report.txt")
-        rows[#rows + 1] = { name = name, c = c, rep = rep, wall = done[name] }
+local METRICS = { { "fill", "fill, kg", "%.2f" }, { "peak", "peak drag, N", "%.0f" }, { "mean_drag", "mean drag, N", "%.0f" },
+                  { "work", "work, J", "%.1f" }, { "work_corrected", "work less weight, J", "%.1f" }, { "cg_drop", "cg drop, mm", "%.1f", 1e3 },
+                  { "lengths", "drag, bucket lengths", "%.2f" }, { "wall_per_second", "wall s per sim s", "%.0f" } }
+local out = { string.format("# Dragline study (size %s, %d seeds, %.3g bucket lengths of drag)\n", size, nseeds, distance),
+              "Each cell is the mean ± the sample standard deviation over the seeds that have finished (n).\n" }
+local summary, pending = {}, 0
+for _, name in ipairs(cases) do
+  local c = by_name[name]
+  local vals, classes, n = {}, {}, 0
+  for _, m in ipairs(METRICS) do vals[m[1]] = {} end
+  for seed = 1, nseeds do
+    -- a run counts once it has finished (its script's checks passed): the folder's `done`
+    local ok = io.open(dir_of(name, seed) .. "/done", "r")
+    if ok then ok:close() end
+    local r = ok and read_report(dir_of(name, seed) .. "/dragline_report.txt")
+    if r then
+      n = n + 1
+      for _, m in ipairs(METRICS) do
+        if type(r[m[1]]) == "number" then table.insert(vals[m[1]], r[m[1]] * (m[4] or 1)) end
       end
-      runs[#runs + 1] = { label = g.label(c), data = read_csv(dir .. "/dragline.csv") }
+      classes[#classes + 1] = tostring(r.class)
+    else
+      pending = pending + 1
     end
-    -- overlay plots, one per quantity
-    for _, q in ipairs({ { "drag", "drag force (both cables) [N]" }, { "pitch", "pitch [deg]" }, { "z", "cg z [m]" },
-                         { "work", "work done [J]" }, { "mass", "mass in the bucket [kg]" } }) do
-      local series = {}
-      for _, r in ipairs(runs) do series[#series + 1] = { x = r.data.x, y = r.data[q[1]], label = r.label } end
-      scree.plot{ file = string.format("study_%s_%s.png", g.name, q[1]), series = series, xlabel = "cg x [m]", ylabel = q[2],
-                  title = "dragline study: " .. g.name }
+  end
+  summary[name] = { c = c, vals = vals, classes = classes, n = n }
+end
+for _, g in ipairs(GROUPS) do
+  local gc = group_cases(g)
+  if (not only or only == g) and #gc > 0 then
+    out[#out + 1] = string.format("\n## %s\n", g)
+    local head, rule = { "case", "n", "classes" }, { "---", "---", "---" }
+    for _, m in ipairs(METRICS) do head[#head + 1] = m[2]; rule[#rule + 1] = "---" end
+    out[#out + 1] = "| " .. table.concat(head, " | ") .. " |\n|" .. table.concat(rule, "|") .. "|"
+    local series = {}
+    for _, c in ipairs(gc) do
+      local name = case_name(c)
+      local s = summary[name]
+      local row = { LABEL[g](c), tostring(s.n), #s.classes > 0 and table.concat(s.classes, ", ") or "pending" }
+      for _, m in ipairs(METRICS) do row[#row + 1] = pm(s.vals[m[1]], m[3]) end
+      out[#out + 1] = "| " .. table.concat(row, " | ") .. " |"
+      for seed = 1, nseeds do
+        local d = read_csv(dir_of(name, seed) .. "/dragline.csv")
+        if d and d.lengths then series[#series + 1] = { x = d.lengths, y = d, label = string.format("%s s%d", LABEL[g](c), seed) } end
+      end
+    end
+    for _, q in ipairs({ { "drag", "drag force (both cables) [N]" }, { "mass", "mass in the bucket [kg]" }, { "pitch", "pitch [deg]" },
+                         { "z", "cg z [m]" }, { "work_corrected", "work less the weight along the slope [J]" } }) do
+      local ss = {}
+      for _, s in ipairs(series) do ss[#ss + 1] = { x = s.x, y = s.y[q[1]], label = s.label } end
+      if #ss > 0 then
+        scree.plot{ file = string.format("study_%s_%s.png", g, q[1]), series = ss, xlabel = "drag distance [bucket lengths]", ylabel = q[2],
+                    title = string.format("dragline study: %s (size %s)", g, size) }
+        out[#out + 1] = string.format("\n![%s](study_%s_%s.png)", q[1], g, q[1])
+      end
     end
   end
 end
-
--- the summary table
-local f = assert(io.open(scree.out .. "/study.md", "w"))
-f:write(string.format("# Dragline study (size %s)\n\n", size))
-f:write("| case | inclination, deg | speed, m/s | damping | class | fill, kg | peak drag, N | wall s per simulated s |\n|---|---|---|---|---|---|---|---|\n")
-for _, r in ipairs(rows) do
-  f:write(string.format("| %s | %.3g | %.3g | %s | %s | %.2f | %.0f | %.0f |\n", r.name, r.c.inclination, r.c.speed, r.c.damping or "local15",
-                        tostring(r.rep.class), r.rep.fill or 0, r.rep.peak or 0, r.rep.wall_per_second or 0))
-end
+local f = assert(io.open(ROOT .. "/study.md", "w"))
+f:write(table.concat(out, "\n"), "\n")
 f:close()
-print("study: " .. #rows .. " cases, table in " .. scree.out .. "/study.md")
+print(string.format("study: %d of %d runs finished, table in %s/study.md", #case_lines - pending, #case_lines, ROOT))
+if pending > 0 and (runner == "serial" or runner == "parallel") then
+  error(string.format("study: %d of %d runs did not finish; each case folder's log.txt says why (a rerun runs only those)", pending, #case_lines))
+end

@@ -47,3 +47,9 @@ foreach(lesson ${SCREE_LESSONS})
   set_tests_properties(tutorial_${name} PROPERTIES LABELS tutorial ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+
+# the study driver's job lists run by GNU parallel (two tiny runs on one bed, two at once); the
+# folder is emptied first, since a finished run is skipped on a rerun
+set(SCREE_STUDY_CHECK ${CMAKE_CURRENT_BINARY_DIR}/study_check)
+add_test(NAME study_parallel COMMAND sh -c "rm -rf '${SCREE_STUDY_CHECK}' && '$<TARGET_FILE:scree>' run '${PROJECT_SOURCE_DIR}/scenarios/dragline_study.lua' --quiet --set size=tiny --set matrix=check --set seeds=1 --set runner=parallel --set jobs=2 --out '${SCREE_STUDY_CHECK}' && grep -q '| 0.1 m/s | 1 |' '${SCREE_STUDY_CHECK}/study.md' && grep -q '| 0.2 m/s | 1 |' '${SCREE_STUDY_CHECK}/study.md'")
+set_tests_properties(study_parallel PROPERTIES LABELS study TIMEOUT 900)
