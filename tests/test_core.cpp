@@ -87,6 +87,42 @@ TEST_CASE("cell grid caps its cell count when one ball is far away", "[core]") {
   CellGrid g;
   g.build(pos, 0.02);
   REQUIRE(g.cells() <= 128);
+  REQUIRE(g.hashed);
+  REQUIRE(g.h == 0.02);  // the cells keep their edge: they are hashed, not grown
+}
+
+TEST_CASE("a ball flung far from the bed neither grows the cells nor changes the list", "[core]") {
+  Balls b;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  // 3000 grains in a 0.1 m box, three large balls among them, and two strays 10 km away
+  for (int i = 0; i < 3000; ++i) {
+    const std::size_t r = b.push_back_default();
+    b.pos[r] = Vec3(0.1 * u(rng), 0.1 * u(rng), 0.05 * u(rng));
+    b.radius[r] = 0.001 + 0.0005 * u(rng);
+    b.id[r] = i + 1;
+  }
+  for (const Vec3& p : {Vec3(0.05, 0.05, 0.02), Vec3(1e4, -3e3, 2e4), Vec3(0.02, 0.08, 0.03), Vec3(1e4, -3e3, 2e4 + 0.002)}) {
+    const std::size_t r = b.push_back_default();
+    b.pos[r] = p;
+    b.radius[r] = p.x() > 1 ? 0.0012 : 0.01;
+    b.id[r] = static_cast<std::int64_t>(r) + 1;
+  }
+  const double skin = 0.0002;
+  CellGrid g;
+  g.build(b.pos, 2 * grid_radius(b.radius) + skin);
+  REQUIRE(g.hashed);
+  REQUIRE(g.cells() <= 8192);
+  // the busiest bucket holds a few cells' worth of grains, not the bed
+  std::int32_t most = 0;
+  for (std::size_t c = 0; c < g.cells(); ++c) most = std::max(most, g.start[c + 1] - g.start[c]);
+  REQUIRE(most < 60);
+  PairList fast, brute;
+  build_pair_list(b, g, skin, fast);
+  build_pair_list_brute(b, skin, brute);
+  REQUIRE(fast.start == brute.start);
+  REQUIRE(fast.other == brute.other);
+  REQUIRE(fast.rpair == brute.rpair);
 }
 
 TEST_CASE("handles: stale handles name the deleted ball and the step", "[core]") {

@@ -16,34 +16,47 @@ void CellGrid::build(const std::vector<Vec3>& pos, double min_h) {
   }
   if (n == 0) lo = hi = Vec3::Zero();
   h = std::max(min_h, 1e-12);
-  // cap the number of cells at ~2 per ball so a stray ball far away cannot blow up memory
-  const double cap = std::max<double>(2.0 * static_cast<double>(n), 64.0);
-  for (;;) {
-    const Vec3 ext = (hi - lo) / h;
-    const double cells = (std::floor(ext.x()) + 1) * (std::floor(ext.y()) + 1) * (std::floor(ext.z()) + 1);
-    if (cells <= cap) break;
-    h *= std::cbrt(cells / cap) * 1.01;
-  }
   origin = lo;
-  nx = static_cast<int>(std::floor((hi.x() - lo.x()) / h)) + 1;
-  ny = static_cast<int>(std::floor((hi.y() - lo.y()) / h)) + 1;
-  nz = static_cast<int>(std::floor((hi.z() - lo.z()) / h)) + 1;
-  cell_of.resize(n);
-  const double inv_h = 1.0 / h;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 r = (pos[i] - origin) * inv_h;
-    const int cx = std::min(nx - 1, static_cast<int>(r.x()));
-    const int cy = std::min(ny - 1, static_cast<int>(r.y()));
-    const int cz = std::min(nz - 1, static_cast<int>(r.z()));
-    cell_of[i] = cx + nx * (cy + ny * cz);
+  // cells per axis, held below 2^40 (positions lie within 1e9 m, so only a cell edge under
+  // 1e-3 mm could reach it) so that the hashing's products stay exact
+  auto count = [&](double e) { return static_cast<std::int64_t>(std::min(std::floor(e / h), 1099511627775.0)) + 1; };
+  nx = count(hi.x() - lo.x());
+  ny = count(hi.y() - lo.y());
+  nz = count(hi.z() - lo.z());
+  // dense while the box holds at most ~2 cells per ball; hashed buckets beyond
+  const double cap = std::max<double>(2.0 * static_cast<double>(n), 64.0);
+  const double dense = static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz);
+  hashed = dense > cap;
+  if (hashed) {
+    buckets = 64;
+    while (static_cast<double>(buckets) < cap) buckets *= 2;
+  } else {
+    buckets = static_cast<std::size_t>(dense);
   }
-  // counting sort keeps ascending row order within each cell
-  start.assign(static_cast<std::size_t>(cells()) + 1, 0);
+  cell_of.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::int64_t x, y, z;
+    coords(pos[i], x, y, z);
+    cell_of[i] = static_cast<std::int32_t>(bucket(x, y, z));
+  }
+  // counting sort keeps ascending row order within each bucket
+  start.assign(buckets + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++start[static_cast<std::size_t>(cell_of[i]) + 1];
-  for (std::size_t c = 0; c < static_cast<std::size_t>(cells()); ++c) start[c + 1] += start[c];
+  for (std::size_t c = 0; c < buckets; ++c) start[c + 1] += start[c];
   order.resize(n);
   std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
   for (std::size_t i = 0; i < n; ++i) order[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] = static_cast<std::int32_t>(i);
+}
+
+void CellGrid::coords(const Vec3& p, std::int64_t& x, std::int64_t& y, std::int64_t& z) const {
+  const double inv_h = 1.0 / h;
+  auto c = [&](double v, double o, std::int64_t m) {
+    const double f = std::floor((v - o) * inv_h);
+    return f <= 0 ? std::int64_t{0} : f >= static_cast<double>(m - 1) ? m - 1 : static_cast<std::int64_t>(f);
+  };
+  x = c(p.x(), origin.x(), nx);
+  y = c(p.y(), origin.y(), ny);
+  z = c(p.z(), origin.z(), nz);
 }
 
 namespace {
@@ -79,13 +92,13 @@ namespace {
 
 // The cells a sphere of reach `reach` around p can touch, clamped to the grid.
 struct CellBox {
-  int x0, x1, y0, y1, z0, z1;
+  std::int64_t x0, x1, y0, y1, z0, z1;
 };
 CellBox cells_within(const CellGrid& g, const Vec3& p, double reach) {
-  auto lo = [&](double v, double o, int n) { return std::clamp(static_cast<int>(std::floor((v - reach - o) / g.h)), 0, n - 1); };
-  auto hi = [&](double v, double o, int n) { return std::clamp(static_cast<int>(std::floor((v + reach - o) / g.h)), 0, n - 1); };
-  return {lo(p.x(), g.origin.x(), g.nx), hi(p.x(), g.origin.x(), g.nx), lo(p.y(), g.origin.y(), g.ny),
-          hi(p.y(), g.origin.y(), g.ny), lo(p.z(), g.origin.z(), g.nz), hi(p.z(), g.origin.z(), g.nz)};
+  CellBox b{};
+  g.coords(p - Vec3::Constant(reach), b.x0, b.y0, b.z0);
+  g.coords(p + Vec3::Constant(reach), b.x1, b.y1, b.z1);
+  return b;
 }
 
 }  // namespace
@@ -113,22 +126,20 @@ void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, Pair
     return (pos[i] - pos[j]).squaredNorm() < reach * reach;
   };
   // around a large ball: every ball within its reach, by cells
-  auto around = [&](std::size_t i, auto&& take) {
+  auto around = [&](std::size_t i, std::vector<std::size_t>& scratch, auto&& take) {
     const CellBox b = cells_within(grid, pos[i], rad[i] + rmax + skin);
-    for (int z = b.z0; z <= b.z1; ++z)
-      for (int y = b.y0; y <= b.y1; ++y)
-        for (int x = b.x0; x <= b.x1; ++x) {
-          const auto cc = static_cast<std::size_t>(x + grid.nx * (y + grid.ny * z));
-          for (std::int32_t s = grid.start[cc]; s < grid.start[cc + 1]; ++s) {
-            const auto j = static_cast<std::size_t>(grid.order[static_cast<std::size_t>(s)]);
-            if (j != i && partner(i, j)) take(j);
-          }
-        }
+    grid.each_bucket(b.x0, b.x1, b.y0, b.y1, b.z0, b.z1, scratch, [&](std::size_t cc) {
+      for (std::int32_t s = grid.start[cc]; s < grid.start[cc + 1]; ++s) {
+        const auto j = static_cast<std::size_t>(grid.order[static_cast<std::size_t>(s)]);
+        if (j != i && partner(i, j)) take(j);
+      }
+    });
   };
   // the large partners of small rows: (small row, large row) with small < large, by small row
   std::vector<std::pair<std::int32_t, std::int32_t>> extra;
+  std::vector<std::size_t> scratch0;
   for (std::int32_t l : large)
-    around(static_cast<std::size_t>(l), [&](std::size_t j) {
+    around(static_cast<std::size_t>(l), scratch0, [&](std::size_t j) {
       if (static_cast<std::int32_t>(j) < l && rad[j] <= r_small) extra.emplace_back(static_cast<std::int32_t>(j), l);
     });
   std::sort(extra.begin(), extra.end());
@@ -141,26 +152,42 @@ void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, Pair
   auto search_block = [&](std::size_t blk) {
     const std::size_t lo = n * blk / nb, hi = n * (blk + 1) / nb;
     auto& mine = part_other[blk];
+    std::vector<std::size_t> scratch;
     mine.clear();
     mine.reserve((hi - lo) * 8);
     auto ex = std::lower_bound(extra.begin(), extra.end(), std::make_pair(static_cast<std::int32_t>(lo), std::int32_t{-1}));
     for (std::size_t i = lo; i < hi; ++i) {
       const std::size_t row_begin = mine.size();
       if (rad[i] > r_small) {
-        around(i, [&](std::size_t j) {
+        around(i, scratch, [&](std::size_t j) {
           if (j > i) mine.push_back(static_cast<std::int32_t>(j));
         });
+      } else if (grid.hashed) {
+        // the 27 cells around the row's cell, each distinct bucket once (a bucket may hold
+        // other cells' balls too: the distance test drops them)
+        std::int64_t cx, cy, cz;
+        grid.coords(pos[i], cx, cy, cz);
+        grid.each_bucket(std::max<std::int64_t>(cx - 1, 0), std::min(cx + 1, grid.nx - 1), std::max<std::int64_t>(cy - 1, 0),
+                         std::min(cy + 1, grid.ny - 1), std::max<std::int64_t>(cz - 1, 0), std::min(cz + 1, grid.nz - 1), scratch,
+                         [&](std::size_t cc) {
+                           for (std::int32_t s = grid.start[cc]; s < grid.start[cc + 1]; ++s) {
+                             const auto j = static_cast<std::size_t>(grid.order[static_cast<std::size_t>(s)]);
+                             if (j <= i || rad[j] > r_small) continue;
+                             if (partner(i, j)) mine.push_back(static_cast<std::int32_t>(j));
+                           }
+                         });
+        for (; ex != extra.end() && static_cast<std::size_t>(ex->first) == i; ++ex) mine.push_back(ex->second);
       } else {
-        const int c = grid.cell_of[i];
-        const int cx = c % grid.nx, cy = (c / grid.nx) % grid.ny, cz = c / (grid.nx * grid.ny);
-        for (int dz = -1; dz <= 1; ++dz) {
-          const int z = cz + dz;
+        const auto c = static_cast<std::int64_t>(grid.cell_of[i]);
+        const std::int64_t cx = c % grid.nx, cy = (c / grid.nx) % grid.ny, cz = c / (grid.nx * grid.ny);
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const std::int64_t z = cz + dz;
           if (z < 0 || z >= grid.nz) continue;
-          for (int dy = -1; dy <= 1; ++dy) {
-            const int y = cy + dy;
+          for (std::int64_t dy = -1; dy <= 1; ++dy) {
+            const std::int64_t y = cy + dy;
             if (y < 0 || y >= grid.ny) continue;
-            for (int dx = -1; dx <= 1; ++dx) {
-              const int x = cx + dx;
+            for (std::int64_t dx = -1; dx <= 1; ++dx) {
+              const std::int64_t x = cx + dx;
               if (x < 0 || x >= grid.nx) continue;
               const auto cc = static_cast<std::size_t>(x + grid.nx * (y + grid.ny * z));
               for (std::int32_t s = grid.start[cc]; s < grid.start[cc + 1]; ++s) {
