@@ -57,15 +57,15 @@ w:plane{ point = { 0, Y, 0 }, normal = { 0, -1, 0 }, material = wall }
 local gate = w:plane{ point = { X, 0, 0 }, normal = { -1, 0, 0 }, material = wall }
 
 -- the grains on a jittered lattice (the seed moves every grain and draws its size: radius R0 x
--- [0.8, 1.2]); a clump or bonded pair is two spheres of 0.8 R0 whose centres are R0 apart
+-- [0.8, 1.2]); a clump or bonded pair is two touching spheres of 0.6 R0 (the same shape both ways)
 math.randomseed(seed)
 local cell = 2.5 * R0
 local nx, ny, nz = math.floor(X / cell), math.floor(Y / cell), math.floor(1.6 * H0 / cell)
 local template
 if grain == "clump" then
-  template = w:clump_template{ name = "pair", spheres = { { -0.5 * R0, 0, 0, 0.8 * R0 }, { 0.5 * R0, 0, 0, 0.8 * R0 } } }
+  template = w:clump_template{ name = "pair", spheres = { { -0.6 * R0, 0, 0, 0.6 * R0 }, { 0.6 * R0, 0, 0, 0.6 * R0 } } }
 end
-local kb = 100 * KN / (math.pi * (0.8 * R0) ^ 2)  -- bonds 100x stiffer than the contacts (thesis §4.4)
+local kb = 100 * KN / (math.pi * (0.6 * R0) ^ 2)  -- bonds 100x stiffer than the contacts (thesis §4.4)
 for k = 0, nz - 1 do
   for j = 0, ny - 1 do
     for i = 0, nx - 1 do
@@ -80,9 +80,9 @@ for k = 0, nz - 1 do
         if grain == "clump" then
           w:clump{ template = template, pos = c, orientation = q, material = rock, scale = s }
         else
-          local d = { 0.5 * R0 * s * math.cos(a), 0.5 * R0 * s * math.sin(a), 0 }
-          local b1 = w:ball{ pos = { c[1] - d[1], c[2] - d[2], c[3] }, radius = 0.8 * R0 * s, material = rock }
-          local b2 = w:ball{ pos = { c[1] + d[1], c[2] + d[2], c[3] }, radius = 0.8 * R0 * s, material = rock }
+          local d = { 0.6 * R0 * s * math.cos(a), 0.6 * R0 * s * math.sin(a), 0 }
+          local b1 = w:ball{ pos = { c[1] - d[1], c[2] - d[2], c[3] }, radius = 0.6 * R0 * s, material = rock }
+          local b2 = w:ball{ pos = { c[1] + d[1], c[2] + d[2], c[3] }, radius = 0.6 * R0 * s, material = rock }
           w:bond_all{ balls = { b1, b2 }, kn = kb, ks = kb }
         end
       end
