@@ -15,7 +15,8 @@ std::size_t World::add_clump_template(const ClumpTemplate& t) {
   for (const ClumpTemplate& o : cl_.templates)
     if (o.name == t.name) throw Error("clump_template: a template named '" + t.name + "' exists already");
   ClumpTemplate c = t;
-  c.props = union_properties(c.spheres);  // validates the spheres
+  c.props = template_properties(c.spheres, c.mass);  // validates the spheres
+  c.union_volume = c.mass == MassConvention::exact_union ? c.props.volume : union_properties(c.spheres).volume;
   c.bound = 0;
   for (const auto& s : c.spheres) c.bound = std::max(c.bound, (Vec3(s[0], s[1], s[2]) - c.props.centroid).norm() + s[3]);
   cl_.templates.push_back(std::move(c));

@@ -240,12 +240,18 @@ const std::vector<CallSpec>& calls() {
        }},
       {"clump_template",
        "w:clump_template{ name = ..., spheres = { {x, y, z, r}, ... } } -> template",
-       "A rigid set of spheres in its own frame. Its volume, centroid and inertia are those of the union (an "
-       "overlap counts once): exact for disjoint spheres, otherwise by exact chords over a 512 x 512 grid of "
-       "columns (the error estimate compares 256 columns; about 1e-6 for two spheres). Template fields: name, "
-       "count, volume, centroid, inertia (per unit density, about the centroid), error, method.",
+       "A rigid set of spheres in its own frame. By default its volume, centroid and inertia are those of the "
+       "union (an overlap counts once): exact for disjoint spheres, otherwise by exact chords over a 512 x 512 grid "
+       "of columns (the error estimate compares 256 columns; about 1e-6 for two spheres); mass = \"sum\" takes them "
+       "as PFC3D 3.0 did. Template fields: name, count, mass (\"union\" or \"sum\"), volume (the volume a clump's "
+       "mass is taken from: density x volume x scale^3), union_volume (the solid the spheres fill, either way), "
+       "centroid, inertia (per unit density, about the centroid), error, method (\"sum\" for the sum), bound.",
        {
            {"name", T::string, true, 0, 0, false, false, "unique name"},
+           {"mass", T::string, false, 0, 0, false, false,
+            "\"union\" (default: the mass properties of the solid the spheres fill, an overlap counted once) or \"sum\" "
+            "(PFC3D 3.0's clump: each sphere whole, summed, so an overlap counts once per sphere covering it and two "
+            "spheres a radius apart weigh 18.5 % more than their union; centroid and inertia of the summed spheres)"},
            {"spheres", T::table, false, 0, 0, false, false, "{ {x, y, z, r}, ... } in the template frame, m"},
            {"fill", T::table, false, 0, 0, false, false,
             "instead of spheres: fill a closed shape, { mesh = m | file = \"rock.stl\", scale = 1, count = 20, coverage = 0.95, "
@@ -254,7 +260,8 @@ const std::vector<CallSpec>& calls() {
        }},
       {"clump",
        "w:clump{ template = t, pos = ..., material = ... } -> clump",
-       "A clump: a rigid body of the template's union (mass = density x union volume), its centroid at pos. Its "
+       "A clump: a rigid body of the template's mass properties (mass = density x template volume x scale^3: the "
+       "union's, or the summed spheres' for a template of mass = \"sum\"), its centroid at pos. Its "
        "members are ordinary balls of the material that collide as spheres (members of one clump never touch "
        "each other); their forces, less their own weight, reduce onto the clump, which carries the weight of "
        "the union and integrates like w:body (Euler's equations in principal axes). Local damping acts on the "
@@ -283,11 +290,15 @@ const std::vector<CallSpec>& calls() {
            {"template", T::string, false, 0, 0, false, false, "clumps of this template (by name)"},
        }},
       {"rock_shapes",
-       "w:rock_shapes() -> { elongated, pyramid, flat, round }",
+       "w:rock_shapes([{ mass = \"union\" | \"sum\" }]) -> { elongated, pyramid, flat, round }",
        "Define the four crushed-rock shapes of thesis §5.1 as clump templates (named elongated, pyramid, flat and "
        "round), each with a bounding diameter of 1 m so that a size from w:generate or a clump's scale is its "
        "bounding diameter.",
-       {}},
+       {
+           {"mass", T::string, false, 0, 0, false, false,
+            "the templates' mass convention as w:clump_template takes it: \"union\" (default) or \"sum\" (PFC3D 3.0, "
+            "in which thesis table 5.1's density was calibrated)"},
+       }},
       {"checkpoint",
        "w:checkpoint(file [, scene]) -> path",
        "Save the complete state: balls, materials and the pair table, planes, meshes, bodies, cables, measures, "

@@ -65,11 +65,22 @@ void sphere_list(lua_State* L, ClumpTemplate& t) {
   lua_pop(L, 1);
 }
 
+// mass = "union" | "sum" of an option table at idx
+MassConvention mass_convention(lua_State* L, int idx, const char* call) {
+  const std::string m = opt_str(L, idx, "mass", "union");
+  if (m == "union") return MassConvention::exact_union;
+  if (m == "sum") return MassConvention::sum;
+  fail(std::string(call) + ": mass must be \"union\" or \"sum\" (got \"" + m + "\")");
+}
+
+const char* mass_name(MassConvention m) { return m == MassConvention::sum ? "sum" : "union"; }
+
 int w_clump_template(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   check_opts(L, 2, spec_of("clump_template"));
   ClumpTemplate t;
   t.name = opt_str(L, 2, "name", "");
+  t.mass = mass_convention(L, 2, "clump_template");
   if (has(L, 2, "fill") == has(L, 2, "spheres"))
     fail("clump_template: give spheres = { ... } or fill = { mesh = m | file = ..., ... } (one of them)");
   if (!has(L, 2, "fill")) {
@@ -82,7 +93,7 @@ int w_clump_template(lua_State* L) {
   const ClumpTemplate& made = lw->w->clump_templates()[idx];
   const double mv = mass_properties(*mesh).volume;
   log_line(LogLevel::info, strf("clump template '%s': %zu spheres fill the shape; their union is %.1f %% of its volume (%.4g of %.4g m^3)",
-                                t.name.c_str(), made.spheres.size(), 100 * made.props.volume / mv, made.props.volume, mv));
+                                t.name.c_str(), made.spheres.size(), 100 * made.union_volume / mv, made.union_volume, mv));
   push_child(L, kTemplateMT, 1, LTemplate{lw->w, idx});
   return 1;
 }
@@ -98,6 +109,10 @@ int template_index(lua_State* L) {
     lua_pushinteger(L, static_cast<lua_Integer>(t.spheres.size()));
   else if (k == "volume")
     lua_pushnumber(L, t.props.volume);
+  else if (k == "union_volume")
+    lua_pushnumber(L, t.union_volume);
+  else if (k == "mass")
+    lua_pushstring(L, mass_name(t.mass));
   else if (k == "centroid")
     push_vec(L, t.props.centroid);
   else if (k == "inertia")
@@ -109,7 +124,8 @@ int template_index(lua_State* L) {
   else if (k == "bound")
     lua_pushnumber(L, t.bound);
   else
-    fail("clump template has no field '" + k + "' (fields: name, count, volume, centroid, inertia (unit density), error, method)");
+    fail("clump template has no field '" + k +
+         "' (fields: name, count, mass, volume, union_volume, centroid, inertia (unit density), error, method, bound)");
   return 1;
 }
 
@@ -154,8 +170,14 @@ int w_clump(lua_State* L) {
 
 int w_rock_shapes(lua_State* L) {
   LWorld* lw = check_world(L, 1);
+  MassConvention mass = MassConvention::exact_union;
+  if (!lua_isnoneornil(L, 2)) {
+    check_opts(L, 2, spec_of("rock_shapes"));
+    mass = mass_convention(L, 2, "rock_shapes");
+  }
   lua_newtable(L);
-  for (const ClumpTemplate& t : rock_shapes()) {
+  for (ClumpTemplate t : rock_shapes()) {
+    t.mass = mass;
     const std::size_t idx = lw->w->add_clump_template(t);
     push_child(L, kTemplateMT, 1, LTemplate{lw->w, idx});
     lua_setfield(L, -2, t.name.c_str());

@@ -3,6 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
+#include <memory>
 
 #include "checks.hpp"
 #include "engine/core/error.hpp"
@@ -198,4 +200,74 @@ TEST_CASE("the four rock shapes of thesis §5.1 are templates of bounding diamet
     if (k == 2) CHECK((ext.x() < 2 * ext.y() && ext.z() < 0.5 * ext.x()));  // flat
     if (k == 3) CHECK(ext.maxCoeff() < 1.2 * ext.minCoeff());               // round, nearly
   }
+}
+
+TEST_CASE("the PFC3D 3.0 mass convention: two overlapping spheres summed against the lens formula", "[bodies]") {
+  // two equal spheres R a distance d apart: the union is 2 V1 less the lens pi (4R + d)(2R - d)^2 / 12;
+  // the sum (PFC3D 3.0's clump) is 2 V1, the lens counted twice
+  const double R = 0.01, rho = 1523;
+  const double v1 = 4.0 / 3.0 * kPi * R * R * R;
+  const std::string c = "clump mass convention";
+  for (const double d : {0.25 * R, 0.5 * R, R, 1.5 * R}) {
+    CAPTURE(d / R);
+    const std::vector<std::array<double, 4>> sp = {{{-d / 2, 0, 0, R}}, {{d / 2, 0, 0, R}}};
+    const double lens = kPi * (4 * R + d) * (2 * R - d) * (2 * R - d) / 12;
+    const UnionProperties u = template_properties(sp, MassConvention::exact_union);
+    const UnionProperties s = template_properties(sp, MassConvention::sum);
+    check_rel(c, "union volume, m^3 (2 V1 - lens)", u.volume, 2 * v1 - lens, 1e-3);
+    check_rel(c, "sum volume, m^3 (2 V1)", s.volume, 2 * v1, 1e-12);
+    CHECK(s.method == "sum");
+    CHECK(s.error == 0);
+    CHECK(s.centroid.norm() < 1e-15);
+    // each sphere whole about the midpoint: I_xx = 2 (2/5) V1 R^2, I_yy = I_zz = 2 V1 (2/5 R^2 + d^2/4)
+    check_rel(c, "sum I_xx per unit density", s.inertia(0, 0), 2 * v1 * 0.4 * R * R, 1e-12);
+    check_rel(c, "sum I_yy per unit density", s.inertia(1, 1), 2 * v1 * (0.4 * R * R + 0.25 * d * d), 1e-12);
+    check_rel(c, "sum I_zz per unit density", s.inertia(2, 2), 2 * v1 * (0.4 * R * R + 0.25 * d * d), 1e-12);
+    // clumps of either template: the mass ratio is the lens counted twice over once
+    World w = make_world(1e-5);
+    w.add_material(make_material("rock", rho, 1e6, 1e6, 0.5));
+    ClumpTemplate tu, ts;
+    tu.name = "union";
+    ts.name = "sum";
+    tu.spheres = ts.spheres = sp;
+    ts.mass = MassConvention::sum;
+    ClumpSpec cu, cs;
+    cu.tmpl = static_cast<std::int32_t>(w.add_clump_template(tu));
+    cs.tmpl = static_cast<std::int32_t>(w.add_clump_template(ts));
+    cu.material = cs.material = 1;
+    cs.pos = Vec3(0.1, 0, 0);
+    cu.scale = cs.scale = 2;  // lengths doubled: masses 8 times
+    const double mu = w.clumps()[w.add_clump(cu)].rb.mass(), ms = w.clumps()[w.add_clump(cs)].rb.mass();
+    check_rel(c, "union clump mass, kg", mu, 8 * rho * (2 * v1 - lens), 1e-3);
+    check_rel(c, "sum clump mass, kg", ms, 8 * rho * 2 * v1, 1e-12);
+    // either way the solid the spheres fill is the union
+    CHECK(w.clump_templates()[1].union_volume == Approx(u.volume).epsilon(1e-12));
+    CHECK(w.clump_templates()[0].union_volume == Approx(u.volume).epsilon(1e-12));
+    if (d == R) CHECK(ms / mu == Approx(1.1852).epsilon(1e-3));  // 18.5 % heavier at d = R
+  }
+  // unequal spheres: the sum's centroid is the volume-weighted mean of the centres
+  const UnionProperties s = sum_properties({{{0, 0, 0, 0.02}}, {{0.01, 0, 0, 0.01}}});
+  CHECK(s.centroid.x() == Approx(0.01 * 1.0 / 9.0).epsilon(1e-12));
+}
+
+TEST_CASE("a clump template's mass convention survives a checkpoint", "[bodies]") {
+  World w = make_world(1e-5);
+  w.add_material(make_material("rock", 2000, 1e6, 1e6, 0.5));
+  ClumpTemplate t;
+  t.name = "pair";
+  t.spheres = {{{-0.004, 0, 0, 0.005}}, {{0.004, 0, 0, 0.004}}};
+  t.mass = MassConvention::sum;
+  ClumpSpec cs;
+  cs.tmpl = static_cast<std::int32_t>(w.add_clump_template(t));
+  cs.material = 1;
+  w.add_clump(cs);
+  const std::string path = "clump_mass_convention.h5";
+  w.checkpoint(path);
+  const std::unique_ptr<World> r = World::restore(path);
+  const ClumpTemplate& back = r->clump_templates()[0];
+  CHECK(back.mass == MassConvention::sum);
+  CHECK(back.union_volume == Approx(w.clump_templates()[0].union_volume).epsilon(1e-15));
+  CHECK(back.union_volume < back.props.volume);
+  CHECK(r->clumps()[0].rb.mass() == w.clumps()[0].rb.mass());
+  std::remove(path.c_str());
 }

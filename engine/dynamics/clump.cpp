@@ -74,13 +74,31 @@ Moments column_moments(const std::vector<std::array<double, 4>>& sp, int n, cons
 
 }  // namespace
 
-UnionProperties union_properties(const std::vector<std::array<double, 4>>& sp, int columns) {
+namespace {
+
+// an empty list, a radius <= 0 or a non-finite centre is an error naming the sphere
+void check_spheres(const std::vector<std::array<double, 4>>& sp) {
   if (sp.empty()) throw Error("clump template: it has no spheres");
   for (std::size_t i = 0; i < sp.size(); ++i) {
     if (!(sp[i][3] > 0) || !std::isfinite(sp[i][3])) throw Error(strf("clump template: sphere %zu has radius %g (must be > 0)", i + 1, sp[i][3]));
     for (int c = 0; c < 3; ++c)
       if (!std::isfinite(sp[i][static_cast<std::size_t>(c)])) throw Error(strf("clump template: sphere %zu has a non-finite centre", i + 1));
   }
+}
+
+// volume, centroid and inertia about the centroid from the moments (unit density)
+void finish(UnionProperties& u, const Moments& m) {
+  u.volume = m.vol;
+  u.centroid = m.first / m.vol;
+  // about the centroid: S_c = S - V c c^T; I = tr(S_c) 1 - S_c
+  const Mat3 sc = m.second - m.vol * u.centroid * u.centroid.transpose();
+  u.inertia = sc.trace() * Mat3::Identity() - sc;
+}
+
+}  // namespace
+
+UnionProperties union_properties(const std::vector<std::array<double, 4>>& sp, int columns) {
+  check_spheres(sp);
   bool overlap = false;
   for (std::size_t i = 0; i < sp.size() && !overlap; ++i)
     for (std::size_t j = i + 1; j < sp.size(); ++j) {
@@ -106,12 +124,23 @@ UnionProperties union_properties(const std::vector<std::array<double, 4>>& sp, i
     u.error = std::abs(m.vol - coarse.vol) / m.vol;
     u.method = strf("columns %d", columns);
   }
-  u.volume = m.vol;
-  u.centroid = m.first / m.vol;
-  // about the centroid: S_c = S - V c c^T; I = tr(S_c) 1 - S_c
-  const Mat3 sc = m.second - m.vol * u.centroid * u.centroid.transpose();
-  u.inertia = sc.trace() * Mat3::Identity() - sc;
+  finish(u, m);
   return u;
+}
+
+UnionProperties sum_properties(const std::vector<std::array<double, 4>>& sp) {
+  check_spheres(sp);
+  // every sphere whole, overlaps or not (PFC3D 3.0's clump: the members' masses and moments summed)
+  Moments m;
+  for (const auto& s : sp) add_sphere(s, m.vol, m.first, m.second);
+  UnionProperties u;
+  u.method = "sum";
+  finish(u, m);
+  return u;
+}
+
+UnionProperties template_properties(const std::vector<std::array<double, 4>>& sp, MassConvention mass) {
+  return mass == MassConvention::sum ? sum_properties(sp) : union_properties(sp);
 }
 
 std::vector<std::array<double, 4>> fill_mesh(const TriMesh& m, int max_spheres, double coverage, int resolution) {

@@ -6,6 +6,9 @@ namespace scree {
 
 static_assert(io::kBlittable<RigidBody>);
 
+// A template's mass convention is not a field of the byte layout: props.method reads "sum" for the
+// sum convention (and "sphere", "disjoint" or "columns N" for the union), so load() recovers it
+// and the union's volume from what version 2 already stores.
 void ClumpStore::save(io::ByteWriter& w) const {
   w.put<std::uint64_t>(templates.size());
   for (const ClumpTemplate& t : templates) {
@@ -41,6 +44,8 @@ void ClumpStore::load(io::ByteReader& r) {
     t.props.error = r.get<double>();
     t.props.method = r.get_str();
     t.bound = r.get<double>();
+    t.mass = t.props.method == "sum" ? MassConvention::sum : MassConvention::exact_union;
+    t.union_volume = t.mass == MassConvention::exact_union ? t.props.volume : union_properties(t.spheres).volume;
     templates.push_back(std::move(t));
   }
   const auto nc = r.get<std::uint64_t>();

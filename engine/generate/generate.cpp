@@ -150,7 +150,7 @@ double add_clumps(World& w, const GenerateSpec& s, const std::vector<Placed>& pl
     const std::size_t ci = w.add_clump(cs);
     out.clumps.push_back(ci);
     for (std::int32_t slot : w.clumps()[ci].slots) out.balls.push_back(w.handle_of_slot(slot));
-    solid += t.props.volume * cs.scale * cs.scale * cs.scale;
+    solid += t.union_volume * cs.scale * cs.scale * cs.scale;
   }
   return solid;
 }
