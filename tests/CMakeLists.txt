@@ -47,3 +47,30 @@ foreach(lesson ${SCREE_LESSONS})
   set_tests_properties(tutorial_${name} PROPERTIES LABELS tutorial ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+
+# the calibration lab (scenarios/lab/, docs/calibration.md): each test at size tiny as a user runs
+# it; the script's physics checks fail it with a message. The calibration reaches a bulk density
+# it was not written for (its default target is 800 kg/m^3). `ctest -L lab` runs them.
+# entries: name|script|extra arguments separated by commas
+set(SCREE_LAB_RUNS
+    "density|density"
+    "density_spheres|density|--set,particles=spheres"
+    "compression|compression"
+    "repose_funnel|repose|--set,method=funnel"
+    "repose_wall|repose|--set,method=wall"
+    "calibrate|calibrate|--set,test=density,--set,target=700")
+foreach(entry ${SCREE_LAB_RUNS})
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 script)
+  list(LENGTH parts n)
+  set(extra "")
+  if(n GREATER 2)
+    list(GET parts 2 extra)
+    string(REPLACE "," ";" extra "${extra}")
+  endif()
+  add_test(NAME lab_${name} COMMAND $<TARGET_FILE:scree> run ${PROJECT_SOURCE_DIR}/scenarios/lab/${script}.lua --quiet
+                                    --out ${CMAKE_CURRENT_BINARY_DIR}/lab/${name} --set size=tiny ${extra})
+  set_tests_properties(lab_${name} PROPERTIES LABELS lab ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 400
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()

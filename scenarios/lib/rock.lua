@@ -65,9 +65,10 @@ end
 -- Pours rock into the box lo..hi (walls already in place) in rounds until the settled rock stands
 -- above `height`: each round a loose cloud above the surface, its fall and a settle. Returns the
 -- clumps poured and the settling steps taken. opts: coarse, solve (unbalanced ratio), settle
--- (the most simulated seconds each settle may take).
+-- (the most simulated seconds each settle may take), shapes (the templates of w:rock_shapes when
+-- the world has them already; otherwise pour defines them).
 function M.pour(w, S, box, height, opts)
-  local t = w:rock_shapes()
+  local t = opts.shapes or w:rock_shapes()
   -- count from the mean union volume of the mix and the mean cube of the drawn diameter
   local d3, pts = 0, M.psd(opts.coarse)
   for i = 2, #pts do
