@@ -12,6 +12,8 @@
 --   speed        cable reel-in speed, m/s (default 0.2; the thesis: 0.1, 0.16, 0.2)
 --   damping      local15 | local05 | viscous (thesis table 5.1; default local15)
 --   bed          parabolic | rect (§4.1.1.1; default parabolic)
+--   mass         union | sum  a clump's mass from the union of its spheres (default) or their sum, as
+--                PFC3D 3.0 gave it and table 5.1's density assumes (docs/calibration.md)
 --   cells        1 | 0  soil cells (§4.1.1.5; default 1)
 --   symmetry     1 | 0  symmetry plane at y = 0 (§4.1.1.6; default 1)
 --   removal      1 | 0  obsolete-particle removal behind the bucket (§4.1.1.4; default 0)
@@ -52,6 +54,9 @@ P.settle = arg("settle", P.settle)
 if type(P.settle) ~= "number" or P.settle <= 0 then bad("settle", "the settle budget must be a number of simulated seconds > 0") end
 local scheme = pick("damping", "local15", { "local15", "local05", "viscous" })
 local bedshape = pick("bed", "parabolic", { "parabolic", "rect" })
+-- how a clump takes its mass: "union" (the solid its spheres fill) or "sum" (PFC3D 3.0's, in which
+-- table 5.1's density was calibrated; docs/calibration.md)
+local massconv = pick("mass", "union", { "union", "sum" })
 local cells = flag("cells", 1)
 local symmetry = flag("symmetry", 1)
 local removal = flag("removal", 0)
@@ -112,6 +117,7 @@ end
 local tag = string.format("%s_%s_%s_%s_s%s_k%.3g", size, bedshape, scheme, half and "half" or "full", tostring(seed), stiff)
 local scene = { scene = "dragline", size = size, bed = bedshape, damping = scheme, symmetry = half, seed = seed, coarse = P.coarse, kn = S.kn,
                 width = BW, depth = H, tile = T, version = 1 }
+if massconv == "sum" then tag, scene.mass = tag .. "_sum", "sum" end     -- (union caches keep their names and tags)
 
 -- ------------------------------------------------------------------ materials and rock
 local function set_damping(w, settling) rocks.set_damping(w, S, settling) end
@@ -140,7 +146,8 @@ local function make_tile()
   side_walls(w, steel, mirror, 0)
   w:plane{ point = { 0, 0, 0 }, normal = { 0, 0, 1 }, material = steel }
   w:mesh{ triangles = quad_x(T), material = steel }
-  local n, steps = rocks.pour(w, S, { lo = { 0, y0, 0 }, hi = { T, y1, 0 } }, H, { coarse = P.coarse, solve = P.solve, settle = P.settle })
+  local n, steps = rocks.pour(w, S, { lo = { 0, y0, 0 }, hi = { T, y1, 0 } }, H, { coarse = P.coarse, solve = P.solve, settle = P.settle,
+                                                                                   shapes = w:rock_shapes{ mass = massconv } })
   local cut = 0
   for _, c in ipairs(w:clumps()) do if c.pos.z > H then w:delete(c); cut = cut + 1 end end
   w:run{ steps = 200 }
@@ -184,7 +191,7 @@ end
 local function make_bed()
   local w = scree.world{ gravity = gravity, dt = "auto", safety = 0.8, seed = seed }
   local _, steel, mirror = materials(w)
-  w:rock_shapes()
+  w:rock_shapes{ mass = massconv }
   side_walls(w, steel, mirror, 0)
   if bedshape == "rect" then w:plane{ point = { 0, 0, 0 }, normal = { 0, 0, 1 }, material = steel }
   else
