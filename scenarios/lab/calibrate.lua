@@ -5,6 +5,7 @@
 --   build/scree run scenarios/lab/calibrate.lua --set test=density|compression|repose --set target=VALUE
 --       [--set tolerance=T] [--set iterations=8] [--set start=P0] [--set size=tiny|small|full]
 --       [--set method=funnel|wall] [--set mass=union|sum] [--set damping=local15] [--set seed=7]
+--       (the test script's knobs named in `passed` below are passed on to every run)
 --
 --   test         what is measured             what is adjusted                target's default
 --   density      bulk density, kg/m^3 (§5.4)  particle density, kg/m^3        800
@@ -48,7 +49,11 @@ if test == "repose" and target >= 70 then args.bad("target", "an angle of repose
 local here = debug.getinfo(1, "S").source:gsub("^@", ""):match("(.*/)") or "./"
 local folder = scree.out .. "/calibrate_" .. test
 os.execute("mkdir -p '" .. folder .. "'")
-local passed = { "size", "mass", "damping", "seed", "method", "particles", "stress", "amount", "outlet", "drop", "diameter", "height" }
+local passed = { "size", "mass", "damping", "seed", "method", "particles", "stress", "speed", "cycles", "amount", "outlet", "drop", "diameter",
+                 "height" }
+for _, k in ipairs({ "density", "stiffness", "friction" }) do           -- the properties not adjusted, as given
+  if k ~= T.knob then passed[#passed + 1] = k end
+end
 local common = {}
 for _, k in ipairs(passed) do
   local v = args.get(k, nil)
@@ -147,8 +152,8 @@ scree.plot{ file = "calibrate_" .. test .. ".png", points = true,
             title = string.format("calibration: %s against %s (%d runs)", T.key, T.knob, #runs),
             xlabel = T.knob, ylabel = T.key .. " [" .. T.unit .. "]",
             series = { { x = sx, y = sy, label = "runs" }, { x = { sx[1], sx[#sx] }, y = { target, target }, label = "target" },
-                       { x = { sx[1], sx[#sx] }, y = { target - tol, target - tol }, label = "tolerance" },
-                       { x = { sx[1], sx[#sx] }, y = { target + tol, target + tol }, label = "" } } }
+                       { x = { sx[1], sx[#sx] }, y = { target - tol, target - tol }, label = "target - tolerance" },
+                       { x = { sx[1], sx[#sx] }, y = { target + tol, target + tol }, label = "target + tolerance" } } }
 local pics = { density = "density_section.png", compression = "compression_sample.png",
                repose = "repose_" .. tostring(args.get("method", "funnel")) .. ".png" }
 local src = io.open(runs[#runs].dir .. "/" .. pics[test], "rb")

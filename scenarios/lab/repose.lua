@@ -31,7 +31,7 @@ local t0 = scree.clock()
 local w, M = lab.world(P, S)
 w:plane{ point = { 0, 0, 0 }, normal = { 0, 0, 1 }, material = M.base }
 local bin = 0.5 * P.dmax
-local fit, view, ribbons, extra
+local fit, view, ribbons, extra, cells
 
 if method == "funnel" then
   -- the rock that is poured: the amount, in rocks of the mix
@@ -92,7 +92,7 @@ if method == "funnel" then
   local cx, cy, m = 0, 0, 0
   for _, c in ipairs(w:clumps()) do cx, cy, m = cx + c.mass * c.pos.x, cy + c.mass * c.pos.y, m + c.mass end
   cx, cy = cx / m, cy / m
-  local cells = lab.surface(w, bin, function(b) return math.sqrt((b.pos.x - cx) ^ 2 + (b.pos.y - cy) ^ 2) end,
+  cells = lab.surface(w, bin, function(b) return math.sqrt((b.pos.x - cx) ^ 2 + (b.pos.y - cy) ^ 2) end,
                             function(b) return math.floor((math.atan(b.pos.y - cy, b.pos.x - cx) + math.pi) / (2 * math.pi) * 8) % 8 + 1 end, 8)
   fit = lab.fit_slope(cells)
   -- the fitted cone on the picture: the line on both sides of the axis, in front of the heap
@@ -119,7 +119,7 @@ else
   gate.pos = { RUN, 0, 0 }                      -- to the far end of the floor, beyond the run-out
   w:run{ time = 0.4 }
   w:solve{ ratio = P.solve, max_steps = math.ceil(P.settle / w.dt) }
-  local cells = lab.surface(w, bin, function(b) return b.pos.x end)
+  cells = lab.surface(w, bin, function(b) return b.pos.x end)
   fit = lab.fit_slope(cells)
   local x1, x2 = (fit.intercept - 0.9 * fit.hmax) / -fit.slope, (fit.intercept - 0.1 * fit.hmax) / -fit.slope
   ribbons = { { { x1, fit.intercept + fit.slope * x1 }, { x2, fit.intercept + fit.slope * x2 } } }
@@ -134,14 +134,16 @@ for _, r in ipairs(ribbons) do lab.ribbon(w, r[1], r[2], view.y, 0.012 * (view.z
 local W, Hp = P.picture[1], P.picture[2]
 w:snapshot{ file = "repose_" .. method .. ".png", width = W, height = Hp, color = "z", camera = lab.side_camera(view.xlo, view.xhi, view.zlo, view.zhi, W / Hp),
             caption = string.format("angle of repose %.1f deg (%s, friction %.2f)", angle, method, S.friction) }
-local xs, zs = {}, {}
+local xs, zs, ax, az = {}, {}, {}, {}
 for i = 1, #fit.x do xs[i], zs[i] = 1e3 * fit.x[i], 1e3 * fit.z[i] end
+for i, c in ipairs(cells) do ax[i], az[i] = 1e3 * c.x, 1e3 * c.z end
 local lx = { xs[1], xs[1] }
 for _, x in ipairs(xs) do lx[1], lx[2] = math.min(lx[1], x), math.max(lx[2], x) end
 scree.plot{ file = "repose_" .. method .. "_profile.png", points = true,
             title = string.format("%s: angle of repose %.1f deg from %d surface cells", method, angle, fit.n),
             xlabel = method == "funnel" and "distance from the heap's axis [mm]" or "x beyond the column's back [mm]", ylabel = "surface height [mm]",
-            series = { { x = xs, y = zs, label = (method == "funnel" and "surface (median of 8 sectors)" or "surface") .. ", the cells fitted: 20-80 % of the height" },
+            series = { { x = ax, y = az, label = method == "funnel" and "surface (median of 8 sectors)" or "surface" },
+                       { x = xs, y = zs, label = "the cells fitted: 20-80 % of the height" },
                        { x = lx, y = { 1e3 * fit.intercept + fit.slope * lx[1], 1e3 * fit.intercept + fit.slope * lx[2] },
                          label = string.format("fitted: %.1f deg", angle) } } }
 local f = assert(io.open(scree.out .. "/repose_" .. method .. ".txt", "w"))

@@ -216,10 +216,11 @@ end
 --- The solid share of a settled bed, a little over: spheres 0.62, the rock shapes 0.52.
 function lab.fill(P) return P.particles == "spheres" and 0.62 or 0.52 end
 
---- The height of a cloud of k particles over the cylinder's cross-section (its bounding spheres
---- at a solid share of 0.35), at least three particles deep.
+--- The height of a cloud of k particles over the cylinder's cross-section (their bounding spheres
+--- at a solid share of 0.35, spheres at 0.25: random placement jams near 0.3), at least three
+--- particles deep.
 function lab.cloud_height(P, c, k)
-  return math.max(k * (math.pi / 6) * mean_d3(P) / (0.35 * c.area), 3 * P.dmax)
+  return math.max(k * (math.pi / 6) * mean_d3(P) / ((P.particles == "spheres" and 0.25 or 0.35) * c.area), 3 * P.dmax)
 end
 
 --- Copies the particles of world `src` (a restored bed) into `dst` with the material "rock" of
