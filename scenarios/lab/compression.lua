@@ -41,7 +41,7 @@ local c = lab.cylinder(w, { radius = 0.5 * D / math.cos(math.pi / 48), height = 
 local poured = lab.pour(w, P, pour, c, H)
 lab.strike(w, P, c.z0 + H)
 for _, m in ipairs({ M.rock, M.steel, M.mirror, M.base }) do m.kn, m.ks = S.kn, S.kn end
-lab.rock.set_damping(w, S, true)
+lab.set_damping(w, S, true)
 w:run{ time = 0.02 }
 w:solve{ ratio = P.solve, max_steps = math.ceil(0.1 / w.dt) }
 local sample = lab.bulk(w, P, c, H)
@@ -57,7 +57,7 @@ local Fmax, Fmin = stress * area, 0.05 * stress * area
 local platen = lab.disc(w, R, M.steel, { c.center[1], c.center[2], top + 0.001 })
 local weight = sample.mass * 9.81
 -- seated: lowered at the test's speed until it carries the unloading force; displacements count from there
-lab.rock.set_damping(w, S, false)
+lab.set_damping(w, S, false)
 platen.vel = { 0, 0, -speed }
 local seat = 0
 while platen.force.z < Fmin and seat < math.ceil(2 * P.dmax / speed / w.dt) do

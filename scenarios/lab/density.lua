@@ -5,7 +5,7 @@
 --
 --   build/scree run scenarios/lab/density.lua [--set size=tiny|small|full] [--set mass=union|sum]
 --       [--set particles=rock|spheres] [--set density=1523] [--set damping=local15] [--set seed=7]
---       [--set diameter=D] [--set height=H] [--set reuse=1] [--set cache=DIR] [--set bed=FILE]
+--       [--set diameter=D] [--set height=H] [--set damped=1|0] [--set reuse=1] [--set cache=DIR] [--set bed=FILE]
 --
 -- The container is 8 of the largest rocks across (0.36 m at size tiny, 0.48 m small, 0.375 m
 -- full) and 0.75 of that deep, steel (friction 0.3). particles=spheres fills it with monosized
@@ -24,7 +24,9 @@ local P = lab.size()
 local S = lab.scheme(P)
 local D = args.positive("diameter", 8 * P.dmax * P.scale)
 local H = args.positive("height", 0.8 * D)
-if P.particles == "spheres" then P.dmax = 0.5 * P.dmax end     -- spheres of half the largest rock
+-- spheres of half the largest rock; their time step is some ten times a rock's, so they may take
+-- longer to settle for the same cost
+if P.particles == "spheres" then P.dmax, P.settle = 0.5 * P.dmax, 3 * P.settle end
 if D < 5 * P.dmax or H < 4 * P.dmax then
   args.bad("diameter", string.format("the container (%.3g x %.3g m) must be at least 5 x 4 of the largest particle (%.3g m)", D, H, P.dmax))
 end
@@ -36,14 +38,14 @@ local c = lab.cylinder(w, { radius = 0.5 * D / math.cos(math.pi / 48), height = 
 -- the poured bed (before the strike-off) is saved; a run with other particle properties but the
 -- same rock, container and seed (a calibration) copies it into this world and lets it resettle
 local scene = lab.scene(P, S, { test = "density", diameter = D, height = H })
-scene.density = nil
-local tag = string.format("%s_%s_%s_s%s", P.name, P.particles, P.mass, tostring(P.seed))
+scene.density, scene.damped = nil, P.damped
+local tag = string.format("%s_%s_%s_s%s%s", P.name, P.particles, P.mass, tostring(P.seed), P.damped and "" or "_free")
 local bed = args.get("bed", string.format("%s/density_bed_%s.h5", args.get("cache", scree.out), tag))
 local poured, steps
 if args.flag("reuse", true) and lab.exists(bed) then
   local src = scree.restore(bed, scene)
   lab.copy_bed(src, w, P)
-  lab.rock.set_damping(w, S, true)
+  lab.set_damping(w, S, P.damped)
   w:run{ time = 0.05 }
   poured = #lab.particles(w, P)
   steps = w:solve{ ratio = P.solve, max_steps = math.ceil(0.2 * P.settle / w.dt) }
@@ -70,6 +72,21 @@ end
 local zs, ns = {}, {}
 for k = 1, nz do zs[k], ns[k] = 1e3 * (k - 0.5) * dz, 1 - layer[k] / (c.area * dz) end
 
+-- the pictures: a section through the axis, coloured by height; the porosity profile
+local W, Hp = P.picture[1], P.picture[2]
+w:snapshot{ file = "density_section.png", width = W, height = Hp, color = "z",
+            camera = lab.side_camera(c.center[1] - 0.5 * D, c.center[1] + 0.5 * D, c.z0, c.z0 + H + P.dmax, W / Hp),
+            cut = { point = { 0, c.center[2], 0 }, normal = { 0, -1, 0 } },
+            caption = string.format("bulk density %.0f kg/m3, porosity %.3f (%s, mass %s)", b.bulk_density, b.porosity, P.particles, P.mass) }
+scree.plot{ file = "density_profile.png", title = string.format("porosity against height (container mean %.3f)", b.porosity),
+            xlabel = "height above the floor [mm]", ylabel = "porosity", points = true,
+            series = { { x = zs, y = ns, label = "layers half a largest particle thick" },
+                       { x = { 0, 1e3 * H }, y = { b.porosity, b.porosity }, label = "container" } } }
+local f = assert(io.open(scree.out .. "/density_report.txt", "w"))
+f:write(string.format("bulk density %.6g kg/m^3\nporosity %.6g\ncore porosity %.6g\nmass %.6g kg\ncount %d\nvolume %.6g m^3\n", b.bulk_density,
+                      b.porosity, b.core_porosity or -1, b.mass, b.count, b.volume))
+f:write(string.format("particles %s\nmass convention %s\nparticle density %.6g kg/m^3\nsize %s\n", P.particles, P.mass, S.density, P.name))
+f:close()
 -- what any poured bed must show
 local lost = 0
 for _, p in ipairs(lab.particles(w, P)) do
@@ -103,21 +120,6 @@ else
   lab.check(b.bulk_density > solid_density, "the summed clumps (%.6g kg/m^3) weigh no more than the solid they fill (%.6g)", b.bulk_density, solid_density)
 end
 
--- the pictures: a section through the axis, coloured by height; the porosity profile
-local W, Hp = P.picture[1], P.picture[2]
-w:snapshot{ file = "density_section.png", width = W, height = Hp, color = "z",
-            camera = lab.side_camera(c.center[1] - 0.5 * D, c.center[1] + 0.5 * D, c.z0, c.z0 + H + P.dmax, W / Hp),
-            cut = { point = { 0, c.center[2], 0 }, normal = { 0, -1, 0 } },
-            caption = string.format("bulk density %.0f kg/m3, porosity %.3f (%s, mass %s)", b.bulk_density, b.porosity, P.particles, P.mass) }
-scree.plot{ file = "density_profile.png", title = string.format("porosity against height (container mean %.3f)", b.porosity),
-            xlabel = "height above the floor [mm]", ylabel = "porosity", points = true,
-            series = { { x = zs, y = ns, label = "layers half a largest particle thick" },
-                       { x = { 0, 1e3 * H }, y = { b.porosity, b.porosity }, label = "container" } } }
-local f = assert(io.open(scree.out .. "/density_report.txt", "w"))
-f:write(string.format("bulk density %.6g kg/m^3\nporosity %.6g\ncore porosity %.6g\nmass %.6g kg\ncount %d\nvolume %.6g m^3\n", b.bulk_density,
-                      b.porosity, b.core_porosity or -1, b.mass, b.count, b.volume))
-f:write(string.format("particles %s\nmass convention %s\nparticle density %.6g kg/m^3\nsize %s\n", P.particles, P.mass, S.density, P.name))
-f:close()
 print(string.format("density: %.1f s of wall time", scree.clock() - t0))
 lab.result{ { "bulk_density", b.bulk_density }, { "porosity", b.porosity }, { "core_porosity", b.core_porosity or -1 }, { "mass", b.mass },
             { "count", b.count }, { "density", S.density }, { "mass_convention", P.mass }, { "particles", P.particles }, { "size", P.name } }

@@ -76,7 +76,7 @@ if method == "funnel" then
                       2 * ro, zo, 2 * rt, zt, count, count * m_rock, cloud))
   -- the pour: the scheme's damping while the rock runs (the test runs as the dragline does), until
   -- the funnel is empty and the heap at rest
-  lab.rock.set_damping(w, S, false)
+  lab.set_damping(w, S, false)
   local fall = math.sqrt(2 * (cloud + zt) / 9.81)
   w:run{ time = fall }
   local inside
@@ -115,7 +115,7 @@ else
                                                                                            shapes = M.shapes })
   lab.strike(w, P, Hc)
   print(string.format("wall: a column %.3g x %.3g x %.3g m, %d rocks poured, %d standing", Wc, Dc, Hc, poured, #w:clumps()))
-  lab.rock.set_damping(w, S, false)
+  lab.set_damping(w, S, false)
   gate.pos = { RUN, 0, 0 }                      -- to the far end of the floor, beyond the run-out
   w:run{ time = 0.4 }
   w:solve{ ratio = P.solve, max_steps = math.ceil(P.settle / w.dt) }

@@ -19,6 +19,8 @@
 --   friction   particle friction (default table 5.1's)
 --   mass       union | sum (default union): how a clump takes its mass from its spheres (w:clump_template)
 --   particles  rock | spheres (default rock): the four rock shapes, or monosized spheres (a physics check)
+--   damped     1 | 0: pour with the settling damping (default for the rock, as the dragline's bed) or
+--              the scheme's (default for spheres)
 --   seed       the world's seed (default 7)
 local rocks = require("rock")
 local args = require("args")
@@ -45,6 +47,10 @@ function lab.size(default)
   P.seed = args.number("seed", 7)
   P.particles = args.choice("particles", "rock", { "rock", "spheres" })
   P.mass = args.choice("mass", "union", { "union", "sum" })
+  -- pour with the settling damping (rock.lua's, as the dragline's bed is poured) or with the
+  -- scheme's own; spheres by default with the scheme's (the settling damping freezes them looser
+  -- than random loose packing, docs/calibration.md)
+  P.damped = args.flag("damped", P.particles ~= "spheres")
   return P
 end
 
@@ -62,6 +68,17 @@ function lab.scheme(P, over)
   return S
 end
 
+--- rock.set_damping for a bed of clumps or of free spheres: the settling damping (settling =
+--- true) or the scheme's, on the material "rock" and its contacts.
+function lab.set_damping(w, S, settling)
+  if #w:clumps() > 0 then return rocks.set_damping(w, S, settling) end
+  lab.materials[w].rock.local_damping = settling and rocks.SETTLE_DAMPING or (S.local_damping or 0)
+  for _, other in ipairs({ "rock", "steel", "mirror" }) do
+    local zeta = settling and 0.7 or (other ~= "mirror" and S.viscous or nil)
+    w:contact{ between = { "rock", other }, model = "linear", damping = zeta and { viscous = zeta } or nil }
+  end
+end
+
 --- A world with gravity, the automatic time step and the materials rock, steel (the rig), mirror
 --- (frictionless) and base (a rough floor of the rock's friction); with the four rock shapes
 --- defined in the mass convention P.mass. Returns the world and { rock, steel, mirror, base, shapes }.
@@ -70,8 +87,12 @@ function lab.world(P, S)
   local rock, steel, mirror = rocks.materials(w, S)
   local base = w:material{ name = "base", density = 7850, kn = S.kn, ks = S.kn, friction = S.friction }
   local shapes = w:rock_shapes{ mass = P.mass }
-  return w, { rock = rock, steel = steel, mirror = mirror, base = base, shapes = shapes }
+  lab.materials[w] = { rock = rock, steel = steel, mirror = mirror, base = base, shapes = shapes }
+  return w, lab.materials[w]
 end
+
+-- the materials of each world lab.world made (a sphere bed has no clump to find its material by)
+lab.materials = setmetatable({}, { __mode = "k" })
 
 --- The knobs that decide a scene, for checkpoint tags and file names.
 function lab.scene(P, S, extra)
@@ -198,7 +219,7 @@ function lab.pour(w, P, S, c, height)
         if math.sqrt(dx * dx + dy * dy) > c.apothem - b.radius - 0.001 then w:delete(b) end
       end
     end
-    rocks.set_damping(w, S, true)
+    lab.set_damping(w, S, P.damped)
     w:run{ time = math.sqrt(2 * cloud / 9.81) + 0.03 }
     steps = steps + w:solve{ ratio = P.solve, max_steps = math.ceil(P.settle / w.dt) }
     if sleeve then sleeve.pos = { 0, 0, 100 } end   -- out of the way, far above
