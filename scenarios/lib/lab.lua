@@ -360,15 +360,21 @@ function lab.surface(w, bin, coord, sector, sectors)
   return cells
 end
 
---- The angle of repose fitted to surface cells (lab.surface): a least-squares line through the
---- cells standing between 20 % and 80 % of the highest (the flat crest and the toe left out).
---- Returns { angle (degrees), slope, intercept, n, hmax, x = {...}, z = {...} (the cells fitted) }.
+--- The angle of repose fitted to surface cells (lab.surface, in order of x): a least-squares
+--- line through the cells standing between 20 % and 80 % of the highest, from the highest
+--- outward down to the toe (the first cell at or below 20 %), so that the flat crest and rocks
+--- that ran out beyond the toe are left out. Returns { angle (degrees), slope, intercept, n, hmax,
+--- x = {...}, z = {...} (the cells fitted) }.
 function lab.fit_slope(cells)
-  local hmax = 0
-  for _, c in ipairs(cells) do hmax = math.max(hmax, c.z) end
+  local hmax, top = 0, 1
+  for i, c in ipairs(cells) do
+    if c.z > hmax then hmax, top = c.z, i end
+  end
   local xs, zs = {}, {}
-  for _, c in ipairs(cells) do
-    if c.z > 0.2 * hmax and c.z < 0.8 * hmax then xs[#xs + 1], zs[#zs + 1] = c.x, c.z end
+  for i = top, #cells do
+    local c = cells[i]
+    if c.z <= 0.2 * hmax then break end
+    if c.z < 0.8 * hmax then xs[#xs + 1], zs[#zs + 1] = c.x, c.z end
   end
   if #xs < 3 then error(string.format("the slope has %d cells between 20 and 80 %% of its height: too few to fit", #xs), 2) end
   local b, a, n = lab.fit_line(xs, zs)
