@@ -8,13 +8,14 @@
 --   local w, M = lab.world(P, S)                   -- a world, the materials and the rock shapes (--set mass=union|sum)
 --   local c = lab.cylinder(w, { radius =, height =, material = M.steel })   -- a rigid container
 --   lab.pour(w, P, S, c, height)                   -- rock poured into it in rounds and settled
---   local b = lab.bulk(w, c, height)               -- mass inside / container volume, porosity
+--   local b = lab.bulk(w, P, c, height)            -- mass inside / container volume, porosity
 --   lab.result{ { "bulk_density", 812.3 }, ... }    -- the closing "result: key=value ..." line
 --
 -- Knobs every lab script reads (besides its own):
 --   size       tiny | small | full (default small): the rock's coarseness, stiffness and the rig's scale
 --   damping    local15 | local05 | viscous (default local15): table 5.1's row
---   stiffness  factor on table 5.1's kn = ks (default: the size's, 0.1 for tiny and small, 1 for full)
+--   stiffness  factor on table 5.1's kn = ks (default: the size's, 0.005 for tiny (0.1 in compression),
+--              0.1 for small, 1 for full)
 --   density    particle density, kg/m^3 (default table 5.1's)
 --   friction   particle friction (default table 5.1's)
 --   mass       union | sum (default union): how a clump takes its mass from its spheres (w:clump_template)
@@ -29,8 +30,8 @@ local lab = { rock = rocks, args = args }
 
 -- the sizes: the rock's coarseness (its sieve curve times this), the stiffness factor on table
 -- 5.1's kn = ks for pouring and settling (the packing hardly depends on it, thesis §5.4; tiny
--- pours soft for a time step 4.5 times longer) and for the tests that load the rock (compression,
--- repose), the rig's scale (lengths in the scripts are in units of the largest rock), the
+-- pours soft for a time step 4.5 times longer; the repose tests run at it too) and for the
+-- confined compression, which loads the rock, the rig's scale (lengths in the scripts are in units of the largest rock), the
 -- unbalanced-force ratio a settle aims at and the most simulated seconds it may take
 lab.SIZES = {
   tiny = { name = "tiny", coarse = 1.6, stiffness = 0.005, test_stiffness = 0.1, scale = 0.65, solve = 5e-2, settle = 0.8, picture = { 640, 480 } },
