@@ -53,3 +53,30 @@ endforeach()
 set(SCREE_STUDY_CHECK ${CMAKE_CURRENT_BINARY_DIR}/study_check)
 add_test(NAME study_parallel COMMAND sh -c "rm -rf '${SCREE_STUDY_CHECK}' && '$<TARGET_FILE:scree>' run '${PROJECT_SOURCE_DIR}/scenarios/dragline_study.lua' --quiet --set size=tiny --set matrix=check --set seeds=1 --set runner=parallel --set jobs=2 --out '${SCREE_STUDY_CHECK}' && grep -q '| 0.1 m/s | 1 |' '${SCREE_STUDY_CHECK}/study.md' && grep -q '| 0.2 m/s | 1 |' '${SCREE_STUDY_CHECK}/study.md'")
 set_tests_properties(study_parallel PROPERTIES LABELS study TIMEOUT 900)
+
+# the calibration lab (scenarios/lab/, docs/calibration.md): each test at size tiny as a user runs
+# it; the script's physics checks fail it with a message. The calibration reaches a bulk density
+# it was not written for (its default target is 800 kg/m^3). `ctest -L lab` runs them.
+# entries: name|script|extra arguments separated by commas
+set(SCREE_LAB_RUNS
+    "density|density"
+    "density_spheres|density|--set,particles=spheres"
+    "compression|compression"
+    "repose_funnel|repose|--set,method=funnel"
+    "repose_wall|repose|--set,method=wall"
+    "calibrate|calibrate|--set,test=density,--set,target=700")
+foreach(entry ${SCREE_LAB_RUNS})
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 script)
+  list(LENGTH parts n)
+  set(extra "")
+  if(n GREATER 2)
+    list(GET parts 2 extra)
+    string(REPLACE "," ";" extra "${extra}")
+  endif()
+  add_test(NAME lab_${name} COMMAND $<TARGET_FILE:scree> run ${PROJECT_SOURCE_DIR}/scenarios/lab/${script}.lua --quiet
+                                    --out ${CMAKE_CURRENT_BINARY_DIR}/lab/${name} --set size=tiny ${extra})
+  set_tests_properties(lab_${name} PROPERTIES LABELS lab ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 400
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
