@@ -15,6 +15,8 @@ namespace scree {
 World::World(const WorldOptions& opt) : opt_(opt), rng_(opt.seed) {
   if (!opt_.dt_auto && !(opt_.dt > 0)) throw Error(strf("dt must be > 0 (got %g)", opt_.dt));
   if (!(opt_.safety > 0)) throw Error(strf("safety must be > 0 (got %g)", opt_.safety));
+  if (!(opt_.max_move > 0) || !std::isfinite(opt_.max_move))
+    throw Error(strf("max_move must be finite and > 0 (got %g)", static_cast<double>(opt_.max_move)));
   ledger_.acc.tracking = opt_.energy;
 }
 
@@ -238,6 +240,34 @@ CriticalStep World::critical_step() {
       best.body = static_cast<std::int32_t>(bi);
     }
   }
+  // a body against the stiffest ball contact its meshes can make: its own mass on that spring
+  // (the balls' rule above holds the wall still; a body lighter than the grains it touches
+  // oscillates faster than they do), translation sqrt(M/k) and rotation sqrt(I_min/(k L^2))
+  // with L the farthest vertex from its cg
+  for (std::size_t bi = 0; bi < bo_.bodies.size(); ++bi) {
+    const Body& body = bo_.bodies[bi];
+    double k_eff = 0, reach = 0;
+    for (std::int32_t wi : body.walls) {
+      const MeshWall& m = bo_.meshes[static_cast<std::size_t>(wi)];
+      if (!m.contact) continue;
+      for (const Vec3& v : m.mesh->verts) reach = std::max(reach, (v - body.cg_local).norm());
+      for (std::int32_t a = 1; a < nm; ++a) {
+        if (count[static_cast<std::size_t>(a)] == 0) continue;
+        const PairParams& p = mats_.pair(a, m.material);
+        const double fn = (std::sqrt(1 + p.zeta_n * p.zeta_n) - p.zeta_n) / normal_stiffening(p);
+        k_eff = std::max(k_eff, std::max(p.kn, p.ks) / (fn * fn));
+      }
+    }
+    if (!(k_eff > 0)) continue;
+    const RigidBody& rb = body.rb;
+    double t = std::sqrt(rb.mass() / k_eff);
+    if (reach > 0) t = std::min(t, std::sqrt(rb.moments().minCoeff() / (k_eff * reach * reach)));
+    if (t < best.dt) {
+      best = CriticalStep{t, -1, -1, -1, false, k_eff};
+      best.body = static_cast<std::int32_t>(bi);
+      best.body_contact = true;
+    }
+  }
   if (!bd_.bonds.empty()) bond_critical_step(best, kn_max, ks_max, damp_n, damp_s);
   return best;
 }
@@ -246,6 +276,7 @@ namespace {
 // why no time step is stable: what limits the critical step that came out 0 (or NaN)
 std::string zero_step_text(const CriticalStep& c, const MaterialTable& mats, const Balls& balls) {
   const std::string head = strf("the critical time step is %g s, so no time step is stable: ", c.dt);
+  if (c.body >= 0 && c.body_contact) return head + strf("body %d is too light for its stiffest ball contact (%g N/m)", c.body + 1, c.stiffness);
   if (c.body >= 0) return head + strf("the cables of body %d (%g N/m in all) are too stiff for its mass", c.body + 1, c.stiffness);
   double mass = 0, radius = 0;
   for (std::size_t i = 0; i < balls.size(); ++i)
@@ -276,7 +307,11 @@ void World::recompute_dt() {
       return;
     }
     const double nd = opt_.safety * c.dt;
-    if (nd != dt_ && c.body >= 0)
+    if (nd != dt_ && c.body >= 0 && c.body_contact)
+      log_line(LogLevel::info,
+               strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by body %d, light against its stiffest ball contact (%.4g N/m)", nd,
+                    opt_.safety, c.dt, c.body + 1, c.stiffness));
+    else if (nd != dt_ && c.body >= 0)
       log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by the cables of body %d (%.4g N/m in all)", nd,
                                     opt_.safety, c.dt, c.body + 1, c.stiffness));
     else if (nd != dt_ && c.bond >= 0)
@@ -294,13 +329,23 @@ void World::recompute_dt() {
     dt_ = nd;
   } else {
     dt_ = opt_.dt;
-    if (std::isfinite(c.dt) && dt_ > c.dt && c.body >= 0)
-      log_line(LogLevel::warn, strf("fixed dt = %.4g s is %.3g x the critical step %.4g s of the cables of body %d: the run may diverge", dt_,
-                                    dt_ / c.dt, c.dt, c.body + 1));
-    else if (std::isfinite(c.dt) && dt_ > c.dt)
-      log_line(LogLevel::warn,
-               strf("fixed dt = %.4g s is %.3g x the critical step %.4g s (ball %lld, %s against %s): the run may diverge", dt_, dt_ / c.dt, c.dt,
-                    static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(), mats_[c.other].name.c_str()));
+    if (!std::isfinite(c.dt) || !(dt_ > c.dt)) return;
+    const std::string what = c.body >= 0 && c.body_contact ? strf("body %d against its stiffest ball contact", c.body + 1)
+                             : c.body >= 0                 ? strf("the cables of body %d", c.body + 1)
+                             : c.stiffness == 0
+                                 ? strf("the Rayleigh time of ball %lld (%s)", static_cast<long long>(c.ball_id), mats_[c.material].name.c_str())
+                                 : strf("ball %lld, %s against %s", static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
+                                        c.other >= 0 ? mats_[c.other].name.c_str() : "its bond");
+    // past the integrator's stability limit no scene survives: stop before the first step
+    if (dt_ > kStableStepMultiple * c.dt) {
+      dt_dirty_ = true;  // asked again at the next run
+      throw Error(
+          strf("fixed dt = %.4g s is %.3g x the critical step %.4g s (%s), above the stability limit of %g x: the run would diverge. "
+               "Likely fix: dt = \"auto\" (safety x the critical step) or a fixed dt of at most %.4g s",
+               dt_, dt_ / c.dt, c.dt, what.c_str(), kStableStepMultiple, c.dt));
+    }
+    log_line(LogLevel::warn,
+             strf("fixed dt = %.4g s is %.3g x the critical step %.4g s (%s): the run may diverge", dt_, dt_ / c.dt, c.dt, what.c_str()));
   }
 }
 
@@ -426,9 +471,12 @@ void World::integrate_velocities(double dt) {
         },
         kClumpParMin);
   // a row's state is fit to go on: squares of velocity and spin that do not overflow (no NaN or
-  // inf either), a position within kMaxCoordinate (check_state says which)
+  // inf either), a position within kMaxCoordinate, and a speed at which the next step moves the
+  // ball less than max_move of its radius (check_state says which)
+  const double move = static_cast<double>(opt_.max_move), dt2 = dt * dt;
   auto state_ok = [&](std::size_t i) {
-    return std::isfinite(balls_.vel[i].squaredNorm() + balls_.spin[i].squaredNorm()) && balls_.pos[i].cwiseAbs().maxCoeff() <= kMaxCoordinate;
+    const double v2 = balls_.vel[i].squaredNorm(), reach = move * balls_.radius[i];
+    return std::isfinite(v2 + balls_.spin[i].squaredNorm()) && balls_.pos[i].cwiseAbs().maxCoeff() <= kMaxCoordinate && v2 * dt2 <= reach * reach;
   };
   // the first row with a state unfit to go on (as a max of -row, to reuse the reduction)
   const double neg_bad = par_max(n, [&](std::size_t i) -> double {
@@ -473,10 +521,22 @@ void World::check_state() {
           strf("step %lld: ball %lld is beyond %g m from the origin (%s): each coordinate of a position must stay within %g m of it. "
                "Likely fix: walls that hold the balls, or delete the balls that leave the scene",
                static_cast<long long>(step_), id, kMaxCoordinate, state.c_str(), kMaxCoordinate));
+    if (!std::isfinite(v.squaredNorm() + w.squaredNorm()))
+      throw Error(
+          strf("step %lld: ball %lld moves so fast that the square of its velocity or spin overflows (%s). "
+               "Likely fix: a smaller time step (safety), or check the stiffness, density and radius of material '%s'",
+               static_cast<long long>(step_), id, state.c_str(), mat));
+    // faster than max_move radii per step: it could pass through a wall or a ball unseen
+    const double r = balls_.radius[bad], speed = v.norm();
+    const std::string cause = opt_.dt_auto
+                                  ? strf("the time step %.4g s (safety %.3g) is too long for that speed", dt_, opt_.safety)
+                                  : strf("the fixed time step %.4g s is too long for that speed, or above the stable step (w:critical_dt())", dt_);
     throw Error(
-        strf("step %lld: ball %lld moves so fast that the square of its velocity or spin overflows (%s). "
-             "Likely fix: a smaller time step (safety), or check the stiffness, density and radius of material '%s'",
-             static_cast<long long>(step_), id, state.c_str(), mat));
+        strf("step %lld: ball %lld moves at %.4g m/s, %.3g m per step of %.4g s: %.3g of its radius %.4g m (limit max_move = %g), so it "
+             "could pass through a wall or another ball between two steps unseen (%s). Cause: %s, or energy from an unstable contact. "
+             "Likely fix: a smaller time step (dt, safety), slower impacts or softer contacts; raise max_move only for balls in free flight",
+             static_cast<long long>(step_), id, speed, speed * dt_, dt_, speed * dt_ / r, r, static_cast<double>(opt_.max_move), state.c_str(),
+             cause.c_str()));
   }
   if (max_rel_overlap_ > opt_.max_overlap) {
     // find the offending contact (rare path: sequential)

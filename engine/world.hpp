@@ -27,6 +27,15 @@
 
 namespace scree {
 
+/// The default of WorldOptions::max_move. The run stops when an overlap exceeds max_overlap of
+/// the smaller radius, i.e. when a ball's centre comes within (1 - max_overlap) r of a wall (0.5 r
+/// with the default): a band 2 (1 - max_overlap) r wide about the wall. A ball can cross a wall,
+/// or another ball, without that check ever seeing it only by stepping over the whole band in one
+/// step; a ball and a wall that each move less than (1 - max_overlap) r per step cannot. Half a
+/// radius is that bound for the default max_overlap; it is also where a linear contact of the
+/// critical step at safety 0.8 overlaps by 0.62 r at its peak, already past the overlap limit.
+inline constexpr float kDefaultMaxMove = 0.5f;
+
 /// Options of scree.world{...}.
 struct WorldOptions {
   Vec3 gravity{0, 0, -9.81};
@@ -37,8 +46,18 @@ struct WorldOptions {
   double max_overlap = 0.5;     ///< stop when an overlap exceeds this fraction of the smaller radius
   bool dt_auto = true;          ///< dt = safety * critical step
   bool energy = false;          ///< track the dissipated-energy terms from step 0
-  std::uint8_t unused[6] = {};  ///< explicit padding: checkpoints and the state hash read every byte
+  std::uint8_t unused[2] = {};  ///< explicit padding: checkpoints and the state hash read every byte
+  /// Stop when a ball would move more than this fraction of its radius in one step
+  /// (kDefaultMaxMove, which says why). A float in what was padding, so that checkpoints keep
+  /// their layout: a file written before it holds 0 here, read as the default.
+  float max_move = kDefaultMaxMove;
 };
+static_assert(sizeof(WorldOptions) == 72, "WorldOptions is saved byte for byte: its size is part of the checkpoint format");
+
+/// A fixed time step above this multiple of the critical step is refused: velocity Verlet
+/// integrates a spring of angular frequency w = sqrt(k/m) stably only while w dt < 2, and the
+/// critical step is sqrt(m/k) (with the dashpot's and the stiffening's reductions).
+inline constexpr double kStableStepMultiple = 2.0;
 
 /// How far from the origin a ball's centre may be on any axis, m. Beyond it the rounding of a
 /// position (1e-7 m at 1e9 m) spoils contacts between millimetre balls, and squares overflow
@@ -115,7 +134,8 @@ struct CriticalStep {
   std::int32_t other = -1;     ///< the material of the stiffest contact it can make
   bool rotational = false;     ///< limited by the rotational (shear) mode
   double stiffness = 0;        ///< that contact's stiffness, N/m
-  std::int32_t body = -1;      ///< limited by the cables of this body instead
+  std::int32_t body = -1;      ///< limited by the cables of this body instead (or its contacts: body_contact)
+  bool body_contact = false;   ///< limited by the body's own mass against its stiffest ball contact
   std::int64_t bond = -1;      ///< limited by this bond (its stiffness added to the pair's contact)
 };
 
@@ -309,6 +329,8 @@ class World {
   // checkpoints (world_checkpoint.cpp): the concatenation of every system's own save
   void save_state(std::vector<unsigned char>& out) const;
   void load_state(const std::vector<unsigned char>& in, const std::string& what);
+  /// The cross-references of a loaded state, range-checked (throws scree::Error naming the field).
+  void check_loaded(const io::LoadCheck& check) const;
 
   WorldOptions opt_;
   MaterialTable mats_;

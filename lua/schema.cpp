@@ -112,6 +112,9 @@ const std::vector<CallSpec>& calls() {
            {"skin", T::number, false, 0, kI, false, false, "Verlet skin, m (default 0.1 x the mean ball diameter)"},
            {"max_overlap", T::number, false, 0, kI, true, false,
             "stop the run when an overlap exceeds this fraction of the smaller radius (default 0.5)"},
+           {"max_move", T::number, false, 0, 1e6, true, false,
+            "stop the run when a ball moves more than this fraction of its radius in one step (default 0.5: keep it at most 1 - max_overlap, "
+            "or a ball may cross a wall unseen)"},
            {"energy", T::boolean, false, 0, 0, false, false, "track dissipated energy from step 0 (default false: from the first w:energy())"},
        }},
       {"material",

@@ -67,6 +67,7 @@ int l_world(lua_State* L) {
     opt.seed = static_cast<std::uint64_t>(opt_num(L, 1, "seed", static_cast<double>(opt.seed)));
     opt.skin = opt_num(L, 1, "skin", opt.skin);
     opt.max_overlap = opt_num(L, 1, "max_overlap", opt.max_overlap);
+    opt.max_move = static_cast<float>(opt_num(L, 1, "max_move", static_cast<double>(opt.max_move)));
     lua_getfield(L, 1, "energy");
     opt.energy = lua_toboolean(L, -1);
     lua_pop(L, 1);

@@ -18,8 +18,14 @@ using test::make_material;
 using test::make_world;
 
 TEST_CASE("free fall is exact with velocity Verlet", "[physics]") {
-  World w = make_world(1e-3, Vec3(0, 0, -9.81));
-  const auto m = w.add_material(make_material("a", 2650, 1e6, 1e6, 0.5));
+  WorldOptions o;
+  o.gravity = Vec3(0, 0, -9.81);
+  o.dt_auto = false;
+  o.dt = 1e-3;
+  o.max_move = 100;  // 10 m of free fall, at last 1.4 radii per step, with nothing to meet
+  World w(o);
+  // soft enough that dt = 1e-3 s is within the stability limit (2 x the critical 9.4e-4 s)
+  const auto m = w.add_material(make_material("a", 2650, 1e4, 1e4, 0.5));
   BallSpec s;
   s.material = m;
   s.radius = 0.01;
@@ -140,21 +146,26 @@ TEST_CASE("critical step: series stiffness, stiffest partner, rotational mode, d
   REQUIRE(w.critical_step().dt == Approx(std::sqrt(0.4 * m / k) * (std::sqrt(1.25) - 0.5)));
 }
 
-TEST_CASE("a fixed dt above the critical step warns with the ratio", "[physics]") {
+TEST_CASE("a fixed dt above the critical step warns with the ratio; above the stability limit it is refused", "[physics]") {
   std::vector<std::string> lines;
   auto old = set_log_sink([&](LogLevel lv, const std::string& t) {
     if (lv == LogLevel::warn) lines.push_back(t);
   });
-  World w = make_world(1e-3);
+  // critical step sqrt(0.4 m / ks) = 9.42e-5 s: 1.5e-4 s is 1.6 x (warned), 1e-3 s is 10.6 x (refused)
+  World w = make_world(1.5e-4);
   const auto m = w.add_material(make_material("a", 2650, 1e6, 1e6, 0.5));
   BallSpec s;
   s.material = m;
   s.radius = 0.01;
   w.add_ball(s);
   w.step();
+  w.set_dt(1e-3);
+  CHECK_THROWS_WITH(w.step(), Catch::Contains("fixed dt = 0.001 s is 10.6 x the critical step 9.424e-05 s (ball 1, a against a), above the "
+                                              "stability limit of 2 x: the run would diverge"));
+  CHECK(w.step_count() == 1);
   set_log_sink(old);
   REQUIRE(lines.size() == 1);
-  REQUIRE_THAT(lines[0], Catch::Contains("x the critical step"));
+  REQUIRE_THAT(lines[0], Catch::Contains("is 1.59 x the critical step"));
 }
 
 TEST_CASE("runaway overlap stops the run naming the step, the balls and a fix", "[physics]") {
@@ -163,10 +174,10 @@ TEST_CASE("runaway overlap stops the run naming the step, the balls and a fix", 
   BallSpec s;
   s.material = m;
   s.radius = 0.01;
-  s.vel = Vec3(5, 0, 0);
+  s.vel = Vec3(4, 0, 0);  // 0.4 radii per step: within max_move, a peak overlap of 2.6 radii
   w.add_ball(s);
   s.pos = Vec3(0.03, 0, 0);
-  s.vel = Vec3(-5, 0, 0);
+  s.vel = Vec3(-4, 0, 0);
   w.add_ball(s);
   try {
     for (int i = 0; i < 100; ++i) w.step();

@@ -3,11 +3,14 @@
 // so that a regression fails the test instead of stalling the suite.
 #include <catch2/catch.hpp>
 
+#include <hdf5.h>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
 
 #include "engine/core/scheduler.hpp"
+#include "engine/io/h5file.hpp"
 #include "engine/state/materials.hpp"
 #include "host.hpp"
 
@@ -233,4 +236,105 @@ TEST_CASE("a position out of bounds or a mass that overflows is named as such, n
   REQUIRE_THAT(r.out,
                Catch::Contains("script.lua:4: step 1: ball 1 moves so fast that the square of its velocity or spin overflows (pos 1e-50 0 0, vel "
                                "1e+200 0 0"));
+}
+
+// ---------------------------------------------------------------- damaged run files
+
+TEST_CASE("scree render refuses a frame whose data do not match its checksum, naming the frame", "[robustness]") {
+  const fs::path d = scree::test::temp_dir(kTag);
+  Result r = run_script(std::string(kHead) +
+                        "w:ball{ pos = {0, 0, 0}, radius = 0.01, material = m }\n"
+                        "w:ball{ pos = {0.05, 0, 0}, radius = 0.02, material = m, vel = {0, 1, 0} }\n"
+                        "w:frame()\nw:run{ steps = 5 }\nw:frame()\n");
+  REQUIRE(r.code == 0);
+  const std::string file = (d / "out" / "script.h5").string();
+  CHECK_NOTHROW(scree::io::read_frame(file, 1));  // written with its checksum, read back whole
+  {
+    // one value changed on disk, as a bad sector or a careless edit would
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(f >= 0);
+    const hid_t ds = H5Dopen2(f, "/frames/1/radius", H5P_DEFAULT);
+    REQUIRE(ds >= 0);
+    double radius[2] = {0, 0};
+    REQUIRE(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, radius) >= 0);
+    radius[1] = 0.0201;
+    REQUIRE(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, radius) >= 0);
+    H5Dclose(ds);
+    H5Fclose(f);
+  }
+  CHECK_THROWS_WITH(scree::io::read_frame(file, 1), Catch::Contains(file) && Catch::Contains("frame 1 is damaged"));
+  const std::string render = std::string(SCREE_BINARY) + " render " + file + " --size 64x48 --out " + (d / "f.png").string();
+  r = run_cmd(render + " --frame 1");
+  INFO(r.out);
+  CHECK(r.code == 1);
+  CHECK_THAT(r.out, Catch::Contains("frame 1 is damaged: its data do not match the checksum written with them"));
+  r = run_cmd(render + " --frame 0");
+  CHECK(r.code == 0);
+}
+
+// ---------------------------------------------------------------- tunnelling and unstable steps
+
+TEST_CASE("a ball too fast for the time step is stopped before it can pass through a wall", "[robustness]") {
+  // 1000 m/s at a plane: about 17 radii per step of the automatic dt
+  const std::string scene =
+      "local m = w:material{ name = 'rock', density = 2650, kn = 1e5 }\n"  // 2
+      "w:plane{ point = {0, 0, 0}, normal = {0, 0, 1} }\n"                 // 3
+      "w:ball{ pos = {0, 0, 1}, vel = {0, 0, -1000}, radius = 0.01, material = m }\n"
+      "w:run{ steps = 100 }\n";  // 5
+  Result r = run_script("local w = scree.world{}\n" + scene);
+  INFO(r.out);
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: step 1: ball 1 moves at 1000 m/s") && Catch::Contains("(limit max_move = 0.5)") &&
+                          Catch::Contains("could pass through a wall or another ball between two steps unseen") &&
+                          Catch::Contains("Likely fix: a smaller time step"));
+  // under g = 1e12 the same
+  r = run_script(
+      "local w = scree.world{ gravity = {0, 0, -1e12} }\n"
+      "local m = w:material{ name = 'rock', density = 2650, kn = 1e5 }\n"
+      "w:plane{ point = {0, 0, 0}, normal = {0, 0, 1} }\n"
+      "w:ball{ pos = {0, 0, 0.011}, radius = 0.01, material = m }\n"
+      "w:run{ steps = 100 }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:5: step 1: ball 1 moves at"));
+  // a ball in free flight may be allowed to
+  r = run_script(
+      "local w = scree.world{ max_move = 1000, gravity = {0, 0, 0} }\n"
+      "local m = w:material{ name = 'rock', density = 2650, kn = 1e5 }\n"
+      "w:ball{ pos = {0, 0, 1}, vel = {0, 0, -1000}, radius = 0.01, material = m }\n"
+      "w:run{ steps = 10 }\nprint('ran')\n");
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("ran"));
+  r = run_script("local w = scree.world{ max_move = 0 }\n");
+  CHECK_THAT(r.out, Catch::Contains("script.lua:1: world: max_move must be > 0 (got 0)"));
+}
+
+TEST_CASE("a fixed dt above the stability limit stops the run before its first step, one ball or many", "[robustness]") {
+  const std::string head =
+      "local w = scree.world{}\n"
+      "local m = w:material{ name = 'rock', density = 2650, kn = 1e5 }\n"
+      "w:plane{ point = {0, 0, 0}, normal = {0, 0, 1} }\n";
+  // one ball resting on a plane, dt = 10 x critical: it used to fly off to z = 21.8 m and exit 0
+  Result r = run_script(head +
+                        "w:ball{ pos = {0, 0, 0.0099}, radius = 0.01, material = m }\n"  // 4
+                        "w.dt = 10 * w:critical_dt()\n"
+                        "w:run{ steps = 1000 }\n");  // 6
+  INFO(r.out);
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:6: fixed dt = ") && Catch::Contains("is 10 x the critical step") &&
+                          Catch::Contains("above the stability limit of 2 x: the run would diverge") && Catch::Contains("Likely fix: dt = \"auto\""));
+  // a bed of 50 balls at 3 x
+  r = run_script(head +
+                 "w:generate{ region = { min = {0, 0, 0}, max = {0.1, 0.1, 0.1} }, material = m, radius = {0.005, 0.006}, count = 50 }\n"
+                 "w.dt = 3 * w:critical_dt()\n"
+                 "w:run{ steps = 1000 }\n");
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:6: fixed dt = ") && Catch::Contains("is 3 x the critical step"));
+  // below the limit it runs (with the warning it had)
+  r = run_script(head +
+                 "local b = w:ball{ pos = {0, 0, 0.0099}, radius = 0.01, material = m }\n"
+                 "w.dt = 1.5 * w:critical_dt()\n"
+                 "w:run{ steps = 1000 }\nprint('z ' .. b.pos.z)\n");
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("the run may diverge"));
 }

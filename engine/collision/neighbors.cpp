@@ -16,6 +16,18 @@ void CellGrid::build(const std::vector<Vec3>& pos, double min_h) {
   }
   if (n == 0) lo = hi = Vec3::Zero();
   h = std::max(min_h, 1e-12);
+  // a ball at a non-finite position (the step's checks stop the run right after this build)
+  // must not make the extent NaN, which no cell size brings under the cap: one cell holds all
+  if (!(hi - lo).allFinite() || !std::isfinite(h)) {
+    origin = Vec3::Zero();
+    nx = ny = nz = 1;
+    cell_of.assign(n, 0);
+    start.assign(2, 0);
+    start[1] = static_cast<std::int32_t>(n);
+    order.resize(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::int32_t>(i);
+    return;
+  }
   // cap the number of cells at ~2 per ball so a stray ball far away cannot blow up memory
   const double cap = std::max<double>(2.0 * static_cast<double>(n), 64.0);
   for (;;) {

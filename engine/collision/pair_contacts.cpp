@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "engine/core/log.hpp"
 #include "engine/core/parallel.hpp"
 #include "engine/io/checkpoint.hpp"
 
@@ -149,6 +150,29 @@ void PairContacts::load(io::ByteReader& r) {
   r.get_vec(e_damp);
   r.get_vec(e_fric);
   r.get_vec(old_ids);
+  // a half list over the rows of its build (old_ids): partners above their row, reverse rows
+  // that name pairs of the list, per-pair arrays of the list's length
+  const io::LoadCheck check(r.what());
+  const std::size_t np = size(), rows = check.rows("pairs.start", list.start, np);
+  check.size("pairs.old_ids", old_ids, rows);
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::int32_t k = list.start[i]; k < list.start[i + 1]; ++k) {
+      const std::int32_t j = list.other[static_cast<std::size_t>(k)];
+      if (j <= static_cast<std::int32_t>(i) || j >= static_cast<std::int32_t>(rows) ||
+          (k > list.start[i] && j <= list.other[static_cast<std::size_t>(k) - 1]))
+        check.fail(strf("pairs.other[%d]", k), std::to_string(j),
+                   strf("a partner of row %zu is a row from %zu to %zu, ascending", i, i + 1, rows - 1));
+    }
+  if (!list.rstart.empty() || rows > 0) check.size("pairs.rstart", list.rstart, rows + 1);
+  check.rows("pairs.rstart", list.rstart, list.rpair.size());
+  check.indices("pairs.rpair", list.rpair, 0, static_cast<long long>(np));
+  check.size("pairs.hist", hist, np);
+  check.size("pairs.touch", touch, np);
+  check.size_or_empty("pairs.aux", aux, np);
+  check.size_or_empty("pairs.e_strain", e_strain, np);
+  check.size_or_empty("pairs.e_damp", e_damp, np);
+  check.size_or_empty("pairs.e_fric", e_fric, np);
+  if (split > rows) check.fail("pairs.split", std::to_string(split), strf("it must be from 0 to %zu", rows));
   // scratch the force loop writes before it reads, sized for the list
   pf.resize(size());
   ptj.resize(size());

@@ -1,6 +1,9 @@
 #include "engine/dynamics/bodies.hpp"
 
+#include <string>
+
 #include "engine/core/error.hpp"
+#include "engine/core/log.hpp"
 #include "engine/io/checkpoint.hpp"
 
 namespace scree {
@@ -53,7 +56,32 @@ void BodyStore::save(io::ByteWriter& w) const {
   w.put(cable_strain);
 }
 
+namespace {
+
+// a mesh's topology refers to its own vertices, edges and triangles only: checked before the
+// triangle grid (and anything else) reads it
+void check_mesh(const io::LoadCheck& check, const std::string& at, const TriMesh& t) {
+  const auto nv = static_cast<long long>(t.verts.size()), nt = static_cast<long long>(t.tris.size()), ne = static_cast<long long>(t.edges.size());
+  if (nt == 0) check.count(at + ".tris", 0, 1);
+  check.finite_all(at + ".verts", t.verts);
+  for (std::size_t k = 0; k < t.tris.size(); ++k)
+    for (int c = 0; c < 3; ++c) check.index(strf("%s.tris[%zu][%d]", at.c_str(), k, c), t.tris[k][static_cast<std::size_t>(c)], 0, nv);
+  check.size(at + ".normals", t.normals, t.tris.size());
+  check.finite_all(at + ".normals", t.normals);
+  for (std::size_t k = 0; k < t.edges.size(); ++k)
+    for (int c = 0; c < 2; ++c) check.index(strf("%s.edges[%zu][%d]", at.c_str(), k, c), t.edges[k][static_cast<std::size_t>(c)], 0, nv);
+  check.size(at + ".tri_edges", t.tri_edges, t.tris.size());
+  for (std::size_t k = 0; k < t.tri_edges.size(); ++k)
+    for (int c = 0; c < 3; ++c) check.index(strf("%s.tri_edges[%zu][%d]", at.c_str(), k, c), t.tri_edges[k][static_cast<std::size_t>(c)], 0, ne);
+  check.size(at + ".edge_tris", t.edge_tris, t.edges.size());
+  if (!t.lo.allFinite() || !t.hi.allFinite() || !(t.lo.array() <= t.hi.array()).all())
+    check.fail(at + ".bounds", strf("(%g, %g, %g) to (%g, %g, %g)", t.lo.x(), t.lo.y(), t.lo.z(), t.hi.x(), t.hi.y(), t.hi.z()), "a finite box");
+}
+
+}  // namespace
+
 void BodyStore::load(io::ByteReader& r, const std::string& what) {
+  const io::LoadCheck check(what);
   const auto nmesh = r.get<std::uint64_t>();
   for (std::uint64_t k = 0; k < nmesh; ++k) {
     MeshWall m;
@@ -68,6 +96,7 @@ void BodyStore::load(io::ByteReader& r, const std::string& what) {
     t->lo = r.get<Vec3>();
     t->hi = r.get<Vec3>();
     for (std::size_t* v : {&t->dropped_degenerate, &t->open_edges, &t->nonmanifold_edges, &t->inconsistent_edges}) *v = r.get<std::uint64_t>();
+    check_mesh(check, strf("meshes[%llu]", static_cast<unsigned long long>(k)), *t);
     m.mesh = t;
     m.grid = std::make_shared<const TriangleGrid>(*t);
     m.material = r.get<std::int32_t>();
@@ -78,6 +107,12 @@ void BodyStore::load(io::ByteReader& r, const std::string& what) {
     m.rot = r.get<Mat3>();
     m.rot0 = r.get<Mat3>();
     m.reach = r.get<double>();
+    const std::string at = strf("meshes[%llu]", static_cast<unsigned long long>(k));
+    for (const auto& [name, v] :
+         {std::pair{".pivot_local", &m.pivot_local}, {".pivot", &m.pivot}, {".vel", &m.vel}, {".spin", &m.spin}, {".pivot0", &m.pivot0}})
+      if (!v->allFinite()) check.not_finite(at + name, v->x(), v->y(), v->z());
+    if (!m.rot.allFinite() || !m.rot0.allFinite()) check.fail(at + ".rot", "a matrix with a non-finite entry", "a rotation");
+    check.finite(at + ".reach", m.reach, 0);
     meshes.push_back(std::move(m));
   }
   const auto nb = r.get<std::uint64_t>();
@@ -89,6 +124,7 @@ void BodyStore::load(io::ByteReader& r, const std::string& what) {
     b.id = r.get<std::int64_t>();
     b.contact_force = r.get<Vec3>();
     b.contact_torque = r.get<Vec3>();
+    if (const std::string bad = b.rb.check(); !bad.empty()) check.refuse(strf("bodies[%llu]", static_cast<unsigned long long>(k)), bad);
     bodies.push_back(std::move(b));
   }
   r.get_vec(cables);
@@ -101,7 +137,7 @@ void BodyStore::load(io::ByteReader& r, const std::string& what) {
     q.count = r.get<std::uint64_t>();
     q.mass = r.get<double>();
     q.ball_volume = r.get<double>();
-    if (q.mesh < 0 || static_cast<std::size_t>(q.mesh) >= meshes.size()) throw Error(what + ": a measure names a missing mesh");
+    check.index(strf("measures[%llu].mesh", static_cast<unsigned long long>(k)), q.mesh, 0, static_cast<long long>(meshes.size()));
     q.inside = std::make_shared<const InsideTest>(*meshes[static_cast<std::size_t>(q.mesh)].mesh);
     measures.push_back(std::move(q));
   }

@@ -1,5 +1,9 @@
 #include "engine/dynamics/clump_store.hpp"
 
+#include <cmath>
+#include <string>
+
+#include "engine/core/log.hpp"
 #include "engine/io/checkpoint.hpp"
 
 namespace scree {
@@ -53,6 +57,28 @@ void ClumpStore::load(io::ByteReader& r) {
     c.id = r.get<std::int64_t>();
     c.unbalanced = r.get<Vec3>();
     clumps.push_back(std::move(c));
+  }
+  // templates of real spheres; each clump of a template that exists, one offset per member
+  // (its member slots are checked against the balls by the World)
+  const io::LoadCheck check(r.what());
+  for (std::size_t k = 0; k < templates.size(); ++k) {
+    const ClumpTemplate& t = templates[k];
+    if (t.spheres.empty()) check.count(strf("clump_templates[%zu].spheres", k), 0, 1);
+    for (std::size_t s = 0; s < t.spheres.size(); ++s) {
+      const auto& sp = t.spheres[s];
+      if (!std::isfinite(sp[0]) || !std::isfinite(sp[1]) || !std::isfinite(sp[2]) || !(sp[3] > 0) || !std::isfinite(sp[3]))
+        check.fail(strf("clump_templates[%zu].spheres[%zu]", k, s), strf("{%g, %g, %g, %g}", sp[0], sp[1], sp[2], sp[3]),
+                   "a sphere has a finite centre and a finite radius > 0");
+    }
+  }
+  for (std::size_t k = 0; k < clumps.size(); ++k) {
+    const Clump& c = clumps[k];
+    const std::string at = strf("clumps[%zu]", k);
+    if (!c.alive()) continue;
+    check.index(at + ".tmpl", c.tmpl, 0, static_cast<long long>(templates.size()));
+    check.size(at + ".local", c.local, c.slots.size());
+    check.finite_all(at + ".local", c.local);
+    if (const std::string bad = c.rb.check(); !bad.empty()) check.refuse(at, bad);
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstring>
+#include <string>
 #include <utility>
 
 #include "engine/core/error.hpp"
@@ -121,6 +123,26 @@ void RigidBody::second_half(double dt, const Vec3& gravity) {
   const Vec3 m_body = q_.conjugate() * torque_;
   omega_ += h * euler_rhs(omega_, m_body);
   lock_velocities();
+}
+
+}  // namespace scree
+
+namespace scree {
+
+std::string RigidBody::check() const {
+  // the lock flags are bools read byte for byte: anything but 0 or 1 is not a bool
+  unsigned char flags[sizeof(Locks)];
+  std::memcpy(flags, &locks_, sizeof flags);
+  for (std::size_t k = 0; k < sizeof flags; ++k)
+    if (flags[k] > 1) return strf("locks byte %zu = %u is out of range: a flag is 0 or 1", k, flags[k]);
+  if (!(mass_ > 0) || !std::isfinite(mass_)) return strf("mass = %g is out of range: it must be finite and > 0", mass_);
+  if (!(moments_.minCoeff() > 0) || !moments_.allFinite())
+    return strf("moments = (%g, %g, %g) is out of range: each must be finite and > 0", moments_.x(), moments_.y(), moments_.z());
+  if (!(std::abs(q_.norm() - 1) < 1e-3) || !(std::abs(axes_.norm() - 1) < 1e-3))
+    return strf("orientation |q| = %g, axes |q| = %g is out of range: both must be unit quaternions", q_.norm(), axes_.norm());
+  for (const auto& [name, v] : {std::pair{"pos", &pos_}, {"vel", &vel_}, {"spin", &omega_}, {"force", &force_}, {"torque", &torque_}})
+    if (!v->allFinite()) return strf("%s = (%g, %g, %g) is out of range: every component must be finite", name, v->x(), v->y(), v->z());
+  return "";
 }
 
 }  // namespace scree

@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <random>
+#include <string>
 
 #include "engine/core/types.hpp"
 
@@ -76,6 +77,10 @@ class RigidBody {
   void set_orientation(const Quat& frame);
   void set_locks(const Locks& l);
   const Locks& locks() const { return locks_; }
+  /// What is wrong with a body read back byte for byte (a lock byte other than 0 or 1, a mass or
+  /// moment not finite and > 0, a non-unit orientation, a non-finite state) as "FIELD = VALUE is
+  /// out of range: RULE", or empty.
+  std::string check() const;
 
   /// Forces and torques (world frame, torque about the centre of mass) for the current pose.
   void clear_loads() {

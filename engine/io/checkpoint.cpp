@@ -3,7 +3,9 @@
 #include <hdf5.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "engine/core/log.hpp"
@@ -121,9 +123,104 @@ std::string scene_differences(const SceneTags& file, const SceneTags& expected) 
   return out;
 }
 
+void LoadCheck::fail(const std::string& field, const std::string& value, const std::string& rule) const {
+  throw Error(what_ + ": " + field + " = " + value + " is out of range: " + rule + " (the file is damaged or was not written by Scree)");
+}
+
+void LoadCheck::refuse(const std::string& field, const std::string& text) const {
+  throw Error(what_ + ": " + field + "." + text + " (the file is damaged or was not written by Scree)");
+}
+
+void LoadCheck::index(const std::string& field, long long v, long long lo, long long hi) const {
+  if (v >= lo && v < hi) return;
+  fail(field, std::to_string(v),
+       hi > lo ? strf("it must be from %lld to %lld", lo, hi - 1) : strf("there is nothing for it to refer to (%lld entries)", hi < 0 ? 0 : hi));
+}
+
+void LoadCheck::count(const std::string& field, std::size_t got, std::size_t want) const {
+  if (got != want) fail(field + " entries", std::to_string(got), strf("there must be %zu", want));
+}
+
+void LoadCheck::flag(const std::string& field, const void* byte) const {
+  unsigned char b = 0;
+  std::memcpy(&b, byte, 1);
+  if (b > 1) fail(field, std::to_string(b), "a flag is 0 or 1");
+}
+
+void LoadCheck::finite(const std::string& field, double v, double lo) const {
+  if (std::isfinite(v) && v >= lo) return;
+  fail(field, strf("%g", v), lo > -kHuge ? strf("it must be finite and >= %g", lo) : std::string("it must be finite"));
+}
+
+void LoadCheck::not_finite(const std::string& field, double x, double y, double z) const {
+  fail(field, strf("(%g, %g, %g)", x, y, z), "every component must be finite");
+}
+
+std::size_t LoadCheck::rows(const std::string& field, const std::vector<std::int32_t>& start, std::size_t entries) const {
+  if (start.empty()) {
+    if (entries != 0) fail(field + " entries", "0", strf("its rows must cover the %zu entries", entries));
+    return 0;
+  }
+  if (start[0] != 0) fail(field + "[0]", std::to_string(start[0]), "the first row starts at 0");
+  for (std::size_t i = 1; i < start.size(); ++i)
+    if (start[i] < start[i - 1])
+      fail(strf("%s[%zu]", field.c_str(), i), std::to_string(start[i]), strf("a row cannot start before the one above (%d)", start[i - 1]));
+  if (static_cast<std::size_t>(start.back()) != entries)
+    fail(strf("%s[%zu]", field.c_str(), start.size() - 1), std::to_string(start.back()), strf("the last row must end at the %zu entries", entries));
+  return start.size() - 1;
+}
+
+namespace {
+
+// What an existing file is, for a checkpoint about to be written over it: "" for a Scree
+// checkpoint (which may be replaced), else what it is, for the refusal.
+std::string not_a_checkpoint(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return "it is a directory or another thing that is not a file";
+  if (H5Fis_hdf5(path.c_str()) <= 0) return "it is not an HDF5 file";
+  H f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (f.id < 0) return "it is an HDF5 file that cannot be opened (a run file still being written?)";
+  if (H5Lexists(f.id, "checkpoint", H5P_DEFAULT) > 0) {
+    H g{H5Gopen2(f.id, "checkpoint", H5P_DEFAULT), H5Gclose};
+    if (g.id >= 0 && read_str(g.id, "format") == "scree-checkpoint") return "";
+  }
+  if (H5Lexists(f.id, "frames", H5P_DEFAULT) > 0 && H5Lexists(f.id, "series", H5P_DEFAULT) > 0)
+    return "it is a Scree run file (series and frames), not a checkpoint";
+  return "it is an HDF5 file without a Scree checkpoint in it";
+}
+
+// A temporary file left by a checkpoint that was killed while writing: empty or HDF5. Removed
+// (and said so); anything else of that name is someone else's file and stops the write.
+void clear_stray_tmp(const std::string& path, const std::string& tmp) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(tmp, ec)) return;
+  const bool ours = fs::is_regular_file(tmp, ec) && (fs::file_size(tmp, ec) == 0 || H5Fis_hdf5(tmp.c_str()) > 0);
+  if (!ours)
+    throw Error("checkpoint '" + path + "': '" + tmp +
+                "' is in the way and is not a checkpoint's temporary file (not empty, not HDF5): remove it or choose another name");
+  if (!fs::remove(tmp, ec) || ec)
+    throw Error("checkpoint '" + path + "': cannot remove the stray '" + tmp + "' of an earlier checkpoint: " + ec.message());
+  log_line(LogLevel::warn, "checkpoint '" + path + "': removed '" + tmp + "', left by a checkpoint that did not finish (a killed run)");
+}
+
+}  // namespace
+
 void write_checkpoint(const std::string& path, const std::vector<unsigned char>& state, long long step, double time, const SceneTags& scene) {
   const std::string tmp = path + ".tmp";
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  // never over a file that is not a checkpoint: a run file, a script, someone's data
+  {
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec)) {
+      const std::string why = not_a_checkpoint(path);
+      if (!why.empty())
+        throw Error("checkpoint '" + path + "': a file of that name exists and " + why +
+                    ", so it is not overwritten: choose another name or remove it");
+    }
+  }
+  clear_stray_tmp(path, tmp);
   try {
     H f{H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose};
     if (f.id < 0) throw Error("cannot create the file (does its folder exist and is it writable?)");
@@ -164,7 +261,11 @@ auto with_checkpoint_group(const std::string& path, Fn fn) {
   if (H5Fis_hdf5(path.c_str()) <= 0) throw Error(what + ": not a readable HDF5 file (truncated or not a checkpoint)");
   H f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (f.id < 0) throw Error(what + ": cannot open (truncated or not a checkpoint)");
-  if (H5Lexists(f.id, "checkpoint", H5P_DEFAULT) <= 0) throw Error(what + ": an HDF5 file, but not a Scree checkpoint (no /checkpoint)");
+  if (H5Lexists(f.id, "checkpoint", H5P_DEFAULT) <= 0) {
+    if (H5Lexists(f.id, "frames", H5P_DEFAULT) > 0 && H5Lexists(f.id, "series", H5P_DEFAULT) > 0)
+      throw Error(what + ": a Scree run file (series and frames), not a checkpoint: restore a file written by w:checkpoint");
+    throw Error(what + ": an HDF5 file, but not a Scree checkpoint (no /checkpoint)");
+  }
   H g{H5Gopen2(f.id, "checkpoint", H5P_DEFAULT), H5Gclose};
   return fn(g.id, what);
 }

@@ -91,6 +91,8 @@ class ByteReader {
     return std::nullopt;
   }
   bool done() const { return pos_ == buf_.size(); }
+  /// What the stream is, for messages ("checkpoint 'FILE'").
+  const std::string& what() const { return what_; }
 
  private:
   void need(std::size_t n) const {
@@ -100,6 +102,59 @@ class ByteReader {
   const std::vector<unsigned char>& buf_;
   std::string what_;
   std::size_t pos_ = 0;
+};
+
+/// The range checks of a loaded state: every index, count and flag is checked before anything
+/// uses it, so that a damaged or forged file (whose checksum was made to match) is refused naming
+/// the field and its value instead of being restored. Each check throws scree::Error
+/// "WHAT: FIELD = VALUE is out of range: RULE (the file is damaged or was not written by Scree)".
+class LoadCheck {
+ public:
+  explicit LoadCheck(std::string what) : what_(std::move(what)) {}
+  const std::string& what() const { return what_; }
+  /// Refuse `field` = `value`, which breaks `rule`.
+  [[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& rule) const;
+  /// Refuse `field`, where `text` says "PART = VALUE is out of range: RULE" (field.PART is named).
+  [[noreturn]] void refuse(const std::string& field, const std::string& text) const;
+  /// lo <= v < hi.
+  void index(const std::string& field, long long v, long long lo, long long hi) const;
+  /// lo <= v[k] < hi for every k (named field[k]).
+  template <class T>
+  void indices(const std::string& field, const std::vector<T>& v, long long lo, long long hi) const {
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!(static_cast<long long>(v[k]) >= lo && static_cast<long long>(v[k]) < hi)) index(field + "[" + std::to_string(k) + "]", v[k], lo, hi);
+  }
+  /// v.size() == n.
+  template <class V>
+  void size(const std::string& field, const V& v, std::size_t n) const {
+    if (v.size() != n) count(field, v.size(), n);
+  }
+  /// v.size() == n, or v is empty (an array kept only while a feature is on).
+  template <class V>
+  void size_or_empty(const std::string& field, const V& v, std::size_t n) const {
+    if (!v.empty() && v.size() != n) count(field, v.size(), n);
+  }
+  /// A count that must equal `want`.
+  void count(const std::string& field, std::size_t got, std::size_t want) const;
+  /// A flag byte, 0 or 1 (a bool read byte for byte).
+  void flag(const std::string& field, const void* byte) const;
+  /// A finite number (lo <= v when lo is given).
+  void finite(const std::string& field, double v, double lo = -kHuge) const;
+  /// Every component of each vector finite.
+  template <class V>
+  void finite_all(const std::string& field, const std::vector<V>& v) const {
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!v[k].allFinite()) not_finite(field + "[" + std::to_string(k) + "]", v[k][0], v[k][1], v[k][2]);
+  }
+  /// Refuse a vector with a non-finite component.
+  [[noreturn]] void not_finite(const std::string& field, double x, double y, double z) const;
+  /// Compressed rows: `start` empty (no rows) or rows + 1 non-decreasing offsets from 0 to
+  /// `entries`; returns the number of rows.
+  std::size_t rows(const std::string& field, const std::vector<std::int32_t>& start, std::size_t entries) const;
+
+ private:
+  static constexpr double kHuge = 1.7976931348623157e308;
+  std::string what_;
 };
 
 /// What a script says a checkpoint holds ("bed" = "parabolic", "size" = "small", ...): stored

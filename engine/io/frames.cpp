@@ -1,7 +1,9 @@
 #include "engine/io/frames.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -14,18 +16,33 @@ namespace scree::io {
 
 namespace {
 
+// the frame's datasets by name, each with the bytes it stores (little-endian float64 or int64:
+// this host's own order, checked below), for the frame's checksum
+using FrameBytes = std::vector<std::pair<std::string, std::vector<unsigned char>>>;
+static_assert(std::endian::native == std::endian::little, "the frame checksum hashes the stored little-endian bytes as they lie in memory");
+
 template <class T>
-void frame_field(H5Run& f, int k, const char* name, const std::vector<T>& v, const char* unit) {
+void keep_bytes(FrameBytes& kept, const char* name, const T* data, std::size_t count) {
+  std::vector<unsigned char> b(count * sizeof(T));
+  if (count > 0) std::memcpy(b.data(), data, b.size());
+  kept.emplace_back(name, std::move(b));
+}
+
+template <class T>
+void frame_field(H5Run& f, int k, const char* name, const std::vector<T>& v, const char* unit, FrameBytes& kept) {
   if constexpr (std::is_same_v<T, Vec3>) {
     std::vector<double> flat(3 * v.size());
     for (std::size_t i = 0; i < v.size(); ++i)
       for (int c = 0; c < 3; ++c) flat[3 * i + static_cast<std::size_t>(c)] = v[i][c];
     f.frame_field(k, name, flat.data(), v.size(), 3, unit);
+    keep_bytes(kept, name, flat.data(), flat.size());
   } else if constexpr (std::is_same_v<T, double>) {
     f.frame_field(k, name, v.data(), v.size(), 1, unit);
+    keep_bytes(kept, name, v.data(), v.size());
   } else {
     std::vector<long long> iv(v.begin(), v.end());
     f.frame_field_i64(k, name, iv.data(), iv.size(), unit);
+    keep_bytes(kept, name, iv.data(), iv.size());
   }
 }
 
@@ -249,8 +266,9 @@ GroupSpec bodies_group(const World& w) {
 int write_frame(H5Run& f, const World& w) {
   const int k = f.frame_begin(w.time(), w.step_count());
   const Balls& b = w.balls();
+  FrameBytes kept;
 #define SCREE_FRAME(name, type, comps, unit, flags, doc) \
-  if ((flags)&kFieldFrame) frame_field(f, k, #name, b.name, unit);
+  if ((flags)&kFieldFrame) frame_field(f, k, #name, b.name, unit, kept);
   SCREE_BALL_FIELDS(SCREE_FRAME)
 #undef SCREE_FRAME
   // the clump each ball belongs to, by the clump's id (-1: a free ball)
@@ -258,6 +276,16 @@ int write_frame(H5Run& f, const World& w) {
   for (std::size_t i = 0; i < b.size(); ++i)
     if (b.owner[i] >= 0) clump[i] = w.clumps()[static_cast<std::size_t>(b.owner[i])].id;
   f.frame_field_i64(k, "clump", clump.data(), clump.size());
+  keep_bytes(kept, "clump", clump.data(), clump.size());
+  // the checksum: CRC-32 over the datasets in name order, each its name then its bytes
+  // (docs/hdf5.md; read_frame, and so `scree render`, refuses a frame that does not match)
+  std::sort(kept.begin(), kept.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::uint32_t crc = 0;
+  for (const auto& [name, bytes] : kept) {
+    crc = crc32(name.data(), name.size(), crc);
+    crc = crc32(bytes.data(), bytes.size(), crc);
+  }
+  f.frame_integer(k, "checksum", static_cast<long long>(crc));
   f.frame_group("walls", k, walls_group(w));
   f.frame_group("bodies", k, bodies_group(w));
   f.flush();

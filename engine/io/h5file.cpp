@@ -15,6 +15,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include "engine/core/error.hpp"
+#include "engine/core/log.hpp"
 #include "engine/io/xdmf.hpp"
 
 namespace scree::io {
@@ -627,7 +629,31 @@ void H5Run::frame_field_i64(int k, const std::string& name, const long long* dat
   impl_->write_field(k, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, data, n, 1, unit);
 }
 
+void H5Run::frame_integer(int k, const std::string& name, long long value) {
+  Hid group = impl_->open_frame(k);
+  if (!write_scalar_attribute(group.get(), name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &value))
+    impl_->fail("write attribute " + name + " of /frames/" + std::to_string(k));
+  impl_->sync();
+}
+
 int H5Run::frames() const { return impl_->frames; }
+
+std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc) {
+  // the reflected polynomial 0xEDB88320, one table of 256 entries (zlib's result, bit for bit)
+  static const auto table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int b = 0; b < 8; ++b) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  const auto* p = static_cast<const unsigned char*>(data);
+  crc = ~crc;
+  for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ p[i]) & 0xFFu] ^ (crc >> 8);
+  return ~crc;
+}
 
 int H5Run::find_series(const std::string& name) const {
   auto it = impl_->series_ids.find(name);
@@ -708,6 +734,13 @@ FrameData read_frame(const std::string& path, int k) {
     Hid a(H5Aopen(g.get(), "step", H5P_DEFAULT), H5Aclose);
     H5Aread(a.get(), H5T_NATIVE_LLONG, &out.step);
   }
+  // the checksum write_frame left (absent in frames written otherwise: those are not verified)
+  long long stored = -1;
+  if (H5Aexists(g.get(), "checksum") > 0) {
+    Hid a(H5Aopen(g.get(), "checksum", H5P_DEFAULT), H5Aclose);
+    if (H5Aread(a.get(), H5T_NATIVE_LLONG, &stored) < 0) stored = -2;
+  }
+  std::vector<std::pair<std::string, std::vector<unsigned char>>> stored_bytes;  // for the checksum, by name below
   std::vector<std::string> names;
   H5Literate(g.get(), H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, collect_name, &names);
   for (const std::string& field : names) {
@@ -720,9 +753,32 @@ FrameData read_frame(const std::string& path, int k) {
     std::vector<double> v(static_cast<std::size_t>(dims[0] * (rank == 2 ? dims[1] : 1)));
     if (!v.empty() && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       throw Error("cannot read field '" + field + "' of frame " + std::to_string(k) + " in '" + path + "'");
+    if (stored != -1 && !v.empty()) {
+      // the stored bytes, little-endian float64 or int64 as written, after the field's name
+      Hid type(H5Dget_type(d.get()), H5Tclose);
+      const bool integer = H5Tget_class(type.get()) == H5T_INTEGER;
+      std::vector<unsigned char> raw(v.size() * 8);
+      if (H5Dread(d.get(), integer ? H5T_STD_I64LE : H5T_IEEE_F64LE, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()) < 0)
+        throw Error("cannot read field '" + field + "' of frame " + std::to_string(k) + " in '" + path + "'");
+      stored_bytes.emplace_back(field, std::move(raw));
+    } else if (stored != -1) {
+      stored_bytes.emplace_back(field, std::vector<unsigned char>());
+    }
     out.n = static_cast<std::size_t>(dims[0]);
     out.fields.emplace_back(field, std::move(v));
   }
+  // the datasets in name order (byte order), each its name then its bytes (write_frame's recipe)
+  std::sort(stored_bytes.begin(), stored_bytes.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::uint32_t crc = 0;
+  for (const auto& [field, bytes] : stored_bytes) {
+    crc = crc32(field.data(), field.size(), crc);
+    crc = crc32(bytes.data(), bytes.size(), crc);
+  }
+  if (stored != -1 && static_cast<long long>(crc) != stored)
+    throw Error(
+        strf("'%s': frame %d is damaged: its data do not match the checksum written with them (stored %lld, computed %lu), so it is "
+             "not drawn; the other frames may still be whole",
+             path.c_str(), k, stored, static_cast<unsigned long>(crc)));
   return out;
 }
 

@@ -3,6 +3,7 @@
 // /walls and /bodies of each frame, and the XDMF sidecar that lets ParaView open it.
 // Schema and crash behaviour: docs/hdf5.md.
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -22,9 +23,12 @@ struct FrameData {
     return nullptr;
   }
 };
+/// CRC-32 of `n` bytes, continuing from `crc` (zlib's crc32: the same polynomial, start and result).
+std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc = 0);
 /// Number of frames in a run file; throws naming the file if it cannot be read.
 int count_frames(const std::string& path);
-/// Frame k of a run file, every field as float64; throws naming the file and the frames it holds.
+/// Frame k of a run file, every field as float64; throws naming the file and the frames it holds,
+/// or naming the frame when its data do not match its checksum attribute (docs/hdf5.md).
 FrameData read_frame(const std::string& path, int k);
 /// A string attribute of /meta ("" if absent).
 std::string read_meta_string(const std::string& path, const std::string& name);
@@ -127,6 +131,8 @@ class H5Run {
   /// Writes int64 field `name` of frame k, shape (n), with "unit" attribute `unit`
   /// (empty for labels such as ids). Flushed at once.
   void frame_field_i64(int k, const std::string& name, const long long* data, std::size_t n, const std::string& unit = "");
+  /// Sets int64 attribute `name` on /frames/<k> (write_frame's checksum). Flushed at once.
+  void frame_integer(int k, const std::string& name, long long value);
   /// Number of frames begun so far.
   int frames() const;
   /// Writes group /<root>/<k> (root "walls" or "bodies"; spec.name is ignored) for frame k with

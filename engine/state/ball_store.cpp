@@ -1,6 +1,8 @@
 #include "engine/state/ball_store.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
@@ -100,6 +102,45 @@ void BallStore::load(io::ByteReader& r) {
   r.get_vec(free_slots_);
   r.get_vec(pending_delete_);
   next_id_ = r.get<std::int64_t>();
+  // every row the same length; the slot map and its row map inverse to each other
+  const io::LoadCheck check(r.what());
+  const std::size_t n = size(), slots = row_of_slot_.size();
+#define SCREE_CHECK_FIELD(name, type, comps, unit, flags, doc) check.size("balls." #name, name, n);
+  SCREE_BALL_FIELDS(SCREE_CHECK_FIELD)
+#undef SCREE_CHECK_FIELD
+  check.size("balls.gen_of_slot", gen_of_slot_, slots);
+  check.size("balls.deleted_id", deleted_id_, slots);
+  check.size("balls.deleted_step", deleted_step_, slots);
+  check.indices("balls.slot", slot, 0, static_cast<long long>(slots));
+  check.indices("balls.row_of_slot", row_of_slot_, -1, static_cast<long long>(n));
+  for (std::size_t i = 0; i < n; ++i)
+    if (row_of_slot_[static_cast<std::size_t>(slot[i])] != static_cast<std::int32_t>(i))
+      check.fail(strf("balls.row_of_slot[%d]", slot[i]), std::to_string(row_of_slot_[static_cast<std::size_t>(slot[i])]),
+                 strf("ball row %zu holds that slot", i));
+  for (std::size_t s = 0; s < slots; ++s)
+    if (row_of_slot_[s] >= 0 && slot[static_cast<std::size_t>(row_of_slot_[s])] != static_cast<std::int32_t>(s))
+      check.fail(strf("balls.row_of_slot[%zu]", s), std::to_string(row_of_slot_[s]), "that row holds another slot");
+  check.indices("balls.free_slots", free_slots_, 0, static_cast<long long>(slots));
+  for (std::size_t k = 0; k < free_slots_.size(); ++k)
+    if (row_of_slot_[static_cast<std::size_t>(free_slots_[k])] >= 0)
+      check.fail(strf("balls.free_slots[%zu]", k), std::to_string(free_slots_[k]), "a free slot holds no ball");
+  check.indices("balls.pending_delete", pending_delete_, 0, static_cast<long long>(slots));
+  // the numbers the step reads before any check of its own
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string row = strf("[%zu]", i);
+    if (!(radius[i] > 0) || !std::isfinite(radius[i])) check.fail("balls.radius" + row, strf("%g", radius[i]), "a radius is finite and > 0");
+    check.finite("balls.mass" + row, mass[i], 0);
+    check.finite("balls.inv_mass" + row, inv_mass[i], 0);
+    check.finite("balls.inv_inertia" + row, inv_inertia[i], 0);
+    if (!(id[i] > 0 && id[i] < next_id_))
+      check.fail("balls.id" + row, std::to_string(id[i]), strf("an id is from 1 to %lld", static_cast<long long>(next_id_ - 1)));
+  }
+  check.finite_all("balls.pos", pos);
+  check.finite_all("balls.pos0", pos0);
+  check.finite_all("balls.vel", vel);
+  check.finite_all("balls.spin", spin);
+  check.finite_all("balls.force", force);
+  check.finite_all("balls.torque", torque);
 }
 
 }  // namespace scree

@@ -21,6 +21,10 @@ void MeshContacts::load(io::ByteReader& r) {
   r.get_vec(rows);
   r.get_vec(contacts);
   strain = r.get<double>();
+  // the candidate rows and their contacts' rows are checked against the balls by the World
+  const io::LoadCheck check(r.what());
+  const std::size_t rows_n = check.rows("mesh_contacts.start", start, cand.size());
+  check.indices("mesh_contacts.rows", rows, 0, static_cast<long long>(rows_n));
 }
 
 }  // namespace scree

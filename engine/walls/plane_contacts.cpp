@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/core/log.hpp"
 #include "engine/core/parallel.hpp"
 #include "engine/io/checkpoint.hpp"
 
@@ -138,6 +139,33 @@ void PlaneContacts::load(io::ByteReader& r) {
   r.get_vec(e_damp);
   r.get_vec(e_fric);
   r.get_vec(e_bound);
+  // each row's candidates name planes that exist, ascending; per-contact arrays of their length
+  const io::LoadCheck check(r.what());
+  const std::size_t nc = plane.size(), nrows = check.rows("plane_contacts.start", start, nc);
+  for (std::size_t i = 0; i < nrows; ++i)
+    for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
+      const std::int32_t w = plane[static_cast<std::size_t>(k)];
+      if (w < 0 || static_cast<std::size_t>(w) >= planes.size() || (k > start[i] && w <= plane[static_cast<std::size_t>(k) - 1]))
+        check.fail(strf("plane_contacts.plane[%d]", k), std::to_string(w),
+                   strf("a plane from 0 to %lld, ascending within row %zu", static_cast<long long>(planes.size()) - 1, i));
+    }
+  check.size("plane_contacts.hist", hist, nc);
+  check.size("plane_contacts.touch", touch, nc);
+  check.size("plane_contacts.f", f, nc);
+  check.size_or_empty("plane_contacts.aux", aux, nc);
+  check.size_or_empty("plane_contacts.e_strain", e_strain, nc);
+  check.size_or_empty("plane_contacts.e_damp", e_damp, nc);
+  check.size_or_empty("plane_contacts.e_fric", e_fric, nc);
+  check.size_or_empty("plane_contacts.e_bound", e_bound, nc);
+  for (std::size_t w = 0; w < planes.size(); ++w) {
+    const Plane& p = planes[w];
+    const std::string at = strf("planes[%zu]", w);
+    for (const auto& [name, v] :
+         {std::pair{".point", &p.point}, {".normal", &p.normal}, {".vel", &p.vel}, {".point0", &p.point0}, {".force", &p.force}})
+      if (!v->allFinite()) check.not_finite(at + name, v->x(), v->y(), v->z());
+    if (!(std::abs(p.normal.norm() - 1) < 1e-6))
+      check.fail(at + ".normal", strf("(%g, %g, %g)", p.normal.x(), p.normal.y(), p.normal.z()), "a unit vector");
+  }
   list_rows();
 }
 
