@@ -7,7 +7,7 @@ target_compile_definitions(scree_tests PRIVATE
   SCREE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCREE_BINARY="$<TARGET_FILE:scree>")
 
 # one ctest entry per Catch2 tag, labelled the same, so `ctest -L physics` works
-foreach(tag core physics io lua repl determinism scenario bodies geometry render bonds dragline rig robustness)
+foreach(tag core physics io lua repl determinism scenario bodies geometry render bonds dragline rig robustness extremes)
   add_test(NAME ${tag} COMMAND scree_tests "[${tag}]" --order decl)
   set_tests_properties(${tag} PROPERTIES LABELS ${tag} ENVIRONMENT "OMP_NUM_THREADS=2"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
