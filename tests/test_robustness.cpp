@@ -338,3 +338,16 @@ TEST_CASE("a fixed dt above the stability limit stops the run before its first s
   CHECK(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("the run may diverge"));
 }
+
+TEST_CASE("w:checkpoint onto the run file's own name is refused and the run file keeps its frames", "[robustness]") {
+  const fs::path d = scree::test::temp_dir(kTag);
+  Result r = run_script(std::string(kHead) +
+                        "w:ball{ pos = {0, 0, 0}, radius = 0.01, material = m }\n"
+                        "w:frame()\n"
+                        "w:checkpoint('script.h5')\n");  // 5: the output folder's script.h5 is this run's file
+  INFO(r.out);
+  REQUIRE(r.code == 1);
+  REQUIRE_THAT(r.out, Catch::Contains("script.lua:5:") && Catch::Contains("script.h5") && Catch::Contains("so it is not overwritten"));
+  CHECK(scree::io::count_frames((d / "out" / "script.h5").string()) == 1);
+  CHECK_NOTHROW(scree::io::read_frame((d / "out" / "script.h5").string(), 0));
+}
