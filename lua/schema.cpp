@@ -465,7 +465,8 @@ const std::vector<CallSpec>& calls() {
        {}},
       {"critical_dt",
        "w:critical_dt() -> dt, info",
-       "Critical step without the safety factor; info = { ball = id, material, other, mode = \"normal\"|\"shear\", stiffness }.",
+       "Critical step without the safety factor; info = { ball = id, material, other, mode = \"normal\"|\"shear\"|\"body\", stiffness, "
+       "bond, body } (bond and body when one of them limits it).",
        {}},
       {"delete",
        "w:delete(ball | group | clump)",

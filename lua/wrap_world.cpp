@@ -292,6 +292,14 @@ int w_critical_dt(lua_State* L) {
     lua_pushinteger(L, static_cast<lua_Integer>(c.bond));
     lua_setfield(L, -2, "bond");
   }
+  if (c.body >= 0) {  // a body's cables, or its own mass against its ball contacts (mode "body")
+    lua_pushinteger(L, c.body + 1);
+    lua_setfield(L, -2, "body");
+    if (c.body_contact) {
+      lua_pushstring(L, "body");
+      lua_setfield(L, -2, "mode");
+    }
+  }
   return 2;
 }
 
