@@ -79,6 +79,7 @@ int l_world(lua_State* L) {
     opt.seed = static_cast<std::uint64_t>(opt_num(L, 1, "seed", static_cast<double>(opt.seed)));
     opt.skin = opt_num(L, 1, "skin", opt.skin);
     opt.max_overlap = opt_num(L, 1, "max_overlap", opt.max_overlap);
+    opt.max_move = static_cast<float>(opt_num(L, 1, "max_move", static_cast<double>(opt.max_move)));
     lua_getfield(L, 1, "energy");
     opt.energy = lua_toboolean(L, -1);
     lua_pop(L, 1);
@@ -313,6 +314,14 @@ int w_critical_dt(lua_State* L) {
   if (c.bond >= 0) {
     lua_pushinteger(L, static_cast<lua_Integer>(c.bond));
     lua_setfield(L, -2, "bond");
+  }
+  if (c.body >= 0) {  // a body's cables, or its own mass against its ball contacts (mode "body")
+    lua_pushinteger(L, c.body + 1);
+    lua_setfield(L, -2, "body");
+    if (c.body_contact) {
+      lua_pushstring(L, "body");
+      lua_setfield(L, -2, "mode");
+    }
   }
   return 2;
 }

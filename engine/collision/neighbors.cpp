@@ -16,6 +16,20 @@ void CellGrid::build(const std::vector<Vec3>& pos, double min_h) {
   }
   if (n == 0) lo = hi = Vec3::Zero();
   h = std::max(min_h, 1e-12);
+  // a ball at a non-finite position (the step's checks stop the run right after this build)
+  // must not make the extent NaN: one cell holds all
+  if (!(hi - lo).allFinite() || !std::isfinite(h)) {
+    origin = Vec3::Zero();
+    nx = ny = nz = 1;
+    hashed = false;
+    buckets = 1;
+    cell_of.assign(n, 0);
+    start.assign(2, 0);
+    start[1] = static_cast<std::int32_t>(n);
+    order.resize(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::int32_t>(i);
+    return;
+  }
   origin = lo;
   // cells per axis, held below 2^40 (positions lie within 1e9 m, so only a cell edge under
   // 1e-3 mm could reach it) so that the hashing's products stay exact
@@ -52,7 +66,7 @@ void CellGrid::coords(const Vec3& p, std::int64_t& x, std::int64_t& y, std::int6
   const double inv_h = 1.0 / h;
   auto c = [&](double v, double o, std::int64_t m) {
     const double f = std::floor((v - o) * inv_h);
-    return f <= 0 ? std::int64_t{0} : f >= static_cast<double>(m - 1) ? m - 1 : static_cast<std::int64_t>(f);
+    return !(f > 0) ? std::int64_t{0} : f >= static_cast<double>(m - 1) ? m - 1 : static_cast<std::int64_t>(f);  // NaN: 0
   };
   x = c(p.x(), origin.x(), nx);
   y = c(p.y(), origin.y(), ny);
