@@ -3,7 +3,7 @@
 #   tools/check_format.sh          check;   tools/check_format.sh --fix   reformat in place
 set -euo pipefail
 cd "$(dirname "$0")/.."
-files=$(find engine lua render tests -name '*.cpp' -o -name '*.hpp' | sort)
+files=$(find engine lua render tests fuzz -name '*.cpp' -o -name '*.hpp' | sort)
 if [ "${1:-}" = --fix ]; then
   clang-format --style=file -i $files
   exit 0
