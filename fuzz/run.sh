@@ -30,9 +30,8 @@ for t in $targets; do
       -max_len=65536 -print_final_stats=1 -artifact_prefix="$crashes"/ ${FUZZ_ARGS:-} "$work" "${seeds[@]}" 2> build-fuzz/"$t".log; then
     status=1
     echo "fuzz: $t FAILED (input in $crashes/):"
-    grep -E "ERROR|SUMMARY|Test unit written|==[0-9]+==" build-fuzz/"$t".log | head -20
+    grep -E "ERROR|SUMMARY|Test unit written|==[0-9]+==" build-fuzz/"$t".log | head -20 || true
   fi
-  grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|#[0-9]+ *DONE" build-fuzz/"$t".log | tr '\n' ' '
-  echo
+  echo "fuzz: $t: $(grep -E "^stat::number_of_executed_units|^stat::average_exec_per_sec|^stat::peak_rss_mb|#[0-9]+[[:space:]]+DONE" build-fuzz/"$t".log | tr '\n' ' ' || true)"
 done
 exit $status
