@@ -189,6 +189,8 @@ std::vector<unsigned char> read_checkpoint(const std::string& path) {
     if (d.id < 0) throw Error(what + ": no state dataset");
     H sp{H5Dget_space(d.id), H5Sclose};
     hsize_t n = 0;
+    // the rank first: H5Sget_simple_extent_dims writes one extent per dimension
+    if (H5Sget_simple_extent_ndims(sp.id) != 1) throw Error(what + ": the state is not a one-dimensional byte array (a damaged file)");
     H5Sget_simple_extent_dims(sp.id, &n, nullptr);
     if (n != bytes)
       throw Error(strf("%s: the state holds %llu bytes, its header says %llu (truncated)", what.c_str(), static_cast<unsigned long long>(n), bytes));

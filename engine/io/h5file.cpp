@@ -714,9 +714,11 @@ FrameData read_frame(const std::string& path, int k) {
     Hid d(H5Dopen2(g.get(), field.c_str(), H5P_DEFAULT), H5Dclose);
     if (!d.valid()) continue;
     Hid space(H5Dget_space(d.get()), H5Sclose);
-    hsize_t dims[2] = {0, 1};
-    const int rank = H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+    // the rank first: H5Sget_simple_extent_dims writes one extent per dimension
+    const int rank = H5Sget_simple_extent_ndims(space.get());
     if (rank < 1 || rank > 2) continue;
+    hsize_t dims[2] = {0, 1};
+    H5Sget_simple_extent_dims(space.get(), dims, nullptr);
     std::vector<double> v(static_cast<std::size_t>(dims[0] * (rank == 2 ? dims[1] : 1)));
     if (!v.empty() && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       throw Error("cannot read field '" + field + "' of frame " + std::to_string(k) + " in '" + path + "'");
