@@ -75,7 +75,7 @@ class ByteReader {
     const auto n = get<std::uint64_t>();
     if (n > (buf_.size() - pos_) / (sizeof(T) > 0 ? sizeof(T) : 1)) fail();
     v.resize(n);
-    std::memcpy(static_cast<void*>(v.data()), buf_.data() + pos_, n * sizeof(T));
+    if (n > 0) std::memcpy(static_cast<void*>(v.data()), buf_.data() + pos_, n * sizeof(T));  // an empty vector's data() may be null
     pos_ += n * sizeof(T);
   }
   std::string get_str() {
