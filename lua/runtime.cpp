@@ -125,9 +125,12 @@ bool to_vec(lua_State* L, int idx, Vec3& out) {
     }
     return true;
   }
+  // raw reads: a metamethod that raised an error here would unwind past C++ objects alive in
+  // the caller (Lua's errors are longjmps), leaking them
   const char* names[3] = {"x", "y", "z"};
   for (int c = 0; c < 3; ++c) {
-    lua_getfield(L, idx, names[c]);
+    lua_pushstring(L, names[c]);
+    lua_rawget(L, idx);
     if (lua_type(L, -1) != LUA_TNUMBER) {
       lua_pop(L, 1);
       return false;
@@ -276,8 +279,9 @@ void check_opts(lua_State* L, int idx, const CallSpec& spec) {
   lua_pushnil(L);
   while (lua_next(L, idx) != 0) {
     if (lua_type(L, -2) != LUA_TSTRING) {
+      const std::string got = describe(L, -2);
       lua_pop(L, 2);
-      fail(call + ": option keys must be names (got " + describe(L, -1) + ")");
+      fail(call + ": option keys must be names (got " + got + ")");
     }
     const std::string key = lua_tostring(L, -2);
     const OptSpec* o = nullptr;
@@ -307,8 +311,8 @@ void check_opts(lua_State* L, int idx, const CallSpec& spec) {
   }
   for (const OptSpec& s : spec.opts) {
     if (!s.required) continue;
-    lua_getfield(L, idx, std::string(s.key).c_str());
-    const bool missing = lua_isnil(L, -1);
+    lua_pushlstring(L, s.key.data(), s.key.size());
+    const bool missing = lua_rawget(L, idx) == LUA_TNIL;  // raw, as to_vec reads
     lua_pop(L, 1);
     if (missing) fail(call + ": missing required option '" + std::string(s.key) + "'");
   }
