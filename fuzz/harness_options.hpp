@@ -214,7 +214,7 @@ inline const char* run_options(const std::uint8_t* data, std::size_t size) {
   lua_pushcfunction(L, run_check);
   lua_newtable(L);
   const int n = in.u8() % 12;
-  std::vector<std::string> odd_keys;  // how the message names each key that is not a string
+  std::vector<std::string> odd_keys;
   for (int i = 0; i < n && !in.empty(); ++i) {
     const std::uint8_t how = in.u8();
     const OptSpec* o = nullptr;
@@ -232,13 +232,19 @@ inline const char* run_options(const std::uint8_t* data, std::size_t size) {
         lua_pop(L, 1);
         continue;
       }
-      if (lua_type(L, -1) != LUA_TSTRING) odd_keys.push_back(describe(L, -1));
     } else {
       const std::string k = in.str(16);
       lua_pushlstring(L, k.data(), k.size());
     }
     push_value(L, in, o, 0);
     lua_rawset(L, -3);
+  }
+  // how a message names each key that is not a string, as the table holds it (Lua stores a
+  // float key of integral value, -0.0 included, as an integer)
+  lua_pushnil(L);
+  while (lua_next(L, -2) != 0) {
+    lua_pop(L, 1);
+    if (lua_type(L, -1) != LUA_TSTRING) odd_keys.push_back(describe(L, -1));
   }
   lua_pushvalue(L, -1);
   lua_insert(L, top + 1);  // keep the table below the call for the oracle

@@ -2,6 +2,7 @@
 // Usage: make_seeds FUZZ_DIR. Rerun after a change to a format, and commit what it writes.
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +30,20 @@ void put(const fs::path& p, const std::string& bytes) {
 std::string slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+// a run file with its datasets stored contiguously (h5repack, of hdf5-tools): the same groups,
+// datasets and attributes in a tenth of the bytes that the writer's chunks take
+std::string compact(const fs::path& p) {
+  const fs::path out = fs::path(p).replace_extension(".compact.h5");
+  const std::string cmd = "h5repack -l CONTI '" + p.string() + "' '" + out.string() + "'";
+  if (std::system(cmd.c_str()) != 0) {
+    std::fprintf(stderr, "make_seeds: %s failed\n", cmd.c_str());
+    std::exit(1);
+  }
+  std::string s = slurp(out);
+  fs::remove(out);
+  return s;
 }
 
 std::string ascii_stl(const TriangleSoup& soup, const char* eol) {
@@ -198,13 +213,13 @@ int main(int argc, char** argv) {
       dw->run_steps(2);
       io::write_frame(f, *dw);
     }
-    put(corpus / "runfile" / "bodies_run", slurp(run));
+    put(corpus / "runfile" / "bodies_run", compact(run));
     {
       io::H5Run f(run.string());
       io::write_tables_meta(f, *bw);
       io::write_frame(f, *bw);
     }
-    put(corpus / "runfile" / "balls_run", slurp(run));
+    put(corpus / "runfile" / "balls_run", compact(run));
     fs::remove(run);
     fs::remove(fs::path(run).replace_extension(".xmf"));
     bw->checkpoint(tmp.string());
