@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Install Scree's Debian build dependencies (when missing) and build it in build/.
 # Usage: tools/setup.sh            (as root, or with sudo available for apt-get)
+#        tools/setup.sh --fuzz     also clang with libFuzzer and its OpenMP runtime (fuzz/run.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PKGS="cmake g++ make pkg-config liblua5.4-dev libeigen3-dev libhdf5-dev hdf5-tools catch2 python3 libosmesa6-dev libpng-dev gnuplot-nox clang-format"
+[ "${1:-}" != --fuzz ] || PKGS="$PKGS clang libclang-rt-dev libomp-dev"
 # the tests that open a run with ParaView (pvpython) and with h5py and matplotlib (ctest paraview,
 # hdf5_recipe), installed without their recommends: about 206 MB to download, 1.1 GB on disk
 VIEW_PKGS="python3-paraview python3-h5py python3-matplotlib"
