@@ -202,14 +202,18 @@ do
 end
 
 -- cost against the worst error: a curve per knob through its settings, and the Pareto front
+-- (the references themselves, at cost 1 and no error, are left out of the log axis)
 local series, pts = {}, {}
 for _, kn in ipairs(KNOBS) do
-  local xs, ys = {}, {}
+  local ps = {}
   for _, r in ipairs(rows) do
-    if r.knob == kn.name and r.cost then
-      xs[#xs + 1], ys[#ys + 1] = r.cost, math.max(1e-4, r.error)
-      pts[#pts + 1] = { r.cost, math.max(1e-4, r.error) }
-    end
+    if r.knob == kn.name and r.cost and not r.is_ref then ps[#ps + 1] = { r.cost, math.max(1e-4, r.error) } end
+  end
+  table.sort(ps, function(p, q) return p[1] < q[1] end)
+  local xs, ys = {}, {}
+  for _, p in ipairs(ps) do
+    xs[#xs + 1], ys[#ys + 1] = p[1], p[2]
+    pts[#pts + 1] = p
   end
   if #xs > 0 then series[#series + 1] = { x = xs, y = ys, label = kn.name } end
 end
@@ -221,8 +225,8 @@ for _, p in ipairs(pts) do
     fx[#fx + 1], fy[#fy + 1] = p[1], p[2]
   end
 end
-series[#series + 1] = { x = fx, y = fy, label = "Pareto front" }
-local png = scree.plot{ file = "tradeoffs_pareto.png", series = series, points = true, logy = true, xlabel = "cost against the reference (wall time per simulated second)",
+table.insert(series, 1, { x = fx, y = fy, label = "Pareto front (cheapest for its error)" })
+local png = scree.plot{ file = "tradeoffs_pareto.png", series = series, points = true, logy = true, xlabel = "cost against the knob's reference (wall time per simulated second)",
                         ylabel = "worst error in porosity, runout, height (fraction)", title = "speed against accuracy: the column scene" }
 os.execute(string.format("cp %q %q", png, ROOT .. "docs/tradeoffs_pareto.png"))
 
