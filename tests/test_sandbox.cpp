@@ -45,7 +45,7 @@ void write_stl(const fs::path& p) {
 }
 
 const char* kWorld =
-    "local w = scree.world{ dt = 1e-4, gravity = {0, 0, -9.81} }\n"                       // 1
+    "local w = scree.world{ dt = 1e-4, gravity = {0, 0, 0} }\n"                           // 1: no gravity, so a ball in a long run stays put
     "local m = w:material{ name = 'rock', density = 2650, kn = 1e5, friction = 0.5 }\n";  // 2
 
 }  // namespace

@@ -69,7 +69,9 @@ std::string read_str(hid_t obj, const char* name) {
   H a{H5Aopen(obj, name, H5P_DEFAULT), H5Aclose};
   H t{H5Aget_type(a.id), H5Tclose};
   if (H5Tget_class(t.id) != H5T_STRING) return "";
-  std::string s(H5Tget_size(t.id), '\0');
+  // one byte more than the stored size: a fixed-length string that fills its size (written
+  // null-padded, as h5py does) keeps its last character when read null-terminated
+  std::string s(H5Tget_size(t.id) + 1, '\0');
   H mt{H5Tcopy(H5T_C_S1), H5Tclose};
   H5Tset_size(mt.id, s.size());
   if (H5Aread(a.id, mt.id, s.data()) < 0) return "";
