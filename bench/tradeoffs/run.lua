@@ -104,53 +104,73 @@ local function mean_sd(xs)
   for _, x in ipairs(xs) do v = v + (x - m) ^ 2 end
   return m, n > 1 and math.sqrt(v / (n - 1)) or 0, n
 end
--- the difference of two ensemble means over the reference mean, and the half-width of its 95 %
--- interval (Welch): what separates the method's error from the beds' scatter
+-- The mean of the per-seed differences (the same seed gives the same initial bed to both
+-- settings) over the reference mean, and the half-width of its 95 % interval (paired t): what
+-- separates the method's error from the beds' scatter. `a` and `b` are indexed by seed.
 local function rel_diff(a, b)
-  local ma, sa, na = mean_sd(a)
-  local mb, sb, nb = mean_sd(b)
-  local se2 = sa * sa / na + sb * sb / nb
-  local df = se2 > 0 and se2 ^ 2 / ((sa * sa / na) ^ 2 / math.max(na - 1, 1) + (sb * sb / nb) ^ 2 / math.max(nb - 1, 1)) or (na + nb - 2)
-  local ref = math.abs(mb) > 0 and math.abs(mb) or 1
-  return (ma - mb) / ref, t95(df) * math.sqrt(se2) / ref, sb / ref
+  local d, ref = {}, {}
+  for seed = 1, nseeds do
+    if a[seed] and b[seed] then d[#d + 1] = a[seed] - b[seed] end
+    if b[seed] then ref[#ref + 1] = b[seed] end
+  end
+  local md, sd, n = mean_sd(d)
+  local mb, sb = mean_sd(ref)
+  local scale = math.abs(mb) > 0 and math.abs(mb) or 1
+  return md / scale, n > 1 and t95(n - 1) * sd / math.sqrt(n) / scale or 0 / 0, sb / scale
 end
+-- the finished runs of a setting by seed, their number and the number stopped
 local function ensemble(s)
-  local e, failed = {}, 0
+  local e, n, failed = {}, 0, 0
   for seed = 1, nseeds do
     local r = read_result(string.format("%s%s_s%d.txt", RESULTS, key(s), seed))
-    if r and not r.failed then e[#e + 1] = r elseif r then failed = failed + 1 end
+    if r and not r.failed then
+      e[seed], n = r, n + 1
+    elseif r then
+      failed = failed + 1
+    end
   end
-  return e, failed
+  return e, failed, n
 end
+-- one observable by seed (nil where a seed did not finish)
 local function column(e, name)
   local xs = {}
-  for _, r in ipairs(e) do xs[#xs + 1] = name == "cost" and r.wall / r.simulated or r[name] end
+  for seed = 1, nseeds do
+    local r = e[seed]
+    if r then xs[seed] = name == "cost" and r.wall / r.simulated or r[name] end
+  end
   return xs
+end
+local function values(xs)
+  local v = {}
+  for seed = 1, nseeds do
+    if xs[seed] then v[#v + 1] = xs[seed] end
+  end
+  return v
 end
 
 local rows, data = {}, {}
 for _, kn in ipairs(KNOBS) do
   if not only or only == kn.name then
     local ref_level = kn.ref ~= nil and kn.ref or BASE[kn.name]
-    local ref = ensemble(settings(kn, ref_level))
-    if #ref >= 2 then
+    local ref, _, nref = ensemble(settings(kn, ref_level))
+    if nref >= 2 then
       for _, lv in ipairs(kn.levels) do
-        local e, failed = ensemble(settings(kn, lv))
-        local row = { knob = kn.name, level = tostring(lv), ref = tostring(ref_level), n = #e, failed = failed, is_ref = lv == ref_level }
-        if #e >= 2 then
-          local mc = mean_sd(column(e, "cost"))
-          local mr = mean_sd(column(ref, "cost"))
+        local e, failed, ne = ensemble(settings(kn, lv))
+        local row = { knob = kn.name, level = tostring(lv), ref = tostring(ref_level), n = ne, failed = failed, is_ref = lv == ref_level }
+        if ne >= 2 then
+          local mc = mean_sd(values(column(e, "cost")))
+          local mr = mean_sd(values(column(ref, "cost")))
           row.cost = mc / mr
           row.cost_s = mc
           row.error, row.error_hi = 0, 0
           row.obs = {}
           for _, o in ipairs(OBS) do
             local d, hw, scatter = rel_diff(column(e, o[1]), column(ref, o[1]))
-            row.obs[o[1]] = { d = d, hw = hw, scatter = scatter, mean = (mean_sd(column(e, o[1]))) }
+            row.obs[o[1]] = { d = d, hw = hw, scatter = scatter }
             row.error = math.max(row.error, math.abs(d))
             row.error_hi = math.max(row.error_hi, math.abs(d) + hw)
           end
-          row.energy = (mean_sd(column(e, "energy_error")))
+          row.energy = (mean_sd(values(column(e, "energy_error"))))
         end
         rows[#rows + 1] = row
       end
@@ -162,7 +182,7 @@ end
 local function pct(x) return string.format("%+.1f", 100 * x) end
 local out = {}
 out[#out + 1] = string.format("Scene: a column of about 300 grains (r = 4 mm, e = 0.5, friction 0.5) settled in a 60 x 30 mm box and let go; %d seeds per setting (the seed jitters and sizes every grain, so each is another bed). Reference: safety 0.2, stiffness 1e5 N/m, linear model with dashpots, single spheres, skin 0.1 d, one thread.\n", nseeds)
-out[#out + 1] = "Each error is the difference of the setting's ensemble mean from the reference's, over the reference's mean, ± the half-width of its 95 % interval (Welch's t over the seeds): an error smaller than its interval is not told apart from the beds' scatter. Scatter is the reference ensemble's standard deviation over its mean. Cost is the mean wall time per simulated second against the reference's. Energy is the drift of the energy budget over the collapse, over the gravity energy released.\n"
+out[#out + 1] = "Each error is the mean over the seeds of the setting's result less the reference's on the same seed (the same initial bed), over the reference's mean, ± the half-width of its 95 % interval (paired t over the seeds): an error smaller than its interval is not told apart from the beds' scatter. Scatter is the reference ensemble's standard deviation over its mean. Cost is the mean wall time per simulated second against the reference's. Energy is the drift of the energy budget over the collapse, over the gravity energy released.\n"
 out[#out + 1] = "| knob | setting | cost | porosity, % | runout, % | height, % | worst, % (95 % bound) | energy drift | n |"
 out[#out + 1] = "|---|---|---|---|---|---|---|---|---|"
 for _, r in ipairs(rows) do
