@@ -1,12 +1,13 @@
 -- What a scene does not use costs nothing: the same bed of grains (a lattice dropped into a box,
 -- the linear model with dashpots) run once as it is and once with each optional feature present
--- but idle — a bond, a clump, a mesh, a measure far from the grains; a callback that does
+-- but idle — a bond, a clump, a mesh, a measure far from the grains (resting on a floor of
+-- their own, which the bare scene has too); a callback that does
 -- nothing; rolling resistance and a Walton-Braun model on a material pair no grain uses — and,
 -- for comparison, energy tracking switched on. Variants are interleaved over repetitions (the
 -- machine's noise spreads over all of them); the table gives each variant's median wall time
 -- against the bare scene's.
 --
---   scree run bench/unused.lua [--set n=4000] [--set steps=3000] [--set reps=3] --threads 1
+--   scree run bench/unused.lua [--set n=4000] [--set steps=3000] [--set reps=3] [--set only=VARIANT] --threads 1
 --
 -- Writes bench/results/unused.md (copied into docs/benchmarks.md by
 -- `SCENE=unused python3 bench/update_docs.py`).
@@ -45,7 +46,11 @@ local function build(v)
     w:ball{ pos = { (i + 0.5) * 2.2 * r, (j + 0.5) * 2.2 * r, (l + 0.5) * 2.2 * r }, radius = r, material = m }
     k = k + 1
   end
+  -- the idle objects rest on a floor of their own far from the bed (in every variant, the bare
+  -- one too): a body falling freely there would move past half the skin every few steps and
+  -- rebuild the whole bed's neighbour list, which is the cost of motion, not of a feature
   local far = { 10, 10, 10 }
+  w:plane{ point = { far[1], far[2], far[3] - r }, normal = { 0, 0, 1 }, material = spare }
   if v == "bond" then
     local b1 = w:ball{ pos = far, radius = r, material = spare }
     local b2 = w:ball{ pos = { far[1] + 2 * r, far[2], far[3] }, radius = r, material = spare }
@@ -68,6 +73,14 @@ local function build(v)
   return w
 end
 
+if a.only then  -- --set only=NAME: that variant alone (for a profiler)
+  local keep = {}
+  for _, v in ipairs(VARIANTS) do
+    if v[1] == a.only then keep[#keep + 1] = v end
+  end
+  if #keep == 0 then error("unused: --set only=" .. tostring(a.only) .. " is not a variant") end
+  VARIANTS = keep
+end
 local times = {}
 for _, v in ipairs(VARIANTS) do times[v[1]] = {} end
 for rep = 1, reps do
@@ -90,7 +103,7 @@ local function median(xs)
   local m = #c
   return m % 2 == 1 and c[(m + 1) // 2] or 0.5 * (c[m // 2] + c[m // 2 + 1])
 end
-local base = median(times.none)
+local base = times.none and median(times.none) or 0
 local out = { string.format("%d balls, %d steps of dt = 2e-5 s, %d interleaved repetitions, %d thread(s), %s.\n", n, steps, reps, scree.threads, os.date("!%Y-%m-%d")),
               "| present, unused | what | median wall, s | against the bare scene |", "|---|---|---|---|" }
 for _, v in ipairs(VARIANTS) do
@@ -99,6 +112,8 @@ for _, v in ipairs(VARIANTS) do
 end
 local text = table.concat(out, "\n")
 print(text)
-local f = assert(io.open(here .. "results/unused.md", "w"))
-f:write(text, "\n")
-f:close()
+if not a.only then
+  local f = assert(io.open(here .. "results/unused.md", "w"))
+  f:write(text, "\n")
+  f:close()
+end

@@ -380,6 +380,7 @@ void World::update_neighbors(bool force_rebuild) {
     pw_.fold_dissipation(ledger_.acc);
   }
   // every 16th build, reorder the balls along the cells so that neighbours sit close in memory
+  // (in space order also when the cells are hashed: CellGrid::spatial_order)
   const bool permute = builds_ % 16 == 1 && n > 1000;
   // when no row moved since the last build, histories carry over by merging each row's old and
   // new (sorted) partner lists; otherwise through keys of stable ids
@@ -398,8 +399,7 @@ void World::update_neighbors(bool force_rebuild) {
   const double rcell = grid_radius(balls_.radius);
   pc_.grid.build(balls_.pos, 2 * rcell + skin_);
   if (permute) {
-    std::vector<std::int32_t> perm(pc_.grid.order.begin(), pc_.grid.order.end());
-    balls_.permute_rows(perm);
+    balls_.permute_rows(pc_.grid.spatial_order(balls_.pos));
     pc_.grid.build(balls_.pos, 2 * rcell + skin_);
   }
   need_aux_ = false;
@@ -438,15 +438,8 @@ void World::integrate_positions(double dt) {
     balls_.pos[i] += dt * balls_.vel[i];
     return (balls_.pos[i] - balls_.pos0[i]).squaredNorm();
   });
-  // clumps: the rigid-body first half (each clump alone: in parallel)
-  if (clumps)
-    par_for(
-        cl_.clumps.size(),
-        [&](std::size_t k) {
-          Clump& c = cl_.clumps[k];
-          if (c.alive()) c.rb.first_half(dt, opt_.gravity);
-        },
-        kClumpParMin);
+  // clumps: their rigid-body first half is the next phase's (place_members), in one pass with
+  // their members' new poses
   // bodies: the rigid-body first half; their meshes follow; the cables reel in
   if (!bo_.bodies.empty()) {
     for (Body& b : bo_.bodies) b.rb.first_half(dt, opt_.gravity);
@@ -461,16 +454,7 @@ void World::integrate_velocities(double dt) {
   const bool damp = any_local_damping_ && fdamp_.size() == n;
   const bool clumps = !cl_.clumps.empty();
   // clumps first: their members' velocities are then checked with the free balls
-  if (clumps)
-    par_for(
-        cl_.clumps.size(),
-        [&](std::size_t k) {
-          Clump& c = cl_.clumps[k];
-          if (!c.alive()) return;
-          c.rb.second_half(dt, opt_.gravity);
-          place_members(c, false);
-        },
-        kClumpParMin);
+  if (clumps) clumps_second_half(dt);
   // a row's state is fit to go on: squares of velocity and spin that do not overflow (no NaN or
   // inf either), a position within kMaxCoordinate, and a speed at which the next step moves the
   // ball less than max_move of its radius (check_state says which)
@@ -594,7 +578,7 @@ void World::step() {
   const double dt = dt_;
   phase(Phase::move_walls, [&] { move_walls(dt); });
   phase(Phase::integrate_positions, [&] { integrate_positions(dt); });
-  phase(Phase::place_members, [&] { place_members(); });
+  if (!cl_.clumps.empty()) phase(Phase::place_members, [&] { place_members(dt); });
   phase(Phase::neighbors, [&] { update_neighbors(false); });
   phase(Phase::pair_forces, [&] { pair_forces(dt); });
   phase(Phase::wall_forces, [&] { wall_forces(dt); });

@@ -298,7 +298,8 @@ class World {
   void refresh_forces();
   void move_walls(double dt);
   void integrate_positions(double dt);
-  void place_members();
+  void place_members(double dt);
+  void clumps_second_half(double dt);
   void update_neighbors(bool force);
   void pair_forces(double dt_history);
   void wall_forces(double dt_history);
@@ -330,6 +331,8 @@ class World {
   double bond_strain() const;
   // clumps (world_clumps.cpp)
   void place_members(Clump& c, bool positions);
+  const ClumpMembers& clump_members();
+  double place_members(std::size_t j, const ClumpMembers& m, bool positions);
   void clump_loads();
   void clump_damping(double dt_history);
   // checkpoints (world_checkpoint.cpp): the concatenation of every system's own save

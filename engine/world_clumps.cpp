@@ -2,7 +2,10 @@
 // collide as spheres; their contact forces reduce onto the clump, which integrates as a rigid
 // body (the integrator of engine/dynamics/rigid_body.hpp) and rewrites its members' poses.
 // A scene without clumps runs none of this.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
@@ -48,6 +51,7 @@ std::size_t World::add_clump(const ClumpSpec& s) {
     c.local.push_back(k * (Vec3(sp[0], sp[1], sp[2]) - t.props.centroid));
   }
   cl_.clumps.push_back(std::move(c));
+  ++cl_.version;
   place_members(cl_.clumps.back(), true);
   list_valid_ = false;
   forces_valid_ = false;
@@ -69,6 +73,7 @@ void World::delete_clump(std::size_t k) {
   Clump& c = cl_.clumps.at(k);
   if (!c.alive()) throw Error(strf("clump %lld was deleted already", static_cast<long long>(c.id)));
   for (std::int32_t s : c.slots) balls_.queue_delete(s);
+  ++cl_.version;
   c.slots.clear();
   c.local.clear();
   c.unbalanced.setZero();
@@ -82,6 +87,7 @@ void World::touch_clumps() {
 }
 
 // member centres from the clump's pose (when `positions`), velocities and spins from its motion
+// (the slow path, from the clump's own vectors: when a clump is made or written from a script)
 void World::place_members(Clump& c, bool positions) {
   const Mat3 r = c.rb.orientation().toRotationMatrix();
   const Vec3 x = c.rb.pos(), v = c.rb.vel(), w = c.rb.spin();
@@ -94,41 +100,93 @@ void World::place_members(Clump& c, bool positions) {
   }
 }
 
-// the phase after the first half: every clump's members go to its new pose, and their
-// displacement since the last build counts for the neighbour list (each clump writes only its
-// own members' rows: the clumps run in parallel)
-void World::place_members() {
-  if (cl_.clumps.empty()) return;
+// the flat member arrays, remade when a clump was added or deleted or the balls' rows changed
+// since they were made (called outside the parallel passes)
+const ClumpMembers& World::clump_members() {
+  ClumpMembers& m = cl_.members;
+  if (m.layout == balls_.layout() && m.version == cl_.version) return m;
+  m.clump.clear();
+  m.start.assign(1, 0);
+  m.row.clear();
+  m.local.clear();
+  for (std::size_t k = 0; k < cl_.clumps.size(); ++k) {
+    const Clump& c = cl_.clumps[k];
+    if (!c.alive()) continue;
+    m.clump.push_back(static_cast<std::int32_t>(k));
+    for (std::size_t q = 0; q < c.slots.size(); ++q) {
+      m.row.push_back(balls_.row_of_slot(c.slots[q]));
+      m.local.push_back(c.local[q]);
+    }
+    m.start.push_back(static_cast<std::int32_t>(m.row.size()));
+  }
+  m.layout = balls_.layout();
+  m.version = cl_.version;
+  return m;
+}
+
+// the members of the j-th clump of the flat arrays at its pose: centres when `positions` (the
+// largest squared displacement of one since the last neighbour build is returned), velocities
+// and spins
+double World::place_members(std::size_t j, const ClumpMembers& m, bool positions) {
+  const Clump& c = cl_.clumps[static_cast<std::size_t>(m.clump[j])];
+  const Mat3 r = c.rb.orientation().toRotationMatrix();
+  const Vec3 x = c.rb.pos(), v = c.rb.vel(), w = c.rb.spin();
+  double d2 = 0;
+  for (std::int32_t q = m.start[j]; q < m.start[j + 1]; ++q) {
+    const auto i = static_cast<std::size_t>(m.row[static_cast<std::size_t>(q)]);
+    const Vec3 arm = r * m.local[static_cast<std::size_t>(q)];
+    if (positions) {
+      balls_.pos[i] = x + arm;
+      d2 = std::max(d2, (balls_.pos[i] - balls_.pos0[i]).squaredNorm());
+    }
+    balls_.vel[i] = v + w.cross(arm);
+    balls_.spin[i] = w;
+  }
+  return d2;
+}
+
+// the phase after the balls' first half: each clump's rigid-body first half, then its members at
+// the new pose in the same pass, and their displacement since the last build for the neighbour
+// list (each clump writes only its own members' rows: the clumps run in parallel)
+void World::place_members(double dt) {
+  const ClumpMembers& m = clump_members();
+  const Vec3 g = opt_.gravity;
   const double d2 = par_max(
-      cl_.clumps.size(),
-      [&](std::size_t k) {
-        Clump& c = cl_.clumps[k];
-        if (!c.alive()) return 0.0;
-        place_members(c, true);
-        double m = 0;
-        for (std::int32_t s : c.slots) {
-          const auto i = static_cast<std::size_t>(balls_.row_of_slot(s));
-          m = std::max(m, (balls_.pos[i] - balls_.pos0[i]).squaredNorm());
-        }
-        return m;
+      m.clump.size(),
+      [&](std::size_t j) {
+        cl_.clumps[static_cast<std::size_t>(m.clump[j])].rb.first_half(dt, g);
+        return place_members(j, m, true);
       },
       false, kClumpParMin);
   max_disp2_ = std::max(max_disp2_, d2);
 }
 
+// the clumps' second half, after the forces: the members take the new velocities
+void World::clumps_second_half(double dt) {
+  const ClumpMembers& m = clump_members();
+  const Vec3 g = opt_.gravity;
+  par_for(
+      m.clump.size(),
+      [&](std::size_t j) {
+        cl_.clumps[static_cast<std::size_t>(m.clump[j])].rb.second_half(dt, g);
+        place_members(j, m, false);
+      },
+      kClumpParMin);
+}
+
 // the members' contact forces (their force less their own weight: the clump carries the weight
 // of the union, not of the sum) and moments about the centroid
 void World::clump_loads() {
+  const ClumpMembers& m = clump_members();
   const Vec3 g = opt_.gravity;
   par_for(
-      cl_.clumps.size(),
-      [&](std::size_t k) {
-        Clump& c = cl_.clumps[k];
-        if (!c.alive()) return;
+      m.clump.size(),
+      [&](std::size_t j) {
+        Clump& c = cl_.clumps[static_cast<std::size_t>(m.clump[j])];
         c.rb.clear_loads();
         const Vec3 x = c.rb.pos();
-        for (std::int32_t s : c.slots) {
-          const auto i = static_cast<std::size_t>(balls_.row_of_slot(s));
+        for (std::int32_t q = m.start[j]; q < m.start[j + 1]; ++q) {
+          const auto i = static_cast<std::size_t>(m.row[static_cast<std::size_t>(q)]);
           const Vec3 f = balls_.force[i] - balls_.mass[i] * g;
           c.rb.add_force(f);
           c.rb.add_torque((balls_.pos[i] - x).cross(f) + balls_.torque[i]);
@@ -141,13 +199,13 @@ void World::clump_loads() {
 // PFC local damping on the clump's resultant (weight included), per component, with the
 // damping coefficient of its members' material
 void World::clump_damping(double dt_hist) {
+  const ClumpMembers& m = clump_members();
   const Vec3 g = opt_.gravity;
   const double work = det_sum(
-      cl_.clumps.size(),
-      [&](std::size_t k) {
-        Clump& c = cl_.clumps[k];
-        if (!c.alive()) return 0.0;
-        const auto i0 = static_cast<std::size_t>(balls_.row_of_slot(c.slots[0]));
+      m.clump.size(),
+      [&](std::size_t j) {
+        Clump& c = cl_.clumps[static_cast<std::size_t>(m.clump[j])];
+        const auto i0 = static_cast<std::size_t>(m.row[static_cast<std::size_t>(m.start[j])]);
         const double a = mats_[balls_.material[i0]].local_damping;
         if (!(a > 0)) return 0.0;
         const Vec3 f = c.rb.force() + c.rb.mass() * g, t = c.rb.torque();

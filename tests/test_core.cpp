@@ -125,6 +125,53 @@ TEST_CASE("a ball flung far from the bed neither grows the cells nor changes the
   REQUIRE(fast.rpair == brute.rpair);
 }
 
+TEST_CASE("the rows are renumbered in space order whether the cells are dense or hashed", "[core]") {
+  // 3000 grains in a 0.1 m box; with one stray 10 km away the cells are hashed, and the hash's
+  // bucket order is not a space order: renumbering by it would scatter neighbours over the rows
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3> bed;
+  for (int i = 0; i < 3000; ++i) bed.emplace_back(0.1 * u(rng), 0.1 * u(rng), 0.05 * u(rng));
+  std::vector<Vec3> with_stray = bed;
+  with_stray.emplace_back(1e4, -3e3, 2e4);
+  const double h = 0.005;  // 20 x 20 x 10 cells: dense for the bed alone (under 2 per ball)
+  // the mean row distance between the members of touching-distance pairs after renumbering
+  auto mean_gap = [&](const std::vector<Vec3>& pos, bool& hashed) {
+    CellGrid g;
+    g.build(pos, h);
+    hashed = g.hashed;
+    const std::vector<std::int32_t> ord = g.spatial_order(pos);
+    std::vector<std::int32_t> sorted = ord;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < sorted.size(); ++i) REQUIRE(sorted[i] == static_cast<std::int32_t>(i));  // a permutation
+    std::vector<std::int32_t> rank(pos.size());
+    for (std::size_t k = 0; k < ord.size(); ++k) rank[static_cast<std::size_t>(ord[k])] = static_cast<std::int32_t>(k);
+    double sum = 0;
+    int pairs = 0;
+    for (std::size_t i = 0; i < bed.size(); ++i)
+      for (std::size_t j = i + 1; j < bed.size(); ++j)
+        if ((pos[i] - pos[j]).norm() < h) {
+          sum += std::abs(rank[i] - rank[j]);
+          ++pairs;
+        }
+    REQUIRE(pairs > 1000);
+    return sum / pairs;
+  };
+  bool dense_hashed = true, stray_hashed = false;
+  const double dense = mean_gap(bed, dense_hashed), stray = mean_gap(with_stray, stray_hashed);
+  REQUIRE_FALSE(dense_hashed);
+  REQUIRE(stray_hashed);
+  // the dense order: x fastest, so a pair is at most about a plane of cells apart (400 cells of
+  // ~0.75 balls); the buckets' order would put them ~1000 rows apart on average
+  REQUIRE(dense < 400);
+  REQUIRE(stray < 1.2 * dense);
+  {
+    CellGrid g;
+    g.build(bed, h);
+    REQUIRE(g.spatial_order(bed) == g.order);  // dense cells are already in that order
+  }
+}
+
 TEST_CASE("handles: stale handles name the deleted ball and the step", "[core]") {
   World w = test::make_world(1e-5);
   const auto m = w.add_material(test::make_material("rock", 2650, 1e6, 1e6, 0.5));

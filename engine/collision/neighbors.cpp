@@ -62,6 +62,28 @@ void CellGrid::build(const std::vector<Vec3>& pos, double min_h) {
   for (std::size_t i = 0; i < n; ++i) order[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] = static_cast<std::int32_t>(i);
 }
 
+std::vector<std::int32_t> CellGrid::spatial_order(const std::vector<Vec3>& pos) const {
+  if (!hashed) return order;
+  struct Key {
+    std::int64_t z, y, x;
+    std::int32_t row;
+  };
+  std::vector<Key> keys(pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    coords(pos[i], keys[i].x, keys[i].y, keys[i].z);
+    keys[i].row = static_cast<std::int32_t>(i);
+  }
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    if (a.z != b.z) return a.z < b.z;
+    if (a.y != b.y) return a.y < b.y;
+    if (a.x != b.x) return a.x < b.x;
+    return a.row < b.row;
+  });
+  std::vector<std::int32_t> out(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) out[i] = keys[i].row;
+  return out;
+}
+
 void CellGrid::coords(const Vec3& p, std::int64_t& x, std::int64_t& y, std::int64_t& z) const {
   const double inv_h = 1.0 / h;
   auto c = [&](double v, double o, std::int64_t m) {

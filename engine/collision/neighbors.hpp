@@ -27,6 +27,11 @@ struct CellGrid {
 
   /// Bin the balls into cells of edge >= min_h.
   void build(const std::vector<Vec3>& pos, double min_h);
+  /// The rows in the cells' order, x fastest, then y, then z (ascending row within a cell): the
+  /// order to renumber the balls in so that neighbours sit close in memory. Dense cells are
+  /// already in that order; hashed buckets are not (their order is the hash's), so the rows are
+  /// sorted by their cells' coordinates.
+  std::vector<std::int32_t> spatial_order(const std::vector<Vec3>& pos) const;
   std::size_t cells() const { return buckets; }
   /// The cell coordinates of a point, clamped to the grid.
   void coords(const Vec3& p, std::int64_t& x, std::int64_t& y, std::int64_t& z) const;

@@ -37,6 +37,8 @@ void ClumpStore::save(io::ByteWriter& w) const {
 }
 
 void ClumpStore::load(io::ByteReader& r) {
+  ++version;
+  members = ClumpMembers{};
   const auto nt = r.get<std::uint64_t>();
   for (std::uint64_t k = 0; k < nt; ++k) {
     ClumpTemplate t;

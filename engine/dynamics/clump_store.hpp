@@ -28,9 +28,23 @@ struct Clump {
   bool alive() const { return !slots.empty(); }  ///< false once deleted
 };
 
+/// Every live clump's members as flat arrays, clump after clump, which the per-step passes read
+/// instead of each clump's own vectors and slot lookups. Derived from the clumps' slots and
+/// offsets and remade when the clumps or the balls' rows change (World::clump_members); never saved.
+struct ClumpMembers {
+  std::vector<std::int32_t> clump;            ///< the live clumps, in index order
+  std::vector<std::int32_t> start;            ///< the members of clump[j] are [start[j], start[j + 1])
+  std::vector<std::int32_t> row;              ///< each member's ball row
+  std::vector<Vec3> local;                    ///< each member's centre relative to the centroid, template frame
+  std::uint64_t layout = ~std::uint64_t{0};   ///< the balls' row layout they were made for
+  std::uint64_t version = ~std::uint64_t{0};  ///< the clumps' version they were made for
+};
+
 struct ClumpStore {
   std::vector<ClumpTemplate> templates;
   std::vector<Clump> clumps;
+  std::uint64_t version = 0;  ///< changes with every clump added or deleted (or loaded)
+  ClumpMembers members;       ///< the flat member arrays (a cache)
 
   bool empty() const { return clumps.empty(); }
   void save(io::ByteWriter& w) const;

@@ -11,6 +11,7 @@
 namespace scree {
 
 std::size_t BallStore::add_row() {
+  ++layout_;
   const std::size_t i = push_back_default();
   owner[i] = -1;
   id[i] = next_id_++;
@@ -54,6 +55,7 @@ void BallStore::queue_delete(std::int32_t s) {
 
 bool BallStore::apply_deletions(std::int64_t step) {
   if (pending_delete_.empty()) return false;
+  ++layout_;
   std::sort(pending_delete_.begin(), pending_delete_.end());
   for (std::int32_t sl : pending_delete_) {
     const auto s = static_cast<std::size_t>(sl);
@@ -74,6 +76,7 @@ bool BallStore::apply_deletions(std::int64_t step) {
 }
 
 void BallStore::permute_rows(const std::vector<std::int32_t>& perm) {
+  ++layout_;
   permute(perm);
   for (std::size_t r = 0; r < size(); ++r) row_of_slot_[static_cast<std::size_t>(slot[r])] = static_cast<std::int32_t>(r);
 }
@@ -92,6 +95,7 @@ void BallStore::save(io::ByteWriter& w) const {
 }
 
 void BallStore::load(io::ByteReader& r) {
+  ++layout_;
 #define SCREE_LOAD_FIELD(name, type, comps, unit, flags, doc) r.get_vec(name);
   SCREE_BALL_FIELDS(SCREE_LOAD_FIELD)
 #undef SCREE_LOAD_FIELD

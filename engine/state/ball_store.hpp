@@ -40,6 +40,9 @@ class BallStore : public Balls {
   /// Reorder the rows (new row k takes old row perm[k]); the slots follow.
   void permute_rows(const std::vector<std::int32_t>& perm);
   std::int64_t take_id() { return next_id_++; }
+  /// Changes whenever a slot's row may change (a row added, rows removed or reordered, a load):
+  /// a cache of rows looked up by slot (the clumps' member rows) is stale once it differs.
+  std::uint64_t layout() const { return layout_; }
 
   void save(io::ByteWriter& w) const;
   void load(io::ByteReader& r);
@@ -51,6 +54,7 @@ class BallStore : public Balls {
   std::vector<std::int32_t> free_slots_;
   std::vector<std::int32_t> pending_delete_;  // slots
   std::int64_t next_id_ = 1;
+  std::uint64_t layout_ = 0;
 };
 
 }  // namespace scree
