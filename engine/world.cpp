@@ -161,6 +161,18 @@ CriticalStep World::critical_step() {
     if (a == b) return count[ua] >= 2 || (count[ua] >= 1 && on_wall[ua]);
     return (count[ua] > 0 && (count[ub] > 0 || on_wall[ub])) || (count[ub] > 0 && on_wall[ua]);
   };
+  // every pair that can occur must have what its model reads; a model with a rule of its own
+  // for the balls (a Rayleigh time) gives that rule for the pairs of that model, and the spring
+  // rule below covers the material's other pairs: a ball takes the shorter of the two
+  std::vector<std::uint32_t> ball_rules(static_cast<std::size_t>(nm), 0);
+  for (std::int32_t a = 1; a < nm; ++a) {
+    for (std::int32_t b = 0; b < nm; ++b) {
+      if (!can_meet(a, b)) continue;
+      const PairParams& p = mats_.pair(a, b);
+      check_model_inputs(p, mats_[a], mats_[b]);
+      ball_rules[static_cast<std::size_t>(a)] |= ball_rule(p);
+    }
+  }
   // stiffest contact each material can make, with the dashpot's reduction of the stable step
   std::vector<double> kn_max(static_cast<std::size_t>(nm), 0), ks_max(static_cast<std::size_t>(nm), 0);
   std::vector<std::int32_t> kn_arg(static_cast<std::size_t>(nm), -1), ks_arg(static_cast<std::size_t>(nm), -1);
@@ -171,6 +183,7 @@ CriticalStep World::critical_step() {
       // conservative: a lone ball's own material counts, it may meet a ball added later
       if (!present[static_cast<std::size_t>(b)]) continue;
       const PairParams& p = mats_.pair(a, b);
+      if (ball_rule(p) && can_meet(a, b)) continue;  // its model's own rule holds for it
       // a dashpot of ratio zeta shortens the stable step by sqrt(1 + zeta^2) - zeta
       const double fn = (std::sqrt(1 + p.zeta_n * p.zeta_n) - p.zeta_n) / normal_stiffening(p);  // unloading may be stiffer
       const double fs = std::sqrt(1 + p.zeta_s * p.zeta_s) - p.zeta_s;
@@ -186,17 +199,6 @@ CriticalStep World::critical_step() {
       }
     }
   }
-  // every pair that can occur must have what its model reads
-  // (and a model's own rule for the balls, e.g. a Rayleigh time, replaces the spring rule)
-  std::vector<std::uint32_t> ball_rules(static_cast<std::size_t>(nm), 0);
-  for (std::int32_t a = 1; a < nm; ++a) {
-    for (std::int32_t b = 0; b < nm; ++b) {
-      if (!can_meet(a, b)) continue;
-      const PairParams& p = mats_.pair(a, b);
-      check_model_inputs(p, mats_[a], mats_[b]);
-      ball_rules[static_cast<std::size_t>(a)] |= ball_rule(p);
-    }
-  }
   CriticalStep best;
   for (std::size_t i = 0; i < balls_.size(); ++i) {
     if (const std::uint32_t rules = ball_rules[static_cast<std::size_t>(balls_.material[i])]) {
@@ -205,7 +207,6 @@ CriticalStep World::critical_step() {
     }
   }
   for (std::size_t i = 0; i < balls_.size(); ++i) {
-    if (ball_rules[static_cast<std::size_t>(balls_.material[i])]) continue;
     const auto a = static_cast<std::size_t>(balls_.material[i]);
     const double m = balls_.mass[i];
     const double r = balls_.radius[i];

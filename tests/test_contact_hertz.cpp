@@ -172,3 +172,35 @@ TEST_CASE("hertz_mindlin: missing properties are named; the step is the Rayleigh
   // Rayleigh time pi R sqrt(rho/G)/(0.1631 nu + 0.8766); VALIDATION §0 gives 1.293e-5 s for T1 glass
   test::check_rel("Rayleigh time T1 glass", "dt (s)", w.critical_step().dt, 1.293e-5, 2e-3);
 }
+
+TEST_CASE("a material with a Hertz pair and a linear pair: the step is the shorter of the Rayleigh time and the spring step", "[physics]") {
+  // rock against rock is linear and stiff (kn = 1e7 N/m each, 5e6 in series); rock against a
+  // steel wall is Hertz-Mindlin, whose Rayleigh time for soft rock (E = 1e8 Pa) is ten times
+  // longer. The Rayleigh rule covers the Hertz pairs only: the linear pairs keep their step.
+  World w = test::make_world(1e-7);
+  Material rock = elastic("rock", 1e8, 0.3, 1523);
+  rock.kn = rock.ks = 1e7;
+  Material steel = elastic("steel", 2e11, 0.3, 7800);
+  const auto r = w.add_material(rock), s = w.add_material(steel);
+  BallSpec b;
+  b.material = r;
+  b.radius = 0.01;
+  w.add_ball(b);
+  b.pos = Vec3(0.03, 0, 0);
+  w.add_ball(b);
+  const double m = test::sphere_mass(0.01, 1523);
+  const double spring = std::sqrt(0.4 * m / 5e6);  // the rotational mode of the linear pair limits
+  REQUIRE(w.critical_step().dt == Approx(spring));
+  ContactSpec cs;
+  cs.a = r;
+  cs.b = s;
+  cs.model = "hertz_mindlin";
+  w.set_contact(cs);
+  w.add_plane(Vec3(0, 0, -0.01), Vec3::UnitZ(), s);
+  // the Rayleigh time pi R sqrt(rho/G)/(0.1631 nu + 0.8766), G = E / (2 (1 + nu))
+  const double rayleigh = kPi * 0.01 * std::sqrt(1523 / (1e8 / 2.6)) / (0.1631 * 0.3 + 0.8766);
+  REQUIRE(rayleigh > 5 * spring);
+  const CriticalStep c = w.critical_step();
+  REQUIRE(c.dt == Approx(spring));
+  REQUIRE(c.rotational);
+}
