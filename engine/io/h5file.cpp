@@ -752,7 +752,15 @@ FrameData read_frame(const std::string& path, int k) {
     if (rank < 1 || rank > 2) continue;
     hsize_t dims[2] = {0, 1};
     H5Sget_simple_extent_dims(space.get(), dims, nullptr);
-    std::vector<double> v(static_cast<std::size_t>(dims[0] * (rank == 2 ? dims[1] : 1)));
+    // a frame's fields are stored uncompressed: an extent far beyond the file's own size is a
+    // damaged (or forged) header, refused before anything is allocated for it
+    const double values = static_cast<double>(dims[0]) * static_cast<double>(rank == 2 ? dims[1] : 1);
+    hsize_t file_bytes = 0;
+    H5Fget_filesize(f.get(), &file_bytes);
+    if (values * 8 > std::max(64.0 * 1024 * 1024, 1000.0 * static_cast<double>(file_bytes)))
+      throw Error(strf("'%s': field '%s' of frame %d claims %.0f values, more than the %llu-byte file can hold: the file is damaged", path.c_str(),
+                       field.c_str(), k, values, static_cast<unsigned long long>(file_bytes)));
+    std::vector<double> v(static_cast<std::size_t>(values));
     if (!v.empty() && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       throw Error("cannot read field '" + field + "' of frame " + std::to_string(k) + " in '" + path + "'");
     if (stored != -1 && !v.empty()) {
