@@ -162,7 +162,7 @@ TEST_CASE("the rows are renumbered in space order whether the cells are dense or
   REQUIRE_FALSE(dense_hashed);
   REQUIRE(stray_hashed);
   // the dense order: x fastest, so a pair is at most about a plane of cells apart (400 cells of
-  // ~0.75 balls); the buckets' order would put them ~1000 rows apart on average
+  // ~0.75 balls, 114 rows measured); the buckets' order put them 790 rows apart on average
   REQUIRE(dense < 400);
   REQUIRE(stray < 1.2 * dense);
   {
