@@ -4,7 +4,7 @@
 # With clang installed (tools/setup.sh --fuzz) the build is clang's and also holds the libFuzzer
 # targets, so `FUZZ_BUILD=build-asan fuzz/run.sh` runs them without a build of their own;
 # otherwise it is gcc's. Optimised at -O1 with line tables only (-g1): enough for the reports'
-# stack traces, and about half the build time of -O2 -g.
+# stack traces.
 # Usage: tools/sanitize.sh [ctest options]     (run tools/setup.sh first; details: docs/robustness.md)
 #   SANITIZE_LABELS=REGEX  the ctest labels to run (default below)   JOBS=N  build jobs (default 2)
 set -euo pipefail
