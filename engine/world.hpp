@@ -332,7 +332,7 @@ class World {
   // clumps (world_clumps.cpp)
   void place_members(Clump& c, bool positions);
   const ClumpMembers& clump_members();
-  double place_members(std::size_t j, const ClumpMembers& m, bool positions);
+  double place_members(std::size_t j, const ClumpMembers& m, const Mat3& r, bool positions);
   void clump_loads();
   void clump_damping(double dt_history);
   // checkpoints (world_checkpoint.cpp): the concatenation of every system's own save

@@ -305,7 +305,13 @@ void World::mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out) 
       p_local = m.to_local(x);
       last_mesh = c.mesh;
     }
-    const ClosestPoint cp = closest_on_triangle(*m.mesh, c.tri, p_local);
+    // the distance to the triangle's plane bounds the distance to the triangle from below: most
+    // candidates (listed within the reach and skin) are out of touch by it, with no projection
+    const TriMesh& tm = *m.mesh;
+    const auto t = static_cast<std::size_t>(c.tri);
+    const double plane = tm.normals[t].dot(p_local - tm.verts[static_cast<std::size_t>(tm.tris[t][0])]);
+    if (!(plane * plane < r * r)) continue;
+    const ClosestPoint cp = closest_on_triangle(tm, c.tri, p_local);
     if (!(cp.dist2 < r * r)) continue;
     Hit h{c.mesh, c.tri, cp, Vec3::Zero(), std::sqrt(cp.dist2)};
     h.n = h.dist > 1e-12 * r ? Vec3(m.rot * (p_local - cp.point) / h.dist) : Vec3(m.rot * m.mesh->normals[static_cast<std::size_t>(c.tri)]);

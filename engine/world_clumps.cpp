@@ -113,9 +113,10 @@ const ClumpMembers& World::clump_members() {
     const Clump& c = cl_.clumps[k];
     if (!c.alive()) continue;
     m.clump.push_back(static_cast<std::int32_t>(k));
+    const Quat to_principal = c.rb.axes().conjugate();
     for (std::size_t q = 0; q < c.slots.size(); ++q) {
       m.row.push_back(balls_.row_of_slot(c.slots[q]));
-      m.local.push_back(c.local[q]);
+      m.local.push_back(to_principal * c.local[q]);
     }
     m.start.push_back(static_cast<std::int32_t>(m.row.size()));
   }
@@ -124,13 +125,13 @@ const ClumpMembers& World::clump_members() {
   return m;
 }
 
-// the members of the j-th clump of the flat arrays at its pose: centres when `positions` (the
-// largest squared displacement of one since the last neighbour build is returned), velocities
-// and spins
-double World::place_members(std::size_t j, const ClumpMembers& m, bool positions) {
+// the members of the j-th clump of the flat arrays at its pose, whose rotation (principal axes ->
+// world) is `r`: centres when `positions` (the largest squared displacement of one since the last
+// neighbour build is returned), velocities and spins
+double World::place_members(std::size_t j, const ClumpMembers& m, const Mat3& rot, bool positions) {
+  const Mat3 r = rot;  // a copy: the writes to the ball arrays below cannot change it
   const Clump& c = cl_.clumps[static_cast<std::size_t>(m.clump[j])];
-  const Mat3 r = c.rb.orientation().toRotationMatrix();
-  const Vec3 x = c.rb.pos(), v = c.rb.vel(), w = c.rb.spin();
+  const Vec3 x = c.rb.pos(), v = c.rb.vel(), w = r * c.rb.spin_principal();
   double d2 = 0;
   for (std::int32_t q = m.start[j]; q < m.start[j + 1]; ++q) {
     const auto i = static_cast<std::size_t>(m.row[static_cast<std::size_t>(q)]);
@@ -148,28 +149,36 @@ double World::place_members(std::size_t j, const ClumpMembers& m, bool positions
 // the phase after the balls' first half: each clump's rigid-body first half, then its members at
 // the new pose in the same pass, and their displacement since the last build for the neighbour
 // list (each clump writes only its own members' rows: the clumps run in parallel)
+// the clump's rotation is turned into a matrix here, once a step, and kept for the second half
 void World::place_members(double dt) {
   const ClumpMembers& m = clump_members();
   const Vec3 g = opt_.gravity;
+  cl_.rotation.resize(cl_.clumps.size());
   const double d2 = par_max(
       m.clump.size(),
       [&](std::size_t j) {
-        cl_.clumps[static_cast<std::size_t>(m.clump[j])].rb.first_half(dt, g);
-        return place_members(j, m, true);
+        const auto k = static_cast<std::size_t>(m.clump[j]);
+        RigidBody& rb = cl_.clumps[k].rb;
+        rb.first_half(dt, g);
+        cl_.rotation[k] = rb.principal_orientation().toRotationMatrix();
+        return place_members(j, m, cl_.rotation[k], true);
       },
       false, kClumpParMin);
   max_disp2_ = std::max(max_disp2_, d2);
 }
 
-// the clumps' second half, after the forces: the members take the new velocities
+// the clumps' second half, after the forces: the members take the new velocities (the pose has
+// not changed since place_members(dt) in this step, nor has its rotation matrix)
 void World::clumps_second_half(double dt) {
   const ClumpMembers& m = clump_members();
   const Vec3 g = opt_.gravity;
   par_for(
       m.clump.size(),
       [&](std::size_t j) {
-        cl_.clumps[static_cast<std::size_t>(m.clump[j])].rb.second_half(dt, g);
-        place_members(j, m, false);
+        const auto k = static_cast<std::size_t>(m.clump[j]);
+        const Mat3& r = cl_.rotation[k];
+        cl_.clumps[k].rb.second_half(dt, g, r);
+        place_members(j, m, r, false);
       },
       kClumpParMin);
 }
@@ -185,12 +194,17 @@ void World::clump_loads() {
         Clump& c = cl_.clumps[static_cast<std::size_t>(m.clump[j])];
         c.rb.clear_loads();
         const Vec3 x = c.rb.pos();
+        // summed in locals (the ball arrays could alias the clump's, which would keep the sums
+        // in memory), in the same order as adding to the cleared loads one by one
+        Vec3 fsum = Vec3::Zero(), tsum = Vec3::Zero();
         for (std::int32_t q = m.start[j]; q < m.start[j + 1]; ++q) {
           const auto i = static_cast<std::size_t>(m.row[static_cast<std::size_t>(q)]);
           const Vec3 f = balls_.force[i] - balls_.mass[i] * g;
-          c.rb.add_force(f);
-          c.rb.add_torque((balls_.pos[i] - x).cross(f) + balls_.torque[i]);
+          fsum += f;
+          tsum += (balls_.pos[i] - x).cross(f) + balls_.torque[i];
         }
+        c.rb.add_force(fsum);
+        c.rb.add_torque(tsum);
         c.unbalanced = c.rb.force() + c.rb.mass() * g;
       },
       kClumpParMin);
@@ -211,9 +225,10 @@ void World::clump_damping(double dt_hist) {
         const Vec3 f = c.rb.force() + c.rb.mass() * g, t = c.rb.torque();
         const Vec3 v = c.rb.vel(), w = c.rb.spin();
         Vec3 fd, td;
+        // the signs without branches: they follow the motion and mispredict half the time
         for (int q = 0; q < 3; ++q) {
-          fd[q] = -a * std::abs(f[q]) * (v[q] > 0 ? 1.0 : (v[q] < 0 ? -1.0 : 0.0));
-          td[q] = -a * std::abs(t[q]) * (w[q] > 0 ? 1.0 : (w[q] < 0 ? -1.0 : 0.0));
+          fd[q] = -a * std::abs(f[q]) * static_cast<double>((v[q] > 0) - (v[q] < 0));
+          td[q] = -a * std::abs(t[q]) * static_cast<double>((w[q] > 0) - (w[q] < 0));
         }
         c.rb.add_force(fd);
         c.rb.add_torque(td);

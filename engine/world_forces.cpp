@@ -13,7 +13,8 @@ namespace scree {
 
 namespace {
 
-inline double sgn(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+// without a branch: the signs follow the motion and would mispredict half the time
+inline double sgn(double v) { return static_cast<double>((v > 0) - (v < 0)); }
 
 /// Up to four touching ball-ball pairs of one model, waiting to be evaluated together.
 struct LaneBatch {

@@ -169,6 +169,34 @@ TEST_CASE("principal axes rotated 45 degrees: spin about one of them stays const
   CHECK(b2.orientation().angularDistance(frame) < 1e-12);
 }
 
+TEST_CASE("a steady spin about a principal axis turns the body by w t, with small and large turns per step", "[bodies]") {
+  // about a principal axis the spin is constant and the attitude after n steps is a turn of
+  // w n dt about it: exact for the integrator but for rounding. A turn per step under 0.01 rad
+  // takes the series for sin and cos, a larger one the library's; the quaternion's norm stays 1
+  // by its cheap renormalisation, to rounding, over many steps
+  const Vec3 axis(0, 0, 1);
+  for (const double w : {3.0, 40.0}) {  // dt/2 w = 1.5e-3 and 0.02 rad
+    const double dt = 1e-3;
+    const int n = 20000;
+    RigidBody b(1.0, Mat3(Vec3(1, 2, 3).asDiagonal()), Vec3::Zero(), Quat::Identity());
+    b.set_spin(w * axis);
+    double worst_norm = 0;
+    for (int i = 0; i < n; ++i) {
+      b.clear_loads();
+      b.first_half(dt, Vec3::Zero());
+      b.second_half(dt, Vec3::Zero());
+      worst_norm = std::max(worst_norm, std::abs(b.principal_orientation().norm() - 1));
+    }
+    const double turn = w * n * dt;
+    const Quat expect(Eigen::AngleAxisd(std::remainder(turn, 2 * kPi), axis));
+    INFO("w = " << w << " rad/s, turn " << turn << " rad");
+    // rounding of n steps of a turn of size w dt: ~n * 1e-16 relative to the whole turn
+    check_below("steady principal spin", "attitude error, rad", b.orientation().angularDistance(expect), 1e-13 * n);
+    check_below("steady principal spin", "| |q| - 1 |", worst_norm, 1e-14);
+    CHECK((b.spin() - w * axis).norm() < 1e-12 * w);
+  }
+}
+
 TEST_CASE("a body under gravity and a constant torque", "[bodies]") {
   // free fall is exact with velocity Verlet; a constant world torque about a principal axis
   // spins the body up at M / I

@@ -35,7 +35,7 @@ struct ClumpMembers {
   std::vector<std::int32_t> clump;            ///< the live clumps, in index order
   std::vector<std::int32_t> start;            ///< the members of clump[j] are [start[j], start[j + 1])
   std::vector<std::int32_t> row;              ///< each member's ball row
-  std::vector<Vec3> local;                    ///< each member's centre relative to the centroid, template frame
+  std::vector<Vec3> local;                    ///< each member's centre relative to the centroid, in its clump's principal axes
   std::uint64_t layout = ~std::uint64_t{0};   ///< the balls' row layout they were made for
   std::uint64_t version = ~std::uint64_t{0};  ///< the clumps' version they were made for
 };
@@ -45,6 +45,10 @@ struct ClumpStore {
   std::vector<Clump> clumps;
   std::uint64_t version = 0;  ///< changes with every clump added or deleted (or loaded)
   ClumpMembers members;       ///< the flat member arrays (a cache)
+  /// Each clump's rotation (principal axes -> world) at this step's pose, by clump index: made in
+  /// the step's first pass (World::place_members) and read by its second half in the same step,
+  /// so the orientation is turned into a matrix once a step. Never saved; stale between steps.
+  std::vector<Mat3> rotation;
 
   bool empty() const { return clumps.empty(); }
   void save(io::ByteWriter& w) const;

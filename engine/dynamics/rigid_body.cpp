@@ -110,17 +110,33 @@ void RigidBody::first_half(double dt, const Vec3& gravity) {
   omega_ = w;
   lock_velocities();
   // quaternion update with the mid-step angular velocity (thesis eq. 3.1.9): q <- q (x) (cos a, sin a w/|w|), a = |w| dt/2
-  const double a = omega_.norm() * h;
-  if (a > 0) {
-    const double s = std::sin(a) / omega_.norm();
-    q_ = (q_ * Quat(std::cos(a), s * omega_.x(), s * omega_.y(), s * omega_.z())).normalized();
+  const double a2 = omega_.squaredNorm() * h * h;
+  if (a2 > 0) {
+    double c, s;  // cos a and sin(a) / |w| = h sin(a) / a
+    if (a2 < 1e-4) {
+      // a < 0.01 (every step of a stable run: the time step keeps a far smaller): the series to
+      // a^8, whose first term left out (a^10 / 10!) is below 1e-26, far under rounding
+      c = 1 + a2 * (-1.0 / 2 + a2 * (1.0 / 24 + a2 * (-1.0 / 720 + a2 * (1.0 / 40320))));
+      s = h * (1 + a2 * (-1.0 / 6 + a2 * (1.0 / 120 + a2 * (-1.0 / 5040 + a2 * (1.0 / 362880)))));
+    } else {
+      const double a = std::sqrt(a2);
+      c = std::cos(a);
+      s = std::sin(a) / omega_.norm();
+    }
+    const Quat t = q_ * Quat(c, s * omega_.x(), s * omega_.y(), s * omega_.z());
+    // |t| differs from 1 by rounding only (both factors are unit): one Newton step for 1/|t|,
+    // (3 - |t|^2) / 2, leaves an error of the order of that difference squared
+    const double n2 = t.squaredNorm();
+    q_.coeffs() = t.coeffs() * (1.5 - 0.5 * n2);
   }
 }
 
-void RigidBody::second_half(double dt, const Vec3& gravity) {
+void RigidBody::second_half(double dt, const Vec3& gravity) { second_half(dt, gravity, q_.toRotationMatrix()); }
+
+void RigidBody::second_half(double dt, const Vec3& gravity, const Mat3& rotation) {
   const double h = 0.5 * dt;
   vel_ += h * (force_ / mass_ + gravity);
-  const Vec3 m_body = q_.conjugate() * torque_;
+  const Vec3 m_body = rotation.transpose() * torque_;
   omega_ += h * euler_rhs(omega_, m_body);
   lock_velocities();
 }

@@ -52,6 +52,8 @@ class RigidBody {
 
   void first_half(double dt, const Vec3& gravity);
   void second_half(double dt, const Vec3& gravity);
+  /// The same, given the rotation matrix of principal_orientation() (saves turning it again).
+  void second_half(double dt, const Vec3& gravity, const Mat3& rotation);
 
   double mass() const { return mass_; }
   const Vec3& moments() const { return moments_; }
@@ -69,6 +71,8 @@ class RigidBody {
   const Quat& principal_orientation() const { return q_; }
   /// Orientation of the reference frame (reference -> world).
   Quat orientation() const { return q_ * axes_.conjugate(); }
+  /// The principal axes in the reference frame (principal -> reference).
+  const Quat& axes() const { return axes_; }
   double kinetic_energy() const { return 0.5 * mass_ * vel_.squaredNorm() + 0.5 * omega_.dot(moments_.cwiseProduct(omega_)); }
 
   void set_pos(const Vec3& p) { pos_ = p; }
