@@ -154,16 +154,33 @@ void World::place_members(double dt) {
   const ClumpMembers& m = clump_members();
   const Vec3 g = opt_.gravity;
   cl_.rotation.resize(cl_.clumps.size());
+  // the rigid-body first halves four clumps at a time (RigidBody::first_half_4: their chains of
+  // dependent operations overlap), in fixed groups of four consecutive live clumps, so that no
+  // result depends on the thread count; a clump with locks takes the single-body step
+  const std::size_t nc = m.clump.size(), groups = (nc + 3) / 4;
   const double d2 = par_max(
-      m.clump.size(),
-      [&](std::size_t j) {
-        const auto k = static_cast<std::size_t>(m.clump[j]);
-        RigidBody& rb = cl_.clumps[k].rb;
-        rb.first_half(dt, g);
-        cl_.rotation[k] = rb.principal_orientation().toRotationMatrix();
-        return place_members(j, m, cl_.rotation[k], true);
+      groups,
+      [&](std::size_t q) {
+        RigidBody* lane[4];
+        int n = 0;
+        const std::size_t j0 = 4 * q, j1 = std::min(nc, j0 + 4);
+        for (std::size_t j = j0; j < j1; ++j) {
+          RigidBody& rb = cl_.clumps[static_cast<std::size_t>(m.clump[j])].rb;
+          if (rb.locks().any())
+            rb.first_half(dt, g);
+          else
+            lane[n++] = &rb;
+        }
+        if (n > 0) RigidBody::first_half_4(lane, n, dt, g);
+        double d = 0;
+        for (std::size_t j = j0; j < j1; ++j) {
+          const auto k = static_cast<std::size_t>(m.clump[j]);
+          cl_.rotation[k] = cl_.clumps[k].rb.principal_orientation().toRotationMatrix();
+          d = std::max(d, place_members(j, m, cl_.rotation[k], true));
+        }
+        return d;
       },
-      false, kClumpParMin);
+      false, kClumpParMin / 4);
   max_disp2_ = std::max(max_disp2_, d2);
 }
 

@@ -13,7 +13,8 @@
 --   inclination_local the same with local 0.15 (§7.1)
 --   speed            0.1, 0.16 and 0.2 m/s at 1.44 deg, local 0.15, over the same drag distance
 -- Shared cases run once: 9 cases per seed. `matrix=check` is a two-case matrix (0.1 and 0.2 m/s,
--- one bed) for trying the runners.
+-- one bed, a quarter of a bucket length: the cables take up the slack the bucket's settling left)
+-- for trying the runners.
 --
 -- The runners: `list` writes the job lists (jobs_beds.txt, jobs_cases.txt: one shell command per
 -- line) and the Slurm scripts and stops; `serial` runs the lines one after the other; `parallel`
@@ -32,7 +33,7 @@ local matrix = args.choice("matrix", "thesis", { "thesis", "check" })
 local runner = args.choice("runner", "serial", { "serial", "parallel", "slurm", "list", "merge" })
 local nseeds = args.get("seeds", 3)
 if math.type(nseeds) ~= "integer" or nseeds < 1 then args.bad("seeds", "expected a whole number of seeds >= 1") end
-local distance = args.positive("distance", matrix == "check" and 0.1 or 3)   -- bucket lengths of drag
+local distance = args.positive("distance", matrix == "check" and 0.25 or 3)   -- bucket lengths of drag (the check: enough for the cables to pull)
 local jobs = args.get("jobs", 2)
 if math.type(jobs) ~= "integer" or jobs < 1 then args.bad("jobs", "expected a whole number of jobs >= 1") end
 local threads = args.get("threads_per_job", runner == "serial" and scree.threads or 1)

@@ -2,6 +2,8 @@
 // the integrator, principal axes and bad inertia tensors.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "checks.hpp"
 #include "engine/core/error.hpp"
@@ -194,6 +196,53 @@ TEST_CASE("a steady spin about a principal axis turns the body by w t, with smal
     check_below("steady principal spin", "attitude error, rad", b.orientation().angularDistance(expect), 1e-13 * n);
     check_below("steady principal spin", "| |q| - 1 |", worst_norm, 1e-14);
     CHECK((b.spin() - w * axis).norm() < 1e-12 * w);
+  }
+}
+
+TEST_CASE("four bodies at once: the single-body first half, lane by lane, whatever the neighbours", "[bodies]") {
+  // the clumps' first half runs four bodies in lanes; each lane must give what first_half
+  // gives (to rounding: the compiler may fuse a lane's operations differently) and, bit for
+  // bit, the same whichever bodies share its group and whichever lane it has, so that grouping
+  // cannot make results depend on anything but the body
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto make = [&](int k) {
+    const Vec3 I(0.5 + 0.1 * k, 1.0 + 0.05 * k, 1.7 - 0.03 * k);
+    RigidBody b(1.0 + 0.2 * k, Mat3(I.asDiagonal()), Vec3(u(rng), u(rng), u(rng)), random_orientation(rng));
+    b.set_vel(Vec3(u(rng), u(rng), u(rng)));
+    b.set_spin(Vec3(u(rng), u(rng), u(rng)) * (k == 3 ? 2000.0 : 30.0));  // body 3 turns > 0.01 rad per step
+    b.add_force(Vec3(u(rng), u(rng), u(rng)));
+    b.add_torque(Vec3(u(rng), u(rng), u(rng)) * 0.1);
+    return b;
+  };
+  std::vector<RigidBody> ref, grouped, other;
+  for (int k = 0; k < 6; ++k) ref.push_back(make(k));
+  grouped = ref;
+  other = ref;
+  const double dt = 2e-5;
+  const Vec3 g(0, 0, -9.81);
+  for (RigidBody& b : ref) b.first_half(dt, g);
+  RigidBody* lanes[4] = {&grouped[0], &grouped[1], &grouped[2], &grouped[3]};
+  RigidBody::first_half_4(lanes, 4, dt, g);
+  RigidBody* lanes2[2] = {&grouped[4], &grouped[5]};
+  RigidBody::first_half_4(lanes2, 2, dt, g);
+  // body 1 in another lane, with other neighbours, and alone
+  RigidBody* mixed[3] = {&other[5], &other[1], &other[4]};
+  RigidBody::first_half_4(mixed, 3, dt, g);
+  RigidBody* one[1] = {&other[0]};
+  RigidBody::first_half_4(one, 1, dt, g);
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    INFO("body " << k);
+    CHECK((grouped[k].pos() - ref[k].pos()).norm() <= 1e-15 * (1 + ref[k].pos().norm()));
+    CHECK((grouped[k].vel() - ref[k].vel()).norm() <= 1e-15 * (1 + ref[k].vel().norm()));
+    CHECK((grouped[k].spin_principal() - ref[k].spin_principal()).norm() <= 1e-14 * ref[k].spin_principal().norm());
+    CHECK(grouped[k].principal_orientation().angularDistance(ref[k].principal_orientation()) < 1e-14);
+  }
+  for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{4}, std::size_t{5}}) {
+    INFO("body " << k << " in another group");
+    CHECK(other[k].pos() == grouped[k].pos());
+    CHECK(other[k].spin_principal() == grouped[k].spin_principal());
+    CHECK(other[k].principal_orientation().coeffs() == grouped[k].principal_orientation().coeffs());
   }
 }
 

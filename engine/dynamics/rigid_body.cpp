@@ -1,6 +1,7 @@
 #include "engine/dynamics/rigid_body.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -95,18 +96,41 @@ void RigidBody::first_half(double dt, const Vec3& gravity) {
   // backward Euler half step of the angular velocity, by fixed-point iteration (contracts while
   // h |w| is small against 1, which the time step guarantees by far)
   const Vec3 m_body = q_.conjugate() * torque_;
-  const Vec3 w0 = omega_;
-  const Vec3 inv = moments_.cwiseInverse();
-  auto rhs = [&](const Vec3& v) { return Vec3((m_body - v.cross(moments_.cwiseProduct(v))).cwiseProduct(inv)); };
-  Vec3 w = w0 + h * rhs(w0);
-  // each pass shrinks the error by about h |w| (I_max / I_min): a few passes reach rounding;
-  // stop there (a change within a few ulps of w), not at a bound rounding may never meet
+  // in plain doubles: the loop is a chain of dependent operations, and Eigen's 3-vectors would
+  // go through memory between the passes
+  const double I0 = moments_.x(), I1 = moments_.y(), I2 = moments_.z();
+  const double i0 = 1 / I0, i1 = 1 / I1, i2 = 1 / I2;
+  const double m0 = m_body.x(), m1 = m_body.y(), m2 = m_body.z();
+  const double a0 = omega_.x(), a1 = omega_.y(), a2w = omega_.z();  // w0, the spin at the start
+  // w0 + h I^-1 (M - v x I v)
+  auto pass = [&](double v0, double v1, double v2, double& o0, double& o1, double& o2) {
+    const double l0 = I0 * v0, l1 = I1 * v1, l2 = I2 * v2;
+    o0 = a0 + h * ((m0 - (v1 * l2 - v2 * l1)) * i0);
+    o1 = a1 + h * ((m1 - (v2 * l0 - v0 * l2)) * i1);
+    o2 = a2w + h * ((m2 - (v0 * l1 - v1 * l0)) * i2);
+  };
+  double w0, w1, w2;
+  pass(a0, a1, a2w, w0, w1, w2);
+  // the map is a contraction of constant c <= 2 h |w| I_max / I_min (the derivative of w x Iw
+  // is at most 2 |w| I_max, I^-1 at most 1 / I_min; |w| with a margin for the iterates), so the
+  // error of an iterate is at most c / (1 - c) times its change: stop once that is within a
+  // few ulps of w. Each pass shrinks the error by c, so a few passes reach rounding; stop there,
+  // not at a bound rounding may never meet
+  const double spread = 2.2 * h * std::max({I0, I1, I2}) / std::min({I0, I1, I2});
   for (int it = 0; it < 50; ++it) {
-    const Vec3 next = w0 + h * rhs(w);
-    const double change = (next - w).squaredNorm();
-    w = next;
-    if (change <= 1e-30 * w.squaredNorm()) break;
+    double n0, n1, n2;
+    pass(w0, w1, w2, n0, n1, n2);
+    const double d0 = n0 - w0, d1 = n1 - w1, d2 = n2 - w2;
+    const double change = d0 * d0 + d1 * d1 + d2 * d2;
+    w0 = n0;
+    w1 = n1;
+    w2 = n2;
+    const double ww = w0 * w0 + w1 * w1 + w2 * w2, c2 = spread * spread * ww;
+    // c < 1/2: error <= 2 c change; otherwise the change itself must reach rounding
+    const double gain = c2 < 0.25 ? 4 * c2 : 1.0;
+    if (change * gain <= 1e-30 * ww) break;
   }
+  const Vec3 w(w0, w1, w2);
   omega_ = w;
   lock_velocities();
   // quaternion update with the mid-step angular velocity (thesis eq. 3.1.9): q <- q (x) (cos a, sin a w/|w|), a = |w| dt/2
@@ -128,6 +152,94 @@ void RigidBody::first_half(double dt, const Vec3& gravity) {
     // (3 - |t|^2) / 2, leaves an error of the order of that difference squared
     const double n2 = t.squaredNorm();
     q_.coeffs() = t.coeffs() * (1.5 - 0.5 * n2);
+  }
+}
+
+void RigidBody::first_half_4(RigidBody* const* bodies, int n, double dt, const Vec3& gravity) {
+  constexpr int L = 4;
+  const double h = 0.5 * dt;
+  // the lanes past n repeat the first body and are never written back
+  RigidBody* b[L];
+  for (int l = 0; l < L; ++l) b[l] = bodies[l < n ? l : 0];
+  // the translation, as first_half's
+  for (int l = 0; l < L && l < n; ++l) {
+    RigidBody& r = *b[l];
+    r.vel_ += h * (r.force_ / r.mass_ + gravity);
+    r.pos_ += dt * r.vel_;
+  }
+  double I0[L], I1[L], I2[L], i0[L], i1[L], i2[L], m0[L], m1[L], m2[L], a0[L], a1[L], a2[L], spread[L];
+  for (int l = 0; l < L; ++l) {
+    const RigidBody& r = *b[l];
+    const Vec3 m_body = r.q_.conjugate() * r.torque_;
+    I0[l] = r.moments_.x();
+    I1[l] = r.moments_.y();
+    I2[l] = r.moments_.z();
+    m0[l] = m_body.x();
+    m1[l] = m_body.y();
+    m2[l] = m_body.z();
+    a0[l] = r.omega_.x();
+    a1[l] = r.omega_.y();
+    a2[l] = r.omega_.z();
+  }
+  for (int l = 0; l < L; ++l) {
+    i0[l] = 1 / I0[l];
+    i1[l] = 1 / I1[l];
+    i2[l] = 1 / I2[l];
+    spread[l] = 2.2 * h * std::max({I0[l], I1[l], I2[l]}) / std::min({I0[l], I1[l], I2[l]});
+  }
+  // the passes of first_half's fixed-point iteration, lane by lane; a lane that has met its
+  // stopping rule keeps its value while the others go on
+  double w0[L], w1[L], w2[L], n0[L], n1[L], n2[L];
+  auto pass = [&](const double* v0, const double* v1, const double* v2) {
+    for (int l = 0; l < L; ++l) {
+      const double l0 = I0[l] * v0[l], l1 = I1[l] * v1[l], l2 = I2[l] * v2[l];
+      n0[l] = a0[l] + h * ((m0[l] - (v1[l] * l2 - v2[l] * l1)) * i0[l]);
+      n1[l] = a1[l] + h * ((m1[l] - (v2[l] * l0 - v0[l] * l2)) * i1[l]);
+      n2[l] = a2[l] + h * ((m2[l] - (v0[l] * l1 - v1[l] * l0)) * i2[l]);
+    }
+  };
+  pass(a0, a1, a2);
+  bool done[L];
+  for (int l = 0; l < L; ++l) {
+    w0[l] = n0[l];
+    w1[l] = n1[l];
+    w2[l] = n2[l];
+    done[l] = l >= n;
+  }
+  for (int it = 0; it < 50; ++it) {
+    pass(w0, w1, w2);
+    bool all = true;
+    for (int l = 0; l < L; ++l) {
+      if (done[l]) continue;
+      const double d0 = n0[l] - w0[l], d1 = n1[l] - w1[l], d2 = n2[l] - w2[l];
+      const double change = d0 * d0 + d1 * d1 + d2 * d2;
+      w0[l] = n0[l];
+      w1[l] = n1[l];
+      w2[l] = n2[l];
+      const double ww = w0[l] * w0[l] + w1[l] * w1[l] + w2[l] * w2[l], c2 = spread[l] * spread[l] * ww;
+      const double gain = c2 < 0.25 ? 4 * c2 : 1.0;
+      done[l] = change * gain <= 1e-30 * ww;
+      all = all && done[l];
+    }
+    if (all) break;
+  }
+  // the quaternion's turn, as first_half's
+  for (int l = 0; l < L && l < n; ++l) {
+    RigidBody& r = *b[l];
+    r.omega_ = Vec3(w0[l], w1[l], w2[l]);
+    const double t2 = r.omega_.squaredNorm() * h * h;
+    if (!(t2 > 0)) continue;
+    double c, sh;
+    if (t2 < 1e-4) {
+      c = 1 + t2 * (-1.0 / 2 + t2 * (1.0 / 24 + t2 * (-1.0 / 720 + t2 * (1.0 / 40320))));
+      sh = h * (1 + t2 * (-1.0 / 6 + t2 * (1.0 / 120 + t2 * (-1.0 / 5040 + t2 * (1.0 / 362880)))));
+    } else {
+      const double a = std::sqrt(t2);
+      c = std::cos(a);
+      sh = std::sin(a) / r.omega_.norm();
+    }
+    const Quat t = r.q_ * Quat(c, sh * r.omega_.x(), sh * r.omega_.y(), sh * r.omega_.z());
+    r.q_.coeffs() = t.coeffs() * (1.5 - 0.5 * t.squaredNorm());
   }
 }
 

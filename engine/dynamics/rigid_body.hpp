@@ -51,6 +51,11 @@ class RigidBody {
   RigidBody(double mass, const Mat3& inertia, const Vec3& pos, const Quat& frame);
 
   void first_half(double dt, const Vec3& gravity);
+  /// first_half of `n` (1 to 4) bodies at once, one lane each: the same arithmetic as
+  /// first_half, lane by lane, so that the independent chains of four bodies overlap (the
+  /// scalar step is bound by its chain's latency). A lane's result depends only on its body.
+  /// The bodies must have no locks.
+  static void first_half_4(RigidBody* const* bodies, int n, double dt, const Vec3& gravity);
   void second_half(double dt, const Vec3& gravity);
   /// The same, given the rotation matrix of principal_orientation() (saves turning it again).
   void second_half(double dt, const Vec3& gravity, const Mat3& rotation);
