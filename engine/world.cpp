@@ -213,13 +213,19 @@ CriticalStep World::critical_step() {
     // translation: sqrt(m/kn) (thesis eq. 2.2.1)
     if (kn_max[a] > 0) {
       const double t = std::sqrt(m / kn_max[a]) * damp_n[a];
-      if (t < best.dt) best = CriticalStep{t, balls_.id[i], static_cast<std::int32_t>(a), kn_arg[a], false, kn_max[a]};
+      if (t < best.dt) {
+        best = CriticalStep{t, balls_.id[i], static_cast<std::int32_t>(a), kn_arg[a], false, kn_max[a]};
+        best.dashpot = damp_n[a];
+      }
     }
     // rotation: sqrt(I/(ks r^2)); eq. 2.2.1 writes sqrt(I/ks), whose units only work with the lever arm
     if (ks_max[a] > 0) {
       const double inertia = 0.4 * m * r * r;
       const double t = std::sqrt(inertia / (ks_max[a] * r * r)) * damp_s[a];
-      if (t < best.dt) best = CriticalStep{t, balls_.id[i], static_cast<std::int32_t>(a), ks_arg[a], true, ks_max[a]};
+      if (t < best.dt) {
+        best = CriticalStep{t, balls_.id[i], static_cast<std::int32_t>(a), ks_arg[a], true, ks_max[a]};
+        best.dashpot = damp_s[a];
+      }
     }
   }
   // a cable on a body: the spring-mass step of the body's translation and rotation
@@ -325,9 +331,12 @@ void World::recompute_dt() {
       log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): the Rayleigh time of ball %lld (%s)", nd, opt_.safety, c.dt,
                                     static_cast<long long>(c.ball_id), mats_[c.material].name.c_str()));
     else if (nd != dt_)
-      log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by ball %lld (%s) against %s, %s stiffness %.4g N/m", nd,
-                                    opt_.safety, c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(), mats_[c.other].name.c_str(),
-                                    c.rotational ? "shear" : "normal", c.stiffness));
+      // the dashpot's share named: removing a dashpot (a settle's damping switched off) lengthens
+      // the step for the same ball and stiffness, up to 1.92x at a ratio of 0.7
+      log_line(LogLevel::info,
+               strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by ball %lld (%s) against %s, %s stiffness %.4g N/m%s", nd, opt_.safety,
+                    c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(), mats_[c.other].name.c_str(),
+                    c.rotational ? "shear" : "normal", c.stiffness, c.dashpot < 1 ? strf(", its dashpot x%.3g", c.dashpot).c_str() : ""));
     dt_ = nd;
   } else {
     dt_ = opt_.dt;

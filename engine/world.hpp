@@ -137,6 +137,9 @@ struct CriticalStep {
   std::int32_t body = -1;      ///< limited by the cables of this body instead (or its contacts: body_contact)
   bool body_contact = false;   ///< limited by the body's own mass against its stiffest ball contact
   std::int64_t bond = -1;      ///< limited by this bond (its stiffness added to the pair's contact)
+  /// what that contact's dashpot (and a stiffer unloading) takes off the spring's step,
+  /// sqrt(1 + zeta^2) - zeta over the stiffening (1: neither)
+  double dashpot = 1;
 };
 
 /// The simulated world.

@@ -477,7 +477,8 @@ const std::vector<CallSpec>& calls() {
       {"critical_dt",
        "w:critical_dt() -> dt, info",
        "Critical step without the safety factor; info = { ball = id, material, other, mode = \"normal\"|\"shear\"|\"body\", stiffness, "
-       "bond, body } (bond and body when one of them limits it).",
+       "dashpot, bond, body } (dashpot: the factor sqrt(1 + zeta^2) - zeta by which that contact's dashpot shortens the spring's "
+       "step, 1 without one; bond and body when one of them limits it).",
        {}},
       {"delete",
        "w:delete(ball | group | clump)",

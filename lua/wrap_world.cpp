@@ -298,7 +298,7 @@ int w_critical_dt(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   const CriticalStep c = lw->w->critical_step();
   lua_pushnumber(L, c.dt);
-  lua_createtable(L, 0, 5);
+  lua_createtable(L, 0, 6);
   lua_pushinteger(L, c.ball_id);
   lua_setfield(L, -2, "ball");
   if (c.material >= 0) {
@@ -311,6 +311,8 @@ int w_critical_dt(lua_State* L) {
   lua_setfield(L, -2, "mode");
   lua_pushnumber(L, c.stiffness);
   lua_setfield(L, -2, "stiffness");
+  lua_pushnumber(L, c.dashpot);
+  lua_setfield(L, -2, "dashpot");
   if (c.bond >= 0) {
     lua_pushinteger(L, static_cast<lua_Integer>(c.bond));
     lua_setfield(L, -2, "bond");

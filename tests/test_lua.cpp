@@ -249,6 +249,25 @@ TEST_CASE("vec3 values behave like vectors", "[lua]") {
   REQUIRE_THAT(r.out, Catch::Contains("vec3(1, 2, 3)"));
 }
 
+TEST_CASE("w:critical_dt names the dashpot's share of the step; removing it lengthens the step by that factor", "[lua]") {
+  // a viscous ratio zeta shortens the spring's stable step by sqrt(1 + zeta^2) - zeta (0.5207
+  // at 0.7): a settle's dashpots switched off make the same ball and stiffness 1.92x faster
+  const Result r = run_script(
+      "local w = scree.world{}\nlocal m = w:material{ name = 'rock', density = 1523, kn = 1e6, ks = 1e6 }\n"
+      "for i = 1, 3 do w:ball{ pos = {0.02 * i, 0, 0.05}, radius = 0.005, material = m } end\n"
+      "w:contact{ between = { 'rock', 'rock' }, model = 'linear', damping = { viscous = 0.7 } }\n"
+      "local dt1, a = w:critical_dt()\n"
+      "w:contact{ between = { 'rock', 'rock' }, model = 'linear' }\n"
+      "local dt2, b = w:critical_dt()\n"
+      "local f = math.sqrt(1 + 0.49) - 0.7\n"
+      "assert(math.abs(a.dashpot - f) < 1e-12 and b.dashpot == 1, a.dashpot .. ' ' .. b.dashpot)\n"
+      "assert(a.ball == b.ball and a.stiffness == b.stiffness and a.mode == b.mode)\n"
+      "assert(math.abs(dt2 / dt1 - 1 / f) < 1e-12, dt2 / dt1)\nprint('ok')\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("ok"));
+}
+
 TEST_CASE("w:material leaves what is not given at the engine's defaults", "[lua]") {
   const Result r = run_script(
       "local w = scree.world{}\nlocal m = w:material{ name = 'rock', density = 2650, kn = 1e6 }\n"
