@@ -88,6 +88,32 @@ void RigidBody::lock_velocities() {
 // Euler's equations in principal axes (thesis eq. 3.1.4): I dw/dt = M - w x (I w)
 Vec3 RigidBody::euler_rhs(const Vec3& w, const Vec3& m_body) const { return (m_body - w.cross(moments_.cwiseProduct(w))).cwiseQuotient(moments_); }
 
+namespace {
+
+// the quaternion update with the mid-step angular velocity w (principal frame) over the step
+// 2h (thesis eq. 3.1.9): q <- q (x) (cos a, sin a w/|w|), a = |w| h
+void turn(Quat& q, const Vec3& w, double h) {
+  const double a2 = w.squaredNorm() * h * h;
+  if (!(a2 > 0)) return;
+  double c, s;  // cos a and sin(a) / |w| = h sin(a) / a
+  if (a2 < 1e-4) {
+    // a < 0.01 (every step of a stable run: the time step keeps a far smaller): the series to
+    // a^8, whose first term left out (a^10 / 10!) is below 1e-26, far under rounding
+    c = 1 + a2 * (-1.0 / 2 + a2 * (1.0 / 24 + a2 * (-1.0 / 720 + a2 * (1.0 / 40320))));
+    s = h * (1 + a2 * (-1.0 / 6 + a2 * (1.0 / 120 + a2 * (-1.0 / 5040 + a2 * (1.0 / 362880)))));
+  } else {
+    const double a = std::sqrt(a2);
+    c = std::cos(a);
+    s = std::sin(a) / w.norm();
+  }
+  const Quat t = q * Quat(c, s * w.x(), s * w.y(), s * w.z());
+  // |t| differs from 1 by rounding only (both factors are unit): one Newton step for 1/|t|,
+  // (3 - |t|^2) / 2, leaves an error of the order of that difference squared
+  q.coeffs() = t.coeffs() * (1.5 - 0.5 * t.squaredNorm());
+}
+
+}  // namespace
+
 void RigidBody::first_half(double dt, const Vec3& gravity) {
   const double h = 0.5 * dt;
   vel_ += h * (force_ / mass_ + gravity);
@@ -133,26 +159,7 @@ void RigidBody::first_half(double dt, const Vec3& gravity) {
   const Vec3 w(w0, w1, w2);
   omega_ = w;
   lock_velocities();
-  // quaternion update with the mid-step angular velocity (thesis eq. 3.1.9): q <- q (x) (cos a, sin a w/|w|), a = |w| dt/2
-  const double a2 = omega_.squaredNorm() * h * h;
-  if (a2 > 0) {
-    double c, s;  // cos a and sin(a) / |w| = h sin(a) / a
-    if (a2 < 1e-4) {
-      // a < 0.01 (every step of a stable run: the time step keeps a far smaller): the series to
-      // a^8, whose first term left out (a^10 / 10!) is below 1e-26, far under rounding
-      c = 1 + a2 * (-1.0 / 2 + a2 * (1.0 / 24 + a2 * (-1.0 / 720 + a2 * (1.0 / 40320))));
-      s = h * (1 + a2 * (-1.0 / 6 + a2 * (1.0 / 120 + a2 * (-1.0 / 5040 + a2 * (1.0 / 362880)))));
-    } else {
-      const double a = std::sqrt(a2);
-      c = std::cos(a);
-      s = std::sin(a) / omega_.norm();
-    }
-    const Quat t = q_ * Quat(c, s * omega_.x(), s * omega_.y(), s * omega_.z());
-    // |t| differs from 1 by rounding only (both factors are unit): one Newton step for 1/|t|,
-    // (3 - |t|^2) / 2, leaves an error of the order of that difference squared
-    const double n2 = t.squaredNorm();
-    q_.coeffs() = t.coeffs() * (1.5 - 0.5 * n2);
-  }
+  turn(q_, omega_, h);
 }
 
 void RigidBody::first_half_4(RigidBody* const* bodies, int n, double dt, const Vec3& gravity) {
@@ -227,19 +234,7 @@ void RigidBody::first_half_4(RigidBody* const* bodies, int n, double dt, const V
   for (int l = 0; l < L && l < n; ++l) {
     RigidBody& r = *b[l];
     r.omega_ = Vec3(w0[l], w1[l], w2[l]);
-    const double t2 = r.omega_.squaredNorm() * h * h;
-    if (!(t2 > 0)) continue;
-    double c, sh;
-    if (t2 < 1e-4) {
-      c = 1 + t2 * (-1.0 / 2 + t2 * (1.0 / 24 + t2 * (-1.0 / 720 + t2 * (1.0 / 40320))));
-      sh = h * (1 + t2 * (-1.0 / 6 + t2 * (1.0 / 120 + t2 * (-1.0 / 5040 + t2 * (1.0 / 362880)))));
-    } else {
-      const double a = std::sqrt(t2);
-      c = std::cos(a);
-      sh = std::sin(a) / r.omega_.norm();
-    }
-    const Quat t = r.q_ * Quat(c, sh * r.omega_.x(), sh * r.omega_.y(), sh * r.omega_.z());
-    r.q_.coeffs() = t.coeffs() * (1.5 - 0.5 * t.squaredNorm());
+    turn(r.q_, r.omega_, h);
   }
 }
 
