@@ -276,6 +276,32 @@ CriticalStep World::critical_step() {
       best.body_contact = true;
     }
   }
+  // a body against its declared walls (w:body_contact): its mass on every vertex's spring at
+  // once (all vertices touching: a bound), translation and rotation as above
+  for (const BodyWall& bw : bw_.walls) {
+    const Body& body = bo_.bodies[static_cast<std::size_t>(bw.body)];
+    double reach = 0, verts = 0;
+    for (std::int32_t wi : body.walls) {
+      const MeshWall& m = bo_.meshes[static_cast<std::size_t>(wi)];
+      if (!m.contact) continue;
+      verts += static_cast<double>(m.mesh->verts.size());
+      for (const Vec3& v : m.mesh->verts) reach = std::max(reach, (v - body.cg_local).norm());
+    }
+    const double k = std::max(bw.kn, bw.ks) * verts;
+    if (!(k > 0)) continue;
+    const RigidBody& rb = body.rb;
+    // the dashpots of all vertices together (normal and shear alike): ratio zeta sqrt(verts) on the summed spring
+    const double zeta = bw.zeta * std::sqrt(verts);
+    const double f = std::sqrt(1 + zeta * zeta) - zeta;
+    double t = std::sqrt(rb.mass() / k) * f;
+    if (reach > 0) t = std::min(t, std::sqrt(rb.moments().minCoeff() / (k * reach * reach)) * f);
+    if (t < best.dt) {
+      best = CriticalStep{t, -1, -1, -1, false, k};
+      best.body = bw.body;
+      best.wall_contact = true;
+      best.dashpot = f;
+    }
+  }
   if (!bd_.bonds.empty()) bond_critical_step(best, kn_max, ks_max, damp_n, damp_s);
   return best;
 }
@@ -284,6 +310,8 @@ namespace {
 // why no time step is stable: what limits the critical step that came out 0 (or NaN)
 std::string zero_step_text(const CriticalStep& c, const MaterialTable& mats, const Balls& balls) {
   const std::string head = strf("the critical time step is %g s, so no time step is stable: ", c.dt);
+  if (c.body >= 0 && c.wall_contact)
+    return head + strf("body %d is too light for its wall contacts (w:body_contact, %g N/m over all its vertices)", c.body + 1, c.stiffness);
   if (c.body >= 0 && c.body_contact) return head + strf("body %d is too light for its stiffest ball contact (%g N/m)", c.body + 1, c.stiffness);
   if (c.body >= 0) return head + strf("the cables of body %d (%g N/m in all) are too stiff for its mass", c.body + 1, c.stiffness);
   double mass = 0, radius = 0;
@@ -315,7 +343,11 @@ void World::recompute_dt() {
       return;
     }
     const double nd = opt_.safety * c.dt;
-    if (nd != dt_ && c.body >= 0 && c.body_contact)
+    if (nd != dt_ && c.body >= 0 && c.wall_contact)
+      log_line(LogLevel::info,
+               strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by body %d on its wall contacts (%.4g N/m over all vertices)", nd,
+                    opt_.safety, c.dt, c.body + 1, c.stiffness));
+    else if (nd != dt_ && c.body >= 0 && c.body_contact)
       log_line(LogLevel::info,
                strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by body %d, light against its stiffest ball contact (%.4g N/m)", nd,
                     opt_.safety, c.dt, c.body + 1, c.stiffness));
@@ -341,8 +373,9 @@ void World::recompute_dt() {
   } else {
     dt_ = opt_.dt;
     if (!std::isfinite(c.dt) || !(dt_ > c.dt)) return;
-    const std::string what = c.body >= 0 && c.body_contact ? strf("body %d against its stiffest ball contact", c.body + 1)
-                             : c.body >= 0                 ? strf("the cables of body %d", c.body + 1)
+    const std::string what = c.body >= 0 && c.wall_contact   ? strf("body %d on its wall contacts", c.body + 1)
+                             : c.body >= 0 && c.body_contact ? strf("body %d against its stiffest ball contact", c.body + 1)
+                             : c.body >= 0                   ? strf("the cables of body %d", c.body + 1)
                              : c.stiffness == 0
                                  ? strf("the Rayleigh time of ball %lld (%s)", static_cast<long long>(c.ball_id), mats_[c.material].name.c_str())
                                  : strf("ball %lld, %s against %s", static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
@@ -725,7 +758,7 @@ Energy World::energy() {
     e.kinetic += body.rb.kinetic_energy();
     e.gravity -= body.rb.mass() * g.dot(body.rb.pos());
   }
-  e.strain += bo_.cable_strain;
+  e.strain += bo_.cable_strain + bw_.strain;
   if (!bd_.bonds.empty()) e.strain += bond_strain();
   if (ledger_.acc.tracking) {
     // fold the per-contact accumulators into the totals (histories of separated contacts were

@@ -22,6 +22,7 @@
 #include "engine/io/checkpoint.hpp"
 #include "engine/state/ball_store.hpp"
 #include "engine/state/materials.hpp"
+#include "engine/walls/body_walls.hpp"
 #include "engine/walls/mesh_contacts.hpp"
 #include "engine/walls/plane_contacts.hpp"
 
@@ -136,6 +137,7 @@ struct CriticalStep {
   double stiffness = 0;        ///< that contact's stiffness, N/m
   std::int32_t body = -1;      ///< limited by the cables of this body instead (or its contacts: body_contact)
   bool body_contact = false;   ///< limited by the body's own mass against its stiffest ball contact
+  bool wall_contact = false;   ///< limited by the body's own mass against its declared wall contacts (w:body_contact)
   std::int64_t bond = -1;      ///< limited by this bond (its stiffness added to the pair's contact)
   /// what that contact's dashpot (and a stiffer unloading) takes off the spring's step,
   /// sqrt(1 + zeta^2) - zeta over the stiffening (1: neither)
@@ -228,6 +230,12 @@ class World {
     list_valid_ = false;
     sync_meshes();
   }
+  /// Let a body's mesh vertices touch a plane or a mesh that no body carries (body_walls.hpp);
+  /// returns its index. Throws scree::Error naming the argument that is out of range.
+  std::size_t add_body_wall(const BodyWallSpec& spec);
+  const std::vector<BodyWall>& body_walls() const { return bw_.walls; }
+  /// Vertices touching a wall (all declared body-wall contacts), last step.
+  const std::vector<BodyWallContact>& body_wall_contacts() const { return bw_.contacts; }
   /// Number of touching ball-mesh contacts.
   std::size_t mesh_contact_count() const { return mc_.contacts.size(); }
 
@@ -326,6 +334,8 @@ class World {
   void build_mesh_candidates();
   void mesh_row(std::size_t i, double dt_hist, bool track, MeshBlock& out);
   void body_loads(double dt_history);
+  // body-wall contacts (world_body_walls.cpp)
+  void body_wall_forces(double dt_history);
   double mesh_displacement() const;
   // bonds (world_bonds.cpp)
   void remove_dead_bonds();
@@ -354,6 +364,7 @@ class World {
   BondStore bd_;         // bonds
   ClumpStore cl_;        // clump templates and clumps
   BodyStore bo_;         // meshes, bodies, cables, measures
+  BodyWallStore bw_;     // bodies' vertices against declared walls
   EnergyLedger ledger_;  // accumulated energy terms
   Scheduler sched_;      // w:every callbacks (not saved)
   // local damping force of the last evaluation (only when some material uses it)

@@ -531,6 +531,7 @@ void World::body_loads(double dt_hist) {
     if (stretch > 0) bo_.cable_strain += 0.5 * c.stiffness * stretch * stretch;
     b.rb.add_force_at(c.force, hitch);
   }
+  if (!bw_.empty()) body_wall_forces(dt_hist);
 }
 
 }  // namespace scree

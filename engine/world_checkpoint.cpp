@@ -20,6 +20,9 @@ namespace {
 static_assert(io::kBlittable<WorldOptions>);
 
 constexpr std::uint64_t kMagic = 0x5343524545434b31ull;  // "SCREECK1"
+// an optional section after the step's own state (a file without it is read as having none):
+// the body-wall contacts, written only when some are declared, so older files still load
+constexpr std::uint64_t kBodyWallsMagic = 0x5343524545425731ull;  // "SCREEBW1"
 
 // the options the World's constructor and every step read, before either reads them
 void check_options(const io::LoadCheck& check, const WorldOptions& o) {
@@ -108,6 +111,10 @@ void World::save_state(std::vector<unsigned char>& out) const {
   std::ostringstream rng;
   rng << rng_;
   w.put_str(rng.str());
+  if (!bw_.empty()) {
+    w.put(kBodyWallsMagic);
+    bw_.save(w);
+  }
   w.put(kMagic);
   out = w.bytes();
 }
@@ -156,7 +163,12 @@ void World::load_state(const std::vector<unsigned char>& in, const std::string& 
   std::istringstream rng(rng_text);
   rng >> rng_;
   if (rng.fail()) check.fail("rng", "'" + rng_text.substr(0, 40) + (rng_text.size() > 40 ? "...'" : "'"), "the state of a 64-bit Mersenne twister");
-  if (r.get<std::uint64_t>() != kMagic || !r.done()) throw Error(what + ": the state does not end where it should (an incompatible checkpoint)");
+  auto tag = r.get<std::uint64_t>();
+  if (tag == kBodyWallsMagic) {
+    bw_.load(r);
+    tag = r.get<std::uint64_t>();
+  }
+  if (tag != kMagic || !r.done()) throw Error(what + ": the state does not end where it should (an incompatible checkpoint)");
   check_loaded(check);
 }
 
@@ -214,6 +226,30 @@ void World::check_loaded(const io::LoadCheck& check) const {
         check.fail(strf("bodies[%zu].walls[%zu]", b, k), std::to_string(body.walls[k]), "that mesh belongs to another body");
   }
   for (std::size_t k = 0; k < bo_.cables.size(); ++k) check.index(strf("cables[%zu].body", k), bo_.cables[k].body, 0, nbody);
+  // body-wall contacts: a body, exactly one wall that exists (a mesh no body carries), a vertex of one of the body's meshes
+  for (std::size_t k = 0; k < bw_.walls.size(); ++k) {
+    const BodyWall& w = bw_.walls[k];
+    check.index(strf("body_walls[%zu].body", k), w.body, 0, nbody);
+    check.index(strf("body_walls[%zu].plane", k), w.plane, -1, static_cast<long long>(pw_.planes.size()));
+    check.index(strf("body_walls[%zu].mesh", k), w.mesh, -1, nmesh);
+    if ((w.plane >= 0) == (w.mesh >= 0)) check.fail(strf("body_walls[%zu].mesh", k), std::to_string(w.mesh), "one wall, a plane or a mesh");
+    if (w.mesh >= 0 && bo_.meshes[static_cast<std::size_t>(w.mesh)].body >= 0)
+      check.fail(strf("body_walls[%zu].mesh", k), std::to_string(w.mesh), "a mesh that no body carries");
+    if (w.warned != 0 && w.warned != 1) check.fail(strf("body_walls[%zu].warned", k), std::to_string(w.warned), "a flag, 0 or 1");
+    for (double v : {w.kn, w.ks, w.friction, w.zeta, w.c, w.c_shear}) check.finite(strf("body_walls[%zu] parameters", k), v, 0);
+    if (!(w.reach > 0) || !std::isfinite(w.reach)) check.fail(strf("body_walls[%zu].reach", k), strf("%g", w.reach), "a reach is finite and > 0");
+  }
+  for (std::size_t k = 0; k < bw_.contacts.size(); ++k) {
+    const BodyWallContact& c = bw_.contacts[k];
+    const BodyWall& w = bw_.walls[static_cast<std::size_t>(c.wall)];
+    const Body& body = bo_.bodies[static_cast<std::size_t>(w.body)];
+    if (std::find(body.walls.begin(), body.walls.end(), c.mesh) == body.walls.end())
+      check.fail(strf("body_walls.contacts[%zu].mesh", k), std::to_string(c.mesh), "a mesh of the contact's body");
+    check.index(strf("body_walls.contacts[%zu].vertex", k), c.vertex, 0,
+                static_cast<long long>(bo_.meshes[static_cast<std::size_t>(c.mesh)].mesh->verts.size()));
+    if (k > 0 && !(std::tie(bw_.contacts[k - 1].wall, bw_.contacts[k - 1].mesh, bw_.contacts[k - 1].vertex) < std::tie(c.wall, c.mesh, c.vertex)))
+      check.fail(strf("body_walls.contacts[%zu]", k), std::to_string(c.vertex), "contacts in ascending (wall, mesh, vertex) order");
+  }
   // mesh contacts: candidates on triangles that exist, contacts of live balls on meshes that exist
   for (std::size_t k = 0; k < mc_.cand.size(); ++k) {
     const MeshCandidate& c = mc_.cand[k];

@@ -73,6 +73,7 @@ constexpr const char* kMeshMT = "scree.Mesh";
 constexpr const char* kBodyMT = "scree.Body";
 constexpr const char* kCableMT = "scree.Cable";
 constexpr const char* kMeasureMT = "scree.Measure";
+constexpr const char* kBodyWallMT = "scree.BodyContact";
 constexpr const char* kTemplateMT = "scree.ClumpTemplate";
 constexpr const char* kClumpMT = "scree.Clump";
 constexpr const char* kBondMT = "scree.Bond";
@@ -121,6 +122,10 @@ struct LCable {
   std::size_t idx;
 };
 struct LMeasure {
+  World* w;
+  std::size_t idx;
+};
+struct LBodyWall {
   World* w;
   std::size_t idx;
 };

@@ -232,6 +232,29 @@ const std::vector<CallSpec>& calls() {
            {"damping", T::number, false, 0, kI, false, false,
             "critical-damping ratio of a dashpot beside the spring, c = 2 zeta sqrt(k m_body) (default 0: the thesis's pure spring)"},
        }},
+      {"body_contact",
+       "w:body_contact{ ... } -> contact",
+       "Let a body's mesh vertices touch a wall: one plane, or one mesh that no body carries (a rig's rigid floor "
+       "under a bucket). Balls touch every mesh; meshes touch nothing else unless a body_contact says so. Each vertex of "
+       "the body's contact meshes that is behind the wall (a plane's back is the side its normal points away from; a "
+       "mesh's, the side its triangles face away from) by less than reach is pushed back by a linear spring "
+       "stiffness x depth and a dashpot 2 damping sqrt(stiffness m_body) on the approach speed (never pulling), with a "
+       "shear spring and a dashpot of the same ratio, limited by friction x the normal force (Coulomb). n vertices touching "
+       "at once act as one spring n x stiffness with damping ratio damping x sqrt(n). Only vertices are tested: an edge that crosses "
+       "the wall between its ends is not seen, so give coarse plates enough vertices where they may touch. The "
+       "automatic time step includes the body's mass on every vertex's spring at once. Contact fields: force, torque "
+       "(on the body about its cg, last step, world), touching (vertices in contact), stiffness, friction, reach, id.",
+       {
+           {"body", T::any, true, 0, 0, false, false, "the body whose vertices touch"},
+           {"wall", T::any, true, 0, 0, false, false, "a plane, or a mesh that no body carries"},
+           {"stiffness", T::number, true, 0, kI, true, false, "normal stiffness per vertex, N/m"},
+           {"shear", T::number, false, 0, kI, false, false, "shear stiffness per vertex, N/m (default: the normal stiffness)"},
+           {"friction", T::number, false, 0, kI, false, false, "Coulomb coefficient (default 0)"},
+           {"damping", T::number, false, 0, kI, false, false,
+            "critical-damping ratio of each vertex's normal and shear dashpots, with the body's mass (default 0)"},
+           {"reach", T::number, false, 0, kI, true, false,
+            "how far behind the wall a vertex still touches it, m (default: 5 % of the body's largest mesh diagonal); deeper, it goes through"},
+       }},
       {"measure",
        "w:measure{ mesh = m } -> measure",
        "Count the balls whose centres lie inside a closed mesh (thesis §3.3), moving with it. Reading a field "
@@ -279,6 +302,10 @@ const std::vector<CallSpec>& calls() {
            {"spin", T::vec3, false, 0, 0, false, false, "initial angular velocity, world frame, rad/s"},
            {"scale", T::number, false, 0, kI, true, false, "the template's lengths times this (default 1)"},
        }},
+      {"planes",
+       "w:planes() -> { plane, ... }",
+       "Every plane wall in creation order (those of w:box too): the handles of a restored world's planes.",
+       {}},
       {"meshes",
        "w:meshes() -> { mesh, ... }",
        "Every mesh wall in creation order (virtual ones too): the handles of a restored world's meshes.",
@@ -476,9 +503,10 @@ const std::vector<CallSpec>& calls() {
        {}},
       {"critical_dt",
        "w:critical_dt() -> dt, info",
-       "Critical step without the safety factor; info = { ball = id, material, other, mode = \"normal\"|\"shear\"|\"body\", stiffness, "
+       "Critical step without the safety factor; info = { ball = id, material, other, mode = \"normal\"|\"shear\"|\"body\"|\"wall\", stiffness, "
        "dashpot, bond, body } (dashpot: the factor sqrt(1 + zeta^2) - zeta by which that contact's dashpot shortens the spring's "
-       "step, 1 without one; bond and body when one of them limits it).",
+       "step, 1 without one; bond and body when one of them limits it; mode \"body\": a body's mass on its stiffest ball contact, "
+       "\"wall\": on its w:body_contact springs).",
        {}},
       {"delete",
        "w:delete(ball | group | clump)",

@@ -342,6 +342,60 @@ int cable_newindex(lua_State* L) {
   return 0;
 }
 
+int w_body_contact(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  check_opts(L, 2, spec_of("body_contact"));
+  BodyWallSpec s;
+  lua_getfield(L, 2, "body");
+  LBody* b = check_body(L, -1, "body_contact: body");
+  if (b->w != lw->w) fail("body_contact: the body belongs to another world");
+  s.body = static_cast<std::int32_t>(b->idx);
+  lua_pop(L, 1);
+  lua_getfield(L, 2, "wall");
+  if (auto* p = static_cast<LPlane*>(luaL_testudata(L, -1, kPlaneMT))) {
+    if (p->w != lw->w) fail("body_contact: the plane belongs to another world");
+    s.plane = static_cast<std::int32_t>(p->idx);
+  } else if (auto* m = static_cast<LMesh*>(luaL_testudata(L, -1, kMeshMT))) {
+    if (m->w != lw->w) fail("body_contact: the mesh belongs to another world");
+    s.mesh = static_cast<std::int32_t>(m->idx);
+  } else {
+    fail("body_contact: wall must be a plane or a mesh (got " + describe(L, -1) + ")");
+  }
+  lua_pop(L, 1);
+  s.kn = opt_num(L, 2, "stiffness", 0);
+  s.ks = opt_num(L, 2, "shear", -1);
+  s.friction = opt_num(L, 2, "friction", 0);
+  s.damping = opt_num(L, 2, "damping", 0);
+  s.reach = opt_num(L, 2, "reach", -1);
+  const std::size_t idx = lw->w->add_body_wall(s);
+  push_child(L, kBodyWallMT, 1, LBodyWall{lw->w, idx});
+  return 1;
+}
+
+int body_contact_index(lua_State* L) {
+  auto* h = static_cast<LBodyWall*>(luaL_testudata(L, 1, kBodyWallMT));
+  if (!h) fail("expected a body contact");
+  const BodyWall& c = h->w->body_walls()[h->idx];
+  const std::string k = lua_tostring(L, 2) ? lua_tostring(L, 2) : "?";
+  if (k == "force")
+    push_vec(L, c.force);
+  else if (k == "torque")
+    push_vec(L, c.torque);
+  else if (k == "touching")
+    lua_pushinteger(L, c.touching);
+  else if (k == "stiffness")
+    lua_pushnumber(L, c.kn);
+  else if (k == "friction")
+    lua_pushnumber(L, c.friction);
+  else if (k == "reach")
+    lua_pushnumber(L, c.reach);
+  else if (k == "id")
+    lua_pushinteger(L, c.id);
+  else
+    fail("body contact has no field '" + k + "' (fields: force, torque, touching, stiffness, friction, reach, id)");
+  return 1;
+}
+
 int w_measure(lua_State* L) {
   LWorld* lw = check_world(L, 1);
   check_opts(L, 2, spec_of("measure"));
@@ -381,11 +435,13 @@ void open_body(lua_State* L, int) {
   make_meta(L, kBodyMT, {{"__index", guarded<body_index>}, {"__newindex", guarded<body_newindex>}}, {});
   make_meta(L, kCableMT, {{"__index", guarded<cable_index>}, {"__newindex", guarded<cable_newindex>}}, {});
   make_meta(L, kMeasureMT, {{"__index", guarded<measure_index>}}, {});
+  make_meta(L, kBodyWallMT, {{"__index", guarded<body_contact_index>}}, {});
   add_methods(L, kWorldMT,
               {{"mesh", guarded<w_mesh>},
                {"meshes", guarded<w_meshes>},
                {"body", guarded<w_body>},
                {"cable", guarded<w_cable>},
+               {"body_contact", guarded<w_body_contact>},
                {"measure", guarded<w_measure>}});
 }
 

@@ -52,6 +52,16 @@ int w_box(lua_State* L) {
   return 1;
 }
 
+int w_planes(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  lua_createtable(L, static_cast<int>(lw->w->planes().size()), 0);
+  for (std::size_t k = 0; k < lw->w->planes().size(); ++k) {
+    push_child(L, kPlaneMT, 1, LPlane{lw->w, k});
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  return 1;
+}
+
 int plane_index(lua_State* L) {
   auto* w = static_cast<LPlane*>(luaL_testudata(L, 1, kPlaneMT));
   if (!w) fail("expected a plane");
@@ -85,7 +95,7 @@ int plane_newindex(lua_State* L) {
 
 void open_plane(lua_State* L, int) {
   make_meta(L, kPlaneMT, {{"__index", guarded<plane_index>}, {"__newindex", guarded<plane_newindex>}}, {});
-  add_methods(L, kWorldMT, {{"plane", guarded<w_plane>}, {"box", guarded<w_box>}});
+  add_methods(L, kWorldMT, {{"plane", guarded<w_plane>}, {"planes", guarded<w_planes>}, {"box", guarded<w_box>}});
 }
 
 }  // namespace scree::lua

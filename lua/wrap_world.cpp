@@ -320,8 +320,8 @@ int w_critical_dt(lua_State* L) {
   if (c.body >= 0) {  // a body's cables, or its own mass against its ball contacts (mode "body")
     lua_pushinteger(L, c.body + 1);
     lua_setfield(L, -2, "body");
-    if (c.body_contact) {
-      lua_pushstring(L, "body");
+    if (c.body_contact || c.wall_contact) {
+      lua_pushstring(L, c.wall_contact ? "wall" : "body");
       lua_setfield(L, -2, "mode");
     }
   }

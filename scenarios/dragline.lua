@@ -26,6 +26,9 @@
 --   (reuse these files: one saved from a different scene is an error naming what differs),
 --   origin_distance, origin_height (the drag origin ahead of the hitches and above the bed surface, m),
 --   hitch_height (the hitch points above the lip, m),
+--   floor_contact 1 | 0  the bucket's vertices touch the bed's rigid floor (default 1; walls touch
+--   only balls otherwise, and a bucket that digs to the floor goes through it), floor_stiffness
+--   (N/m per vertex, default 1e6), floor_friction (default 0.3, dry steel on steel),
 --   settle (the most simulated time each tile or bed settle may take, s; default per size; a cached
 --   tile or bed is reused whatever budget made it)
 --
@@ -253,6 +256,24 @@ local double = half and 2 or 1                    -- reported loads and mass are
 print(string.format("bucket: measure volume %.2f L (whole bucket), cg (%.3f, %.3f, %.3f) m; %d clumps cleared",
                     double * inside.volume * 1e3, body.pos.x, body.pos.y, body.pos.z, carved_clumps))
 
+-- the rig's floor is rigid steel: the bucket's vertices touch the bed's floor (the parabolic
+-- mesh, or the plane z = 0 of a rectangular bed), stiff enough that its weight on two vertices
+-- sinks it by hundredths of a millimetre, damped, with dry steel friction
+local floor_contact
+if flag("floor_contact", 1) then
+  local floor
+  if bedshape == "rect" then
+    for _, p in ipairs(w:planes()) do
+      if p.normal.z > 0.999 and math.abs(p.point.z) < 1e-12 then floor = p end
+    end
+  else
+    floor = w:meshes()[1]
+  end
+  assert(floor, "dragline: the bed's floor was not found")
+  floor_contact = w:body_contact{ body = body, wall = floor, stiffness = arg("floor_stiffness", 1e6), damping = 0.3,
+                                  friction = arg("floor_friction", 0.3) }
+end
+
 -- 4. the cables: from the hitch points to a fixed drag origin ahead of the bucket, above the bed
 local ORIGIN = { x = arg("origin_distance", 1.5), z = arg("origin_height", 0.25) }
 local cables = {}
@@ -330,7 +351,8 @@ local function record(w)
   local r = { t = w.time, x = body.pos.x, z = body.pos.z, pitch = math.deg(body.pitch), roll = math.deg(body.roll), force1 = f1, force2 = f2,
               drag = f1 + f2, work = work, work_corrected = work - slope_weight * (body.pos.x - x0), lengths = (body.pos.x - x0) / L,
               mass = double * inside.mass,
-              count = double * inside.count, balls = w.ball_count, front = front_wall.force.x, inserted = book.inserted, deleted = book.deleted }
+              count = double * inside.count, balls = w.ball_count, front = front_wall.force.x, inserted = book.inserted, deleted = book.deleted,
+              floor = floor_contact and double * floor_contact.force:norm() or 0, floor_vertices = floor_contact and floor_contact.touching or 0 }
   rows[#rows + 1] = r
   log:row(r)
 end
@@ -398,7 +420,7 @@ end
 
 -- the series as CSV too, for the study and speed-up drivers (scenarios/dragline_study.lua)
 local COLS = { "t", "x", "z", "pitch", "roll", "force1", "force2", "drag", "work", "work_corrected", "lengths", "mass", "count", "balls", "front",
-               "inserted", "deleted" }
+               "inserted", "deleted", "floor", "floor_vertices" }
 do
   local f = assert(io.open(scree.out .. "/dragline.csv", "w"))
   f:write(table.concat(COLS, ","), "\n")
@@ -421,7 +443,14 @@ end
 -- engaged when the drag rises or the fill is > 5 %; not engaged otherwise.
 local n = #rows
 local peak, zmin, first, last = 0, math.huge, {}, {}
-for _, r in ipairs(rows) do peak = math.max(peak, r.drag); zmin = math.min(zmin, r.z) end
+local floor_peak, floor_first, floor_rows = 0, nil, 0
+for _, r in ipairs(rows) do
+  peak = math.max(peak, r.drag); zmin = math.min(zmin, r.z)
+  if r.floor_vertices > 0 then
+    floor_peak, floor_rows = math.max(floor_peak, r.floor), floor_rows + 1
+    floor_first = floor_first or r.lengths
+  end
+end
 local function mean(lo, hi, key) local s, k = 0, 0; for i = lo, hi do s = s + rows[i][key]; k = k + 1 end; return s / math.max(k, 1) end
 local q = math.max(1, n // 4)
 local drag_early, drag_late = mean(1 + q // 2, q + q // 2, "drag"), mean(n - q + 1, n, "drag")
@@ -460,6 +489,9 @@ local report = {
                 book.start, book.inserted, book.cells_added, book.inserted_balls, book.deleted, book.cells_removed, book.removals,
                 book.deleted_balls, present()),
 }
+report[#report + 1] = not floor_contact and "bucket on the floor: not modelled (--set floor_contact=0): the bucket can pass through the bed's floor"
+  or floor_first and string.format("bucket on the floor: touched from %.2f bucket lengths, in %d of %d samples, peak %.1f N", floor_first, floor_rows, n, floor_peak)
+  or "bucket on the floor: never touched"
 if stopped then report[#report + 1] = string.format("stopped at t = %.3f s: the lip reached the front of the bed", stopped) end
 do
   local f = assert(io.open(scree.out .. "/dragline_report.txt", "w"))
@@ -468,6 +500,7 @@ do
                         peak, fill, class))
   f:write(string.format("mean_drag %.6g\nwork %.6g\nwork_corrected %.6g\ncg_drop %.6g\nlengths %.6g\npitch_late %.6g\nseed %s\n", mean(1, n, "drag"),
                         rows[n].work, rows[n].work_corrected, dug, rows[n].lengths, pitch_late, tostring(seed)))
+  f:write(string.format("floor_peak %.6g\nfloor_samples %d\n", floor_peak, floor_rows))
   f:close()
 end
 

@@ -598,3 +598,34 @@ TEST_CASE("scenarios/lib/args.lua reads --set knobs: yes/no values both ways, ch
     CHECK(text.find("scree.args") == std::string::npos);
   }
 }
+
+TEST_CASE("w:body_contact: a box body rests on a plane by its vertices; bad walls are named with the script line", "[lua]") {
+  const Result r = run_script(
+      "local w = scree.world{ gravity = {0, 0, -9.81} }\n"
+      "local floor = w:plane{ point = {0, 0, 0}, normal = {0, 0, 1} }\n"
+      "local box = w:mesh{ triangles = {\n"
+      "  {{-0.1,-0.1,0},{0.1,0.1,0},{0.1,-0.1,0}}, {{-0.1,-0.1,0},{-0.1,0.1,0},{0.1,0.1,0}},\n"
+      "  {{-0.1,-0.1,0.1},{0.1,-0.1,0.1},{0.1,0.1,0.1}}, {{-0.1,-0.1,0.1},{0.1,0.1,0.1},{-0.1,0.1,0.1}},\n"
+      "  {{-0.1,-0.1,0},{0.1,-0.1,0},{0.1,-0.1,0.1}}, {{-0.1,-0.1,0},{0.1,-0.1,0.1},{-0.1,-0.1,0.1}},\n"
+      "  {{-0.1,0.1,0},{0.1,0.1,0.1},{0.1,0.1,0}}, {{-0.1,0.1,0},{-0.1,0.1,0.1},{0.1,0.1,0.1}},\n"
+      "  {{-0.1,-0.1,0},{-0.1,-0.1,0.1},{-0.1,0.1,0.1}}, {{-0.1,-0.1,0},{-0.1,0.1,0.1},{-0.1,0.1,0}},\n"
+      "  {{0.1,-0.1,0},{0.1,0.1,0},{0.1,0.1,0.1}}, {{0.1,-0.1,0},{0.1,0.1,0.1},{0.1,-0.1,0.1}} }, pos = {0, 0, 0.001} }\n"
+      "local b = w:body{ walls = box, density = 1000 }\n"  // 10
+      "local c = w:body_contact{ body = b, wall = floor, stiffness = 1e5, damping = 0.5, friction = 0.3 }\n"
+      "w:run{ time = 0.5 }\n"
+      "assert(c.touching == 4, c.touching)\n"
+      "assert(math.abs(c.force.z / (b.mass * 9.81) - 1) < 1e-6, c.force.z)\n"
+      "assert(math.abs(0.05 - b.pos.z - b.mass * 9.81 / 4e5) < 1e-8, b.pos.z)\n"
+      "assert(c.id == 1 and c.stiffness == 1e5 and c.friction == 0.3 and math.abs(c.reach - 0.05 * math.sqrt(0.09)) < 1e-12)\n"
+      "local _, info = w:critical_dt()\nassert(info.mode == 'wall' and info.body == 1, info.mode)\n"
+      "print(pcall(function() w:body_contact{ body = b, wall = box, stiffness = 1e5 } end))\n"  // 19
+      "print(pcall(function() w:body_contact{ body = b, wall = 3, stiffness = 1e5 } end))\n"
+      "print(pcall(function() w:body_contact{ body = b, wall = floor, stiffness = -1 } end))\n"
+      "print('ok')\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("ok"));
+  CHECK_THAT(r.out, Catch::Contains("script.lua:19: body_contact: mesh 'triangles' moves with body 1"));
+  CHECK_THAT(r.out, Catch::Contains("script.lua:20: body_contact: wall must be a plane or a mesh (got 3)"));
+  CHECK_THAT(r.out, Catch::Contains("script.lua:21: body_contact: stiffness"));
+}
