@@ -26,6 +26,7 @@
 --   (reuse these files: one saved from a different scene is an error naming what differs),
 --   origin_distance, origin_height (the drag origin ahead of the hitches and above the bed surface, m),
 --   hitch_height (the hitch points above the lip, m),
+--   depth        the bed's depth, m (default per size: 0.12, 0.15, 0.18; the rig had a bucket width below the bucket, §6.2)
 --   floor_contact 1 | 0  the bucket's vertices touch the bed's rigid floor (default 1; walls touch
 --   only balls otherwise, and a bucket that digs to the floor goes through it), floor_stiffness
 --   (N/m per vertex, default 1e6), floor_friction (default 0.3, dry steel on steel),
@@ -54,6 +55,10 @@ local PRESETS = {
 local P = {}
 for k, v in pairs(PRESETS[size]) do P[k] = v end
 P.settle = arg("settle", P.settle)
+-- --set depth=D: the bed's depth, m (thesis §6.2: the rig left at least one bucket width of rock
+-- between the bucket and every wall, the floor included; the presets are shallower, to stay cheap)
+P.depth = arg("depth", P.depth)
+if type(P.depth) ~= "number" or P.depth < 0.08 or P.depth > 1 then bad("depth", "the bed depth must be a number of metres in [0.08, 1]") end
 if type(P.settle) ~= "number" or P.settle <= 0 then bad("settle", "the settle budget must be a number of simulated seconds > 0") end
 local scheme = pick("damping", "local15", { "local15", "local05", "viscous" })
 local bedshape = pick("bed", "parabolic", { "parabolic", "rect" })
@@ -129,6 +134,7 @@ local tag = string.format("%s_%s_%s_%s_s%s_k%.3g", size, bedshape, scheme, half 
 local scene = { scene = "dragline", size = size, bed = bedshape, damping = scheme, symmetry = half, seed = seed, coarse = P.coarse, kn = S.kn,
                 width = BW, depth = H, tile = T, version = 1 }
 if massconv == "sum" then tag, scene.mass = tag .. "_sum", "sum" end     -- (union caches keep their names and tags)
+if H ~= PRESETS[size].depth then tag = tag .. string.format("_d%.4g", H) end  -- (a preset's depth keeps its names)
 
 -- ------------------------------------------------------------------ materials and rock
 local function set_damping(w, settling) rocks.set_damping(w, S, settling) end
@@ -489,6 +495,8 @@ local report = {
                 book.start, book.inserted, book.cells_added, book.inserted_balls, book.deleted, book.cells_removed, book.removals,
                 book.deleted_balls, present()),
 }
+report[#report + 1] = string.format("floor: %.3f m under the lip at the start (the bed %.3f m deep, %s; thesis §6.2 left one bucket width, %.2f m, below the bucket)",
+                                    lip[3] - floor_z(lip[1]), H, bedshape, W)
 report[#report + 1] = not floor_contact and "bucket on the floor: not modelled (--set floor_contact=0): the bucket can pass through the bed's floor"
   or floor_first and string.format("bucket on the floor: touched from %.2f bucket lengths, in %d of %d samples, peak %.1f N", floor_first, floor_rows, n, floor_peak)
   or "bucket on the floor: never touched"
