@@ -496,8 +496,8 @@ void World::integrate_velocities(double dt) {
   const double h = 0.5 * dt;
   const bool damp = any_local_damping_ && fdamp_.size() == n;
   const bool clumps = !cl_.clumps.empty();
-  // clumps first: their members' velocities are then checked with the free balls
-  if (clumps) clumps_second_half(dt);
+  // the clumps' second half ran with their loads (clump_loads): their members' velocities are
+  // checked here with the free balls
   // a row's state is fit to go on: squares of velocity and spin that do not overflow (no NaN or
   // inf either), a position within kMaxCoordinate, and a speed at which the next step moves the
   // ball less than max_move of its radius (check_state says which)
@@ -627,7 +627,7 @@ void World::step() {
   phase(Phase::wall_forces, [&] { wall_forces(dt); });
   if (!bo_.meshes.empty()) phase(Phase::mesh_forces, [&] { mesh_forces(dt); });
   if (!bd_.empty()) phase(Phase::bonds, [&] { bond_forces(dt); });
-  phase(Phase::loads, [&] { body_and_clump_loads(dt); });
+  phase(Phase::loads, [&] { body_and_clump_loads(dt, dt); });
   phase(Phase::local_damping, [&] { local_damping(dt); });
   phase(Phase::integrate_velocities, [&] { integrate_velocities(dt); });
   time_ += dt;
@@ -648,7 +648,7 @@ void World::refresh_forces() {
   phase(Phase::wall_forces, [&] { wall_forces(0.0); });
   if (!bo_.meshes.empty()) phase(Phase::mesh_forces, [&] { mesh_forces(0.0); });
   if (!bd_.empty()) phase(Phase::bonds, [&] { bond_forces(0.0); });
-  phase(Phase::loads, [&] { body_and_clump_loads(0.0); });
+  phase(Phase::loads, [&] { body_and_clump_loads(0.0, 0.0); });
   phase(Phase::local_damping, [&] { local_damping(0.0); });
   forces_valid_ = true;
 }

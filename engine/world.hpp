@@ -310,13 +310,13 @@ class World {
   void move_walls(double dt);
   void integrate_positions(double dt);
   void place_members(double dt);
-  void clumps_second_half(double dt);
   void update_neighbors(bool force);
   void pair_forces(double dt_history);
   void wall_forces(double dt_history);
   void mesh_forces(double dt_history);
   void bond_forces(double dt_history);
-  void body_and_clump_loads(double dt_history);
+  /// dt_kick > 0 (a step): the clumps' second half too, fused with their loads.
+  void body_and_clump_loads(double dt_history, double dt_kick);
   void local_damping(double dt_history);
   void integrate_velocities(double dt);
   void check_state();
@@ -346,8 +346,7 @@ class World {
   void place_members(Clump& c, bool positions);
   const ClumpMembers& clump_members();
   double place_members(std::size_t j, const ClumpMembers& m, const Mat3& r, bool positions);
-  void clump_loads();
-  void clump_damping(double dt_history);
+  void clump_loads(double dt_history, double dt_kick);
   // checkpoints (world_checkpoint.cpp): the concatenation of every system's own save
   void save_state(std::vector<unsigned char>& out) const;
   void load_state(const std::vector<unsigned char>& in, const std::string& what);

@@ -184,31 +184,23 @@ void World::place_members(double dt) {
   max_disp2_ = std::max(max_disp2_, d2);
 }
 
-// the clumps' second half, after the forces: the members take the new velocities (the pose has
-// not changed since place_members(dt) in this step, nor has its rotation matrix)
-void World::clumps_second_half(double dt) {
+// One pass per clump after the forces (the loads phase): the members' contact forces (their
+// force less their own weight: the clump carries the weight of the union, not of the sum) and
+// moments about the centroid; PFC local damping on that resultant (weight included), per
+// component, with the damping coefficient of its members' material; then, in a step
+// (dt_kick > 0), the rigid-body second half, and the members take the new velocities (the pose
+// has not changed since place_members(dt) in this step, nor has its rotation matrix). Fused, the
+// three read each clump once; they ran as three passes before, with the same arithmetic.
+void World::clump_loads(double dt_hist, double dt_kick) {
   const ClumpMembers& m = clump_members();
   const Vec3 g = opt_.gravity;
+  const bool track = ledger_.acc.tracking;
+  if (track) cl_.work.resize(m.clump.size());
   par_for(
       m.clump.size(),
       [&](std::size_t j) {
         const auto k = static_cast<std::size_t>(m.clump[j]);
-        const Mat3& r = cl_.rotation[k];
-        cl_.clumps[k].rb.second_half(dt, g, r);
-        place_members(j, m, r, false);
-      },
-      kClumpParMin);
-}
-
-// the members' contact forces (their force less their own weight: the clump carries the weight
-// of the union, not of the sum) and moments about the centroid
-void World::clump_loads() {
-  const ClumpMembers& m = clump_members();
-  const Vec3 g = opt_.gravity;
-  par_for(
-      m.clump.size(),
-      [&](std::size_t j) {
-        Clump& c = cl_.clumps[static_cast<std::size_t>(m.clump[j])];
+        Clump& c = cl_.clumps[k];
         c.rb.clear_loads();
         const Vec3 x = c.rb.pos();
         // summed in locals (the ball arrays could alias the clump's, which would keep the sums
@@ -223,36 +215,34 @@ void World::clump_loads() {
         c.rb.add_force(fsum);
         c.rb.add_torque(tsum);
         c.unbalanced = c.rb.force() + c.rb.mass() * g;
-      },
-      kClumpParMin);
-}
-
-// PFC local damping on the clump's resultant (weight included), per component, with the
-// damping coefficient of its members' material
-void World::clump_damping(double dt_hist) {
-  const ClumpMembers& m = clump_members();
-  const Vec3 g = opt_.gravity;
-  const double work = det_sum(
-      m.clump.size(),
-      [&](std::size_t j) {
-        Clump& c = cl_.clumps[static_cast<std::size_t>(m.clump[j])];
         const auto i0 = static_cast<std::size_t>(m.row[static_cast<std::size_t>(m.start[j])]);
         const double a = mats_[balls_.material[i0]].local_damping;
-        if (!(a > 0)) return 0.0;
-        const Vec3 f = c.rb.force() + c.rb.mass() * g, t = c.rb.torque();
-        const Vec3 v = c.rb.vel(), w = c.rb.spin();
-        Vec3 fd, td;
-        // the signs without branches: they follow the motion and mispredict half the time
-        for (int q = 0; q < 3; ++q) {
-          fd[q] = -a * std::abs(f[q]) * static_cast<double>((v[q] > 0) - (v[q] < 0));
-          td[q] = -a * std::abs(t[q]) * static_cast<double>((w[q] > 0) - (w[q] < 0));
+        double work = 0;
+        if (a > 0) {
+          const Vec3 f = c.unbalanced, t = c.rb.torque();
+          const Vec3 v = c.rb.vel(), w = c.rb.spin();
+          Vec3 fd, td;
+          // the signs without branches: they follow the motion and mispredict half the time
+          for (int q = 0; q < 3; ++q) {
+            fd[q] = -a * std::abs(f[q]) * static_cast<double>((v[q] > 0) - (v[q] < 0));
+            td[q] = -a * std::abs(t[q]) * static_cast<double>((w[q] > 0) - (w[q] < 0));
+          }
+          c.rb.add_force(fd);
+          c.rb.add_torque(td);
+          work = -(fd.dot(v) + td.dot(w)) * dt_hist;
         }
-        c.rb.add_force(fd);
-        c.rb.add_torque(td);
-        return -(fd.dot(v) + td.dot(w)) * dt_hist;
+        if (track) cl_.work[j] = work;
+        if (dt_kick > 0) {
+          const Mat3& r = cl_.rotation[k];
+          c.rb.second_half(dt_kick, g, r);
+          place_members(j, m, r, false);
+        }
       },
       kClumpParMin);
-  if (ledger_.acc.tracking) ledger_.acc.damping += work;
+  // the damping's work in fixed blocks of the clump order, whatever the threads
+  if (track)
+    ledger_.acc.damping += det_sum(
+        m.clump.size(), [&](std::size_t j) { return cl_.work[j]; }, kClumpParMin);
 }
 
 }  // namespace scree

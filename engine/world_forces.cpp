@@ -315,9 +315,9 @@ void World::wall_forces(double dt_hist) {
     if (pw_.touch[k]) pw_.planes[static_cast<std::size_t>(pw_.plane[k])].force -= pw_.f[k];
 }
 
-void World::body_and_clump_loads(double dt_hist) {
+void World::body_and_clump_loads(double dt_hist, double dt_kick) {
   if (!bo_.bodies.empty()) body_loads(dt_hist);
-  if (!cl_.clumps.empty()) clump_loads();
+  if (!cl_.clumps.empty()) clump_loads(dt_hist, dt_kick);
 }
 
 // Local damping (thesis eq. 2.4.1 per component): opposes each velocity component with a
@@ -337,7 +337,7 @@ void World::local_damping(double dt_hist) {
     double work = 0;
     const bool clumped = !cl_.clumps.empty();
     par_for(n, [&](std::size_t i) {
-      // a clump member's damping acts on its clump's resultant (clump_damping): its row's is zero
+      // a clump member's damping acts on its clump's resultant (clump_loads): its row's is zero
       if (clumped && balls_.owner[i] >= 0) {
         fdamp_[i].setZero();
         tdamp_[i].setZero();
@@ -352,7 +352,7 @@ void World::local_damping(double dt_hist) {
       fdamp_[i] = fd;
       tdamp_[i] = td;
     });
-    if (!cl_.clumps.empty()) clump_damping(dt_hist);
+    // (a clump's own damping acts on its resultant, in clump_loads)
     if (track) {
       work = det_sum(n, [&](std::size_t i) {
         if (!cl_.clumps.empty() && balls_.owner[i] >= 0) return 0.0;

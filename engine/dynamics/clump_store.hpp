@@ -49,6 +49,9 @@ struct ClumpStore {
   /// the step's first pass (World::place_members) and read by its second half in the same step,
   /// so the orientation is turned into a matrix once a step. Never saved; stale between steps.
   std::vector<Mat3> rotation;
+  /// Each clump's local-damping work in the last loads pass, by position in the member arrays
+  /// (scratch of World::clump_loads while energy is tracked; never saved).
+  std::vector<double> work;
 
   bool empty() const { return clumps.empty(); }
   void save(io::ByteWriter& w) const;
