@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "engine/core/error.hpp"
 #include "engine/geometry/mesh.hpp"
@@ -136,6 +137,51 @@ TEST_CASE("a ball sliding over many shared edges feels no double force", "[bodie
   CHECK(w.balls().pos[w.row(h)].x() > 0.06);  // it crossed the floor
   CHECK(worst < 1e-3 * ov_eq);
   CHECK(w.balls().vel[w.row(h)].x() == Approx(1.0).epsilon(1e-9));
+}
+
+TEST_CASE("a mesh coming down on resting balls: no contact starts late", "[bodies]") {
+  // 25 balls at rest, no gravity; a plate comes down at 0.5 m/s, 5 skins before it touches: the
+  // lists are remade as it moves, and each ball's first contact starts within one step's travel
+  // of the plate reaching it
+  const double r = 0.01, v = 0.5, dt = 1e-5, skin = 0.002;
+  WorldOptions o;
+  o.gravity = Vec3::Zero();
+  o.dt_auto = false;
+  o.dt = dt;
+  o.skin = skin;
+  World w(o);
+  w.add_material(make_material("grain", 2500, 1e6, 1e6, 0.5));
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) {
+      BallSpec b;
+      b.pos = Vec3(-0.1 + 0.05 * i, -0.1 + 0.05 * j, r);
+      b.radius = r;
+      b.material = 1;
+      w.add_ball(b);
+    }
+  MeshSpec ms;
+  ms.mesh = mesh_of(flat_grid(0.2, 4));
+  ms.pos = Vec3(0, 0, 0.03);
+  ms.vel = Vec3(0, 0, -v);
+  w.add_mesh(ms);
+  std::vector<double> first(25, -1);
+  std::int64_t builds = -1;  // at the first touch
+  while (w.time() < 0.025) {
+    w.step();
+    const double plate = 0.03 - v * w.time();
+    for (std::size_t k = 0; k < 25; ++k)
+      if (first[k] < 0 && w.balls().force[k].norm() > 0) {
+        first[k] = r - (plate - w.balls().pos[k].z());
+        if (builds < 0) builds = w.neighbor_builds();
+      }
+  }
+  // before the touch the plate came 0.01 m, at most skin / 2 between two rebuilds
+  CHECK(builds >= 10);
+  for (std::size_t k = 0; k < 25; ++k) {
+    INFO("ball " << k);
+    REQUIRE(first[k] > 0);
+    CHECK(first[k] <= v * dt * 1.000001);
+  }
 }
 
 TEST_CASE("a body pulled by a cable follows the closed-form spring-mass motion", "[bodies]") {
