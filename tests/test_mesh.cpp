@@ -480,44 +480,63 @@ TEST_CASE("closest features are named the same from every triangle that shares t
 // ---------------------------------------------------------------------------------------------
 // Triangle grid
 
+namespace {
+// a closed 72-sided prism of radius 1 along y (0..1): long thin side strips and two fans, the
+// shape of a rotating drum, where triangles are far longer than they are wide
+TriangleSoup prism_soup() {
+  TriangleSoup s;
+  const int k = 72;
+  for (int i = 0; i < k; ++i) {
+    const double a = 2 * kPi * i / k, b = 2 * kPi * (i + 1) / k;
+    const Vec3 p0(std::cos(a), 0, std::sin(a)), p1(std::cos(b), 0, std::sin(b)), q0(p0.x(), 1, p0.z()), q1(p1.x(), 1, p1.z());
+    s.push_back({p0, p1, q1});
+    s.push_back({p0, q1, q0});
+    s.push_back({Vec3(0, 0, 0), p1, p0});
+    s.push_back({Vec3(0, 1, 0), q0, q1});
+  }
+  return s;
+}
+}  // namespace
+
 TEST_CASE("triangle grid returns every triangle near a point, once", "[geometry]") {
-  const TriMesh m = make_mesh(icosphere_soup(1, 3));
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-1.6, 1.6), ur(0, 0.4);
-  for (double cell : {-1.0, 0.05, 0.7, 1e-9}) {  // default, small, large, absurdly small (capped)
-    const TriangleGrid g(m, cell);
-    std::vector<std::int32_t> got;
-    for (int i = 0; i < 400; ++i) {
-      const Vec3 c(u(rng), u(rng), u(rng));
-      const double r = i % 50 == 0 ? 3.0 : ur(rng);
-      got.clear();
-      g.query(c, r, got);
-      const std::set<std::int32_t> set(got.begin(), got.end());
-      REQUIRE(set.size() == got.size());  // no duplicates
-      int missing = 0, wrong = 0;
-      for (std::int32_t t = 0; t < static_cast<std::int32_t>(m.tris.size()); ++t) {
-        // every triangle truly within r must be there
-        if (closest_on_triangle(m, t, c).dist2 < r * r && set.count(t) == 0) ++missing;
-        // and exactly those whose box, grown by r, holds c
-        Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
-        for (auto v : m.tris[static_cast<std::size_t>(t)]) {
-          lo = lo.cwiseMin(m.verts[static_cast<std::size_t>(v)]);
-          hi = hi.cwiseMax(m.verts[static_cast<std::size_t>(v)]);
+  for (const TriMesh& m : {make_mesh(icosphere_soup(1, 3)), make_mesh(prism_soup())}) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.6, 1.6), ur(0, 0.4);
+    for (double cell : {-1.0, 0.05, 0.7, 1e-9}) {  // default, small, large, absurdly small (capped)
+      const TriangleGrid g(m, cell);
+      std::vector<std::int32_t> got;
+      for (int i = 0; i < 400; ++i) {
+        const Vec3 c(u(rng), u(rng), u(rng));
+        const double r = i % 50 == 0 ? 3.0 : ur(rng);
+        got.clear();
+        g.query(c, r, got);
+        const std::set<std::int32_t> set(got.begin(), got.end());
+        REQUIRE(set.size() == got.size());  // no duplicates
+        int missing = 0, wrong = 0;
+        for (std::int32_t t = 0; t < static_cast<std::int32_t>(m.tris.size()); ++t) {
+          // every triangle truly within r must be there
+          if (closest_on_triangle(m, t, c).dist2 < r * r && set.count(t) == 0) ++missing;
+          // and exactly those whose box, grown by r, holds c
+          Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
+          for (auto v : m.tris[static_cast<std::size_t>(t)]) {
+            lo = lo.cwiseMin(m.verts[static_cast<std::size_t>(v)]);
+            hi = hi.cwiseMax(m.verts[static_cast<std::size_t>(v)]);
+          }
+          const bool in_box = ((c.array() + r) >= lo.array()).all() && ((c.array() - r) <= hi.array()).all();
+          if (set.count(t) != (in_box ? 1u : 0u)) ++wrong;
         }
-        const bool in_box = ((c.array() + r) >= lo.array()).all() && ((c.array() - r) <= hi.array()).all();
-        if (set.count(t) != (in_box ? 1u : 0u)) ++wrong;
+        REQUIRE(missing == 0);
+        REQUIRE(wrong == 0);
       }
-      REQUIRE(missing == 0);
-      REQUIRE(wrong == 0);
+      // far away, or a negative radius: nothing
+      got.clear();
+      g.query(Vec3(10, 0, 0), 1, got);
+      g.query(Vec3(0, 0, 0), -1, got);
+      REQUIRE(got.empty());
+      // a sphere that reaches the mesh from far outside the grid still finds it
+      g.query(Vec3(0, 0, -10), 9.5, got);
+      REQUIRE(!got.empty());
     }
-    // far away, or a negative radius: nothing
-    got.clear();
-    g.query(Vec3(10, 0, 0), 1, got);
-    g.query(Vec3(0, 0, 0), -1, got);
-    REQUIRE(got.empty());
-    // a sphere that reaches the mesh from far outside the grid still finds it
-    g.query(Vec3(0, 0, -10), 9.5, got);
-    REQUIRE(!got.empty());
   }
   // an empty grid answers nothing
   std::vector<std::int32_t> none;

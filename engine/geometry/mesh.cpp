@@ -445,21 +445,44 @@ TriangleGrid::TriangleGrid(const TriMesh& m, double cell) {
   }
   const Vec3 ext = hi_ - lo_;
   if (!(cell > 0) || !std::isfinite(cell)) {
+    // the mean of each triangle's shortest edge: the width of a strip or a fan's sector, where
+    // the mean edge would make a cell as long as the strip (a drum's 72 side strips and two
+    // fans in 18 cells of ~100 triangles each, every query walking them)
     double sum = 0;
-    for (const auto& e : m.edges) sum += (m.verts[static_cast<std::size_t>(e[1])] - m.verts[static_cast<std::size_t>(e[0])]).norm();
-    cell = m.edges.empty() ? 0 : sum / static_cast<double>(m.edges.size());
-    if (!(cell > 0)) cell = ext.maxCoeff() > 0 ? ext.maxCoeff() : 1.0;
+    for (const auto& t : m.tris) {
+      double shortest = kInf;
+      for (std::size_t k = 0; k < 3; ++k)
+        shortest = std::min(shortest, (m.verts[static_cast<std::size_t>(t[(k + 1) % 3])] - m.verts[static_cast<std::size_t>(t[k])]).norm());
+      sum += shortest;
+    }
+    cell = sum / static_cast<double>(n);
+    if (!(cell > 0) || !std::isfinite(cell)) cell = ext.maxCoeff() > 0 ? ext.maxCoeff() : 1.0;
   }
-  // at most ~8 cells per triangle and 64^3 in all, however small the cell asked for
+  // at most ~8 cells per triangle and 64^3 in all, however small the cell asked for, and at
+  // most ~32 cell entries per triangle (a few large triangles among small ones span many cells)
   const double cap = std::clamp(8.0 * static_cast<double>(n), 64.0, 262144.0);
+  const double entries_cap = std::max(32.0 * static_cast<double>(n), 4096.0);
   for (int guard = 0;; ++guard) {
     double cells = 1;
     for (int a = 0; a < 3; ++a) {
       dims_[static_cast<std::size_t>(a)] = static_cast<std::int32_t>(std::clamp(std::ceil(ext[a] / cell), 1.0, 262144.0));
       cells *= dims_[static_cast<std::size_t>(a)];
     }
-    if (cells <= cap || guard > 60) break;
-    cell *= std::max(1.01, std::cbrt(cells / cap));
+    if (guard > 60) break;
+    if (cells > cap) {
+      cell *= std::max(1.01, std::cbrt(cells / cap));
+      continue;
+    }
+    // the cell entries the triangles' boxes would make at this size
+    cell_ = cell;
+    double entries = 0;
+    for (std::size_t t = 0; t < n; ++t) {
+      double span = 1;
+      for (int a = 0; a < 3; ++a) span *= cell_index(box_hi_[t][a], a) - cell_index(box_lo_[t][a], a) + 1;
+      entries += span;
+    }
+    if (entries <= entries_cap) break;
+    cell *= 1.26;
   }
   cell_ = cell;
   const auto ncell = static_cast<std::size_t>(dims_[0]) * static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(dims_[2]);
