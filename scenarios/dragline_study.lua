@@ -110,8 +110,11 @@ for seed = 1, nseeds do
     if not seen[bed] then
       seen[bed] = true
       local d = ROOT .. "/beds/" .. bed
-      bed_lines[#bed_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s --set pour_only=1 --out %s > %s 2>&1 && touch %s; }",
-                                                sh(d .. "/done"), sh(d), sh(EXE), sh(DRAGLINE), common(c, seed), sh(d), sh(d .. "/log.txt"), sh(d .. "/done"))
+      -- the same distance as the cases: the bed's length (its floor's parabola, its checkpoint's
+      -- name) follows the drag, so a bed poured for another distance would not be the cases' own
+      bed_lines[#bed_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s --set distance=%g --set pour_only=1 --out %s > %s 2>&1 && touch %s; }",
+                                                sh(d .. "/done"), sh(d), sh(EXE), sh(DRAGLINE), common(c, seed), distance, sh(d), sh(d .. "/log.txt"),
+                                                sh(d .. "/done"))
     end
     local d = dir_of(name, seed)
     case_lines[#case_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s --set distance=%g --out %s > %s 2>&1 && touch %s; }",
