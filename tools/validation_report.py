@@ -29,6 +29,7 @@ SECTIONS = [
     ("Chung & Ooi T8: a bigger, denser partner", lambda c: c.startswith("T8 ")),
     ("Walton-Braun", lambda c: c.startswith("WB ")),
     ("Rigid bodies: torque-free motion (tests/test_bodies.cpp)", lambda c: c.startswith("body ")),
+    ("Bodies on walls: w:body_contact (tests/test_body_walls.cpp)", lambda c: c.startswith("box ") or c.startswith("body-wall")),
     ("Clumps: unions of spheres (tests/test_clumps.cpp)", lambda c: c.startswith("clump ")),
     ("Bonds: bonded spheres (tests/test_bonds.cpp)", lambda c: c.startswith("bond")),
     ("Linear model, damping, integration, energy (tests/test_contact_linear.cpp, tests/test_integration.cpp)", lambda c: True),
