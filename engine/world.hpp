@@ -224,6 +224,7 @@ class World {
   const std::vector<Cable>& cables() const { return bo_.cables; }
   /// A measure, evaluated now if the state moved on since its last evaluation.
   const Measure& measure(std::size_t k);
+  std::size_t measure_count() const { return bo_.measures.size(); }
   /// Call after writing a body's state directly.
   void touch_bodies() {
     forces_valid_ = false;
@@ -365,7 +366,7 @@ class World {
   BodyStore bo_;         // meshes, bodies, cables, measures
   BodyWallStore bw_;     // bodies' vertices against declared walls
   EnergyLedger ledger_;  // accumulated energy terms
-  Scheduler sched_;      // w:every callbacks (not saved)
+  Scheduler sched_;      // w:every callbacks (their schedules are saved, not the functions)
   // local damping force of the last evaluation (only when some material uses it)
   std::vector<Vec3> fdamp_, tdamp_;
   bool any_local_damping_ = false;

@@ -23,6 +23,10 @@ constexpr std::uint64_t kMagic = 0x5343524545434b31ull;  // "SCREECK1"
 // an optional section after the step's own state (a file without it is read as having none):
 // the body-wall contacts, written only when some are declared, so older files still load
 constexpr std::uint64_t kBodyWallsMagic = 0x5343524545425731ull;  // "SCREEBW1"
+// another: when each w:every callback is next due (the callbacks themselves are Lua functions),
+// written only when some are registered
+constexpr std::uint64_t kScheduleMagic = 0x5343524545534331ull;  // "SCREESC1"
+static_assert(io::kBlittable<Scheduler::Due>);
 
 // the options the World's constructor and every step read, before either reads them
 void check_options(const io::LoadCheck& check, const WorldOptions& o) {
@@ -115,6 +119,11 @@ void World::save_state(std::vector<unsigned char>& out) const {
     w.put(kBodyWallsMagic);
     bw_.save(w);
   }
+  const std::vector<Scheduler::Due> due = sched_.due();
+  if (!due.empty()) {
+    w.put(kScheduleMagic);
+    w.put_vec(due);
+  }
   w.put(kMagic);
   out = w.bytes();
 }
@@ -166,6 +175,20 @@ void World::load_state(const std::vector<unsigned char>& in, const std::string& 
   auto tag = r.get<std::uint64_t>();
   if (tag == kBodyWallsMagic) {
     bw_.load(r);
+    tag = r.get<std::uint64_t>();
+  }
+  if (tag == kScheduleMagic) {
+    std::vector<Scheduler::Due> due;
+    r.get_vec(due);
+    for (std::size_t k = 0; k < due.size(); ++k) {
+      const Scheduler::Due& d = due[k];
+      const std::string at = strf("schedules[%zu]", k);
+      if (!(d.when.steps >= 0) || !(d.when.time >= 0) || !std::isfinite(d.when.time) || !(d.when.steps > 0 || d.when.time > 0))
+        check.fail(at + ".interval", strf("%lld steps, %g s", static_cast<long long>(d.when.steps), d.when.time),
+                   "a positive step count or a positive finite time");
+      check.finite(at + ".next_time", d.next_time);
+    }
+    sched_.expect(std::move(due));
     tag = r.get<std::uint64_t>();
   }
   if (tag != kMagic || !r.done()) throw Error(what + ": the state does not end where it should (an incompatible checkpoint)");

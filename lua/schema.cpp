@@ -310,6 +310,13 @@ const std::vector<CallSpec>& calls() {
        "w:meshes() -> { mesh, ... }",
        "Every mesh wall in creation order (virtual ones too): the handles of a restored world's meshes.",
        {}},
+      {"bodies", "w:bodies() -> { body, ... }", "Every body in creation order: the handles of a restored world's bodies.", {}},
+      {"cables", "w:cables() -> { cable, ... }", "Every cable in creation order: the handles of a restored world's cables.", {}},
+      {"measures", "w:measures() -> { measure, ... }", "Every measure in creation order: the handles of a restored world's measures.", {}},
+      {"body_contacts",
+       "w:body_contacts() -> { contact, ... }",
+       "Every body-wall contact (w:body_contact) in creation order: the handles of a restored world's.",
+       {}},
       {"clumps",
        "w:clumps{ ... } -> { clump, ... }",
        "The live clumps (deleted ones left out, also those w:delete took this step): all, or "
@@ -333,7 +340,10 @@ const std::vector<CallSpec>& calls() {
        "w:checkpoint(file [, scene]) -> path",
        "Save the complete state: balls, materials and the pair table, planes, meshes, bodies, cables, measures, "
        "clumps, bonds, the neighbour list with every contact history, the energy terms and the random generator, so that "
-       "scree.restore(file) continues bit for bit. Callbacks (w:every) are not saved: register them again. A "
+       "scree.restore(file) continues bit for bit. Callbacks (w:every) are Lua functions and are not saved, but "
+       "their schedules are: register them again on the restored world in the same order with the same "
+       "intervals and each is next due when it would have been (the first registered differently starts it "
+       "and the rest afresh). w:bodies(), w:cables(), w:measures() and w:body_contacts() give the handles. A "
        "relative name goes into the run's output folder. Written to file.tmp and renamed, so an existing file "
        "is replaced only by a complete one. scene = { key = string | number | boolean, ... } tags what the "
        "state holds (bed shape, size, material, seed, ...) for scree.restore to check.",

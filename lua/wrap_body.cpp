@@ -91,15 +91,18 @@ int w_mesh(lua_State* L) {
   return 1;
 }
 
-int w_meshes(lua_State* L) {
+// the handles of every object of one kind, in creation order: { handle, ... }
+template <class Handle>
+int push_all(lua_State* L, const char* meta, std::size_t n) {
   LWorld* lw = check_world(L, 1);
-  lua_createtable(L, static_cast<int>(lw->w->meshes().size()), 0);
-  for (std::size_t k = 0; k < lw->w->meshes().size(); ++k) {
-    push_child(L, kMeshMT, 1, LMesh{lw->w, k});
+  lua_createtable(L, static_cast<int>(n), 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    push_child(L, meta, 1, Handle{lw->w, k});
     lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
   }
   return 1;
 }
+int w_meshes(lua_State* L) { return push_all<LMesh>(L, kMeshMT, check_world(L, 1)->w->meshes().size()); }
 
 int mesh_index(lua_State* L) {
   LMesh* h = check_mesh(L, 1, "mesh");
@@ -428,6 +431,11 @@ int measure_index(lua_State* L) {
   return 1;
 }
 
+int w_bodies(lua_State* L) { return push_all<LBody>(L, kBodyMT, check_world(L, 1)->w->bodies().size()); }
+int w_cables(lua_State* L) { return push_all<LCable>(L, kCableMT, check_world(L, 1)->w->cables().size()); }
+int w_measures(lua_State* L) { return push_all<LMeasure>(L, kMeasureMT, check_world(L, 1)->w->measure_count()); }
+int w_body_contacts(lua_State* L) { return push_all<LBodyWall>(L, kBodyWallMT, check_world(L, 1)->w->body_walls().size()); }
+
 }  // namespace
 
 void open_body(lua_State* L, int) {
@@ -442,7 +450,11 @@ void open_body(lua_State* L, int) {
                {"body", guarded<w_body>},
                {"cable", guarded<w_cable>},
                {"body_contact", guarded<w_body_contact>},
-               {"measure", guarded<w_measure>}});
+               {"measure", guarded<w_measure>},
+               {"bodies", guarded<w_bodies>},
+               {"cables", guarded<w_cables>},
+               {"measures", guarded<w_measures>},
+               {"body_contacts", guarded<w_body_contacts>}});
 }
 
 }  // namespace scree::lua

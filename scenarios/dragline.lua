@@ -32,6 +32,11 @@
 --   (N/m per vertex, default 1e6), floor_friction (default 0.3, dry steel on steel),
 --   settle (the most simulated time each tile or bed settle may take, s; default per size; a cached
 --   tile or bed is reused whatever budget made it)
+--   checkpoint_every  simulated seconds of drag between resume checkpoints in the output folder
+--                (default 0.25; 0: none); a drag that stops before its end (killed, a time limit)
+--                goes on from the last one when the same command runs again, bit for bit
+--   stop_after   end this sitting after this many seconds of drag, with a resume checkpoint
+--                (exit status 75: not finished); resume (default 1; 0: start afresh)
 --
 -- Frames: the bed frame has x along the bed in the drag direction (up the slope), y across, z
 -- normal to the bed's floor; gravity is turned by the inclination about y, so the bed, bucket
@@ -230,70 +235,111 @@ local function make_bed()
   w:checkpoint(bed_path, bed_scene)
   return w
 end
-local w
-if exists(bed_path) then
-  w = scree.restore(bed_path, bed_scene)
-  print("bed: reused " .. bed_path)
-else
-  w = make_bed()
-end
 -- --set pour_only=1: stop once the tile and the bed are saved (a study pours its beds first)
-if flag("pour_only", 0) then
-  print("dragline: bed ready in " .. bed_path)
-  return
+local pour_only = flag("pour_only", 0)
+
+-- a drag that stopped (killed, out of time, --set stop_after) resumes from the last of its
+-- checkpoints in the output folder: the world (dragline_resume.h5) and what this script keeps
+-- (dragline_resume.lua: the rows logged so far, the bookkeeping, the clocks); --set resume=0
+-- starts afresh. Both are removed when the run ends.
+local RESUME, RESUME_STATE = scree.out .. "/dragline_resume.h5", scree.out .. "/dragline_resume.lua"
+local knobs = {}
+for k, v in pairs(args.all()) do
+  if k ~= "resume" and k ~= "stop_after" and k ~= "checkpoint_every" then knobs[#knobs + 1] = k .. "=" .. tostring(v) end
 end
-set_damping(w, false)
-local meshes = w:meshes()
-local front_wall = meshes[#meshes]                -- the bed's last mesh is its front wall
-local front = front_wall.pos.x
-
--- 3. the bucket, seated with its lip DEPTH below the surface, settled with slack cables
--- the surface where the bucket starts: the height the top grains reach over its footprint
-local tops = {}
-for _, c in ipairs(w:clumps{ region = { min = { LIP0 - L, -1, -1 }, max = { LIP0 + bucket.TOOTH, 1, 1 } } }) do tops[#tops + 1] = c.pos.z + c.scale / 4 end
-table.sort(tops)
-local surface = #tops > 0 and tops[math.max(1, math.floor(0.9 * #tops))] or H
-local lip = { LIP0, 0, surface - DEPTH }
-local carved_balls, carved_clumps = bucket.carve(w, lip, half)
-local B = bucket.build(w, { lip = lip, material = "steel", half = half, volume = arg("volume", nil),
-                            lock = planar and { "y", "roll", "yaw" } or nil })
-local body, inside = B.body, B.inside
-local double = half and 2 or 1                    -- reported loads and mass are the whole bucket's
-print(string.format("bucket: measure volume %.2f L (whole bucket), cg (%.3f, %.3f, %.3f) m; %d clumps cleared",
-                    double * inside.volume * 1e3, body.pos.x, body.pos.y, body.pos.z, carved_clumps))
-
--- the rig's floor is rigid steel: the bucket's vertices touch the bed's floor (the parabolic
--- mesh, or the plane z = 0 of a rectangular bed), stiff enough that its weight on two vertices
--- sinks it by hundredths of a millimetre, damped, with dry steel friction
-local floor_contact
-if flag("floor_contact", 1) then
-  local floor
-  if bedshape == "rect" then
-    for _, p in ipairs(w:planes()) do
-      if p.normal.z > 0.999 and math.abs(p.point.z) < 1e-12 then floor = p end
-    end
-  else
-    floor = w:meshes()[1]
+table.sort(knobs)
+local drag_scene = {}
+for k, v in pairs(bed_scene) do drag_scene[k] = v end
+drag_scene.knobs, drag_scene.drag = table.concat(knobs, " "), 1
+local resumed                                   -- the saved state when resuming
+if not pour_only and flag("resume", 1) and exists(RESUME) then
+  local ok, w_or_err = pcall(scree.restore, RESUME, drag_scene)
+  if not ok then
+    error(string.format("%s\n(resuming needs the same --set values as the run that saved it; --set resume=0 starts afresh)", w_or_err), 0)
   end
-  assert(floor, "dragline: the bed's floor was not found")
-  floor_contact = w:body_contact{ body = body, wall = floor, stiffness = arg("floor_stiffness", 1e6), damping = 0.3,
-                                  friction = arg("floor_friction", 0.3) }
+  -- the state file of the same step (the newer one when the run stopped between the two writes)
+  for _, f in ipairs({ RESUME_STATE .. ".tmp", RESUME_STATE }) do
+    if exists(f) then
+      local st = dofile(f)
+      if st.step == w_or_err.step then resumed = st; break end
+    end
+  end
+  if not resumed then error(string.format("%s: no state file of step %d beside it (--set resume=0 starts afresh)", RESUME, w_or_err.step), 0) end
+  resumed.w = w_or_err
 end
 
--- 4. the cables: from the hitch points to a fixed drag origin ahead of the bucket, above the bed
-local ORIGIN = { x = arg("origin_distance", 1.5), z = arg("origin_height", 0.25) }
-local cables = {}
-local HITCH_Z = arg("hitch_height", bucket.HITCH.z)  -- the hitch points' height above the lip, m
-for k, h in ipairs(B.hitches) do
-  h[3] = HITCH_Z
-  local hx = lip[1] + h[1]
-  cables[k] = w:cable{ body = body, hitch = h, anchor = { hx + ORIGIN.x, h[2], H + ORIGIN.z }, stiffness = 2e5 / double,
-                       speed = 0, damping = arg("cable_damping", 0) }
-end
--- the bucket settles into the bed on slack cables, then its cg height is averaged over 20 ms
--- (it rattles on the rock at tens of hertz, a millimetre or so): the reference of the cg drop
-local z_settled
-do
+local w, B, body, inside, front_wall, front, floor_contact, cables, z_settled, lip
+local double = half and 2 or 1                    -- reported loads and mass are the whole bucket's
+if resumed then
+  -- the handles of the restored world, found as they were saved
+  w = resumed.w
+  local meshes = w:meshes()
+  B = { shell = meshes[resumed.shell_mesh] }
+  body, inside, cables = w:bodies()[1], w:measures()[1], w:cables()
+  front_wall, front = meshes[resumed.front_mesh], resumed.front
+  floor_contact = w:body_contacts()[1]
+  z_settled, lip = resumed.z_settled, resumed.lip
+  print(string.format("dragline: resumed from %s at t = %.4f s (%.3f s of %.3f s dragged, sitting %d)", RESUME, w.time, w.time - resumed.t0,
+                      drag_time, resumed.sittings + 1))
+else
+  if exists(bed_path) then
+    w = scree.restore(bed_path, bed_scene)
+    print("bed: reused " .. bed_path)
+  else
+    w = make_bed()
+  end
+  if pour_only then
+    print("dragline: bed ready in " .. bed_path)
+    return
+  end
+  set_damping(w, false)
+  local meshes = w:meshes()
+  front_wall = meshes[#meshes]                    -- the bed's last mesh is its front wall
+  front = front_wall.pos.x
+
+  -- 3. the bucket, seated with its lip DEPTH below the surface, settled with slack cables
+  -- the surface where the bucket starts: the height the top grains reach over its footprint
+  local tops = {}
+  for _, c in ipairs(w:clumps{ region = { min = { LIP0 - L, -1, -1 }, max = { LIP0 + bucket.TOOTH, 1, 1 } } }) do tops[#tops + 1] = c.pos.z + c.scale / 4 end
+  table.sort(tops)
+  local surface = #tops > 0 and tops[math.max(1, math.floor(0.9 * #tops))] or H
+  lip = { LIP0, 0, surface - DEPTH }
+  local _, carved_clumps = bucket.carve(w, lip, half)
+  B = bucket.build(w, { lip = lip, material = "steel", half = half, volume = arg("volume", nil),
+                        lock = planar and { "y", "roll", "yaw" } or nil })
+  body, inside = B.body, B.inside
+  print(string.format("bucket: measure volume %.2f L (whole bucket), cg (%.3f, %.3f, %.3f) m; %d clumps cleared",
+                      double * inside.volume * 1e3, body.pos.x, body.pos.y, body.pos.z, carved_clumps))
+
+  -- the rig's floor is rigid steel: the bucket's vertices touch the bed's floor (the parabolic
+  -- mesh, or the plane z = 0 of a rectangular bed), stiff enough that its weight on two vertices
+  -- sinks it by hundredths of a millimetre, damped, with dry steel friction
+  if flag("floor_contact", 1) then
+    local floor
+    if bedshape == "rect" then
+      for _, p in ipairs(w:planes()) do
+        if p.normal.z > 0.999 and math.abs(p.point.z) < 1e-12 then floor = p end
+      end
+    else
+      floor = w:meshes()[1]
+    end
+    assert(floor, "dragline: the bed's floor was not found")
+    floor_contact = w:body_contact{ body = body, wall = floor, stiffness = arg("floor_stiffness", 1e6), damping = 0.3,
+                                    friction = arg("floor_friction", 0.3) }
+  end
+
+  -- 4. the cables: from the hitch points to a fixed drag origin ahead of the bucket, above the bed
+  local ORIGIN = { x = arg("origin_distance", 1.5), z = arg("origin_height", 0.25) }
+  cables = {}
+  local HITCH_Z = arg("hitch_height", bucket.HITCH.z)  -- the hitch points' height above the lip, m
+  for k, h in ipairs(B.hitches) do
+    h[3] = HITCH_Z
+    local hx = lip[1] + h[1]
+    cables[k] = w:cable{ body = body, hitch = h, anchor = { hx + ORIGIN.x, h[2], H + ORIGIN.z }, stiffness = 2e5 / double,
+                         speed = 0, damping = arg("cable_damping", 0) }
+  end
+  -- the bucket settles into the bed on slack cables, then its cg height is averaged over 20 ms
+  -- (it rattles on the rock at tens of hertz, a millimetre or so): the reference of the cg drop
   w:run{ time = size == "tiny" and 0.03 or 0.08 }
   local sum, k = 0, 0
   for _ = 1, 20 do
@@ -310,8 +356,8 @@ local function present()
   for _, c in ipairs(w:clumps()) do m = m + c.mass end
   return m
 end
-local book = { start = present(), start_balls = w.ball_count, inserted = 0, deleted = 0, inserted_balls = 0, deleted_balls = 0,
-               cells_added = 0, cells_removed = 0, removals = 0 }
+local book = resumed and resumed.book or { start = present(), start_balls = w.ball_count, inserted = 0, deleted = 0, inserted_balls = 0,
+                                           deleted_balls = 0, cells_added = 0, cells_removed = 0, removals = 0 }
 local function delete_behind(x)
   local m, n = 0, 0
   for _, c in ipairs(w:clumps{ region = { min = { -1, -1, -1 }, max = { x, 1, 1 } } }) do
@@ -322,7 +368,7 @@ local function delete_behind(x)
   return n
 end
 local lip_x = function() return B.shell.pos.x end
-local back = 0
+local back = resumed and resumed.back or 0
 local function soil_cells()
   while lip_x() + (window - 2) * L > front do           -- keep two bucket lengths (window - 2) ahead of the lip
     front_wall.pos = { front + T, 0, 0 }
@@ -339,12 +385,14 @@ end
 
 -- 5. logging: against the cg x-coordinate, as thesis figures 7.2-7.9 and 8.1-8.7
 local log = w:series("bucket")
-local rows = {}
-local x0, z0 = body.pos.x, z_settled            -- the settled bucket
+local rows = resumed and resumed.rows or {}
+if resumed then for _, r in ipairs(rows) do log:row(r) end end   -- the rows of the earlier sittings, into this run file
+local x0, z0 = resumed and resumed.x0 or body.pos.x, z_settled   -- the settled bucket
 -- the bucket's weight along the slope, which the cables also work against (thesis §7.1, the
 -- second fig. 7.5: "calculated using the inclination angle and initial weight of the bucket")
 local slope_weight = double * body.mass * 9.81 * math.sin(math.rad(inclination))
 local taut_positive, slack_zero = true, true
+if resumed then taut_positive, slack_zero = resumed.taut_positive, resumed.slack_zero end
 local function record(w)
   local f1 = cables[1].tension
   local f2 = half and f1 or cables[2].tension
@@ -374,10 +422,10 @@ local function side(name)
                 caption = string.format("dragline %s, %.3g deg, %.3g m/s, cut at y = 0", scheme, inclination, speed) }
   end
 end
-side("dragline_start.png")
+if not resumed then side("dragline_start.png") end
 
 -- 7. drag: reel in, ramping the speed up over RAMP s so the cables do not snap taut
-local RAMP, t0 = 0.05, w.time
+local RAMP, t0 = 0.05, resumed and resumed.t0 or w.time
 w:every(20, function(w)
   local f = math.min(1, (w.time - t0) / RAMP)
   for _, c in ipairs(cables) do c.speed = f * speed end
@@ -391,25 +439,98 @@ if removal then
     if n > 0 then book.removals = book.removals + 1 end
   end)
 end
+local fill_k = resumed and resumed.fill_k or 0      -- the fill pictures' number (counted here, so that a resumed run goes on with it)
 if pictures and size ~= "tiny" then
-  w:every({ time = drag_time / 12 }, function(w) side("dragline_fill_%04d.png") end)
+  w:every({ time = drag_time / 12 }, function(w)
+    side(string.format("dragline_fill_%04d.png", fill_k))
+    fill_k = fill_k + 1
+  end)
 end
 -- stop before the lip reaches the front of the bed (a whole bed only; the soil cells keep ahead)
-local stopped = nil
+local stopped = resumed and resumed.stopped or nil
 if not cells then
   w:every({ time = 0.01 }, function(w)
     if not stopped and lip_x() > BL - 1.5 * L then stopped = w.time end
   end)
 end
-record(w)
-w:frame()
+if not resumed then
+  record(w)
+  w:frame()
+end
 local wall0, timers0 = scree.clock(), w:timers()
-local t_end = w.time + drag_time
+local t_end = resumed and resumed.t_end or w.time + drag_time
+-- the drag's wall time and phases so far: this sitting's and the earlier ones'
+local function spent()
+  local t, now = {}, w:timers()
+  for k, v in pairs(now) do t[k] = v - (timers0[k] or 0) + (resumed and resumed.timers[k] or 0) end
+  return scree.clock() - wall0 + (resumed and resumed.wall or 0), t
+end
+
+-- resume checkpoints every CHECKPOINT_EVERY s of drag (0: none), between the 0.05 s pieces the
+-- drag runs in (a resumed run runs the same pieces, so it continues bit for bit); --set
+-- stop_after=S ends this sitting after S s of drag with a checkpoint (exit status 75: not done)
+local CHECKPOINT_EVERY = arg("checkpoint_every", 0.25)
+if type(CHECKPOINT_EVERY) ~= "number" or CHECKPOINT_EVERY < 0 then bad("checkpoint_every", "expected simulated seconds of drag >= 0 (0: no resume checkpoints)") end
+local STOP_AFTER = arg("stop_after", nil)
+if STOP_AFTER ~= nil and (type(STOP_AFTER) ~= "number" or STOP_AFTER <= 0) then bad("stop_after", "expected simulated seconds of drag > 0") end
+local sittings = resumed and resumed.sittings + 1 or 1
+local next_checkpoint = resumed and resumed.next_checkpoint or t0 + CHECKPOINT_EVERY
+local function save(v)                          -- a Lua value as Lua source that loads back exactly
+  local t = type(v)
+  if t == "number" then
+    if math.type(v) == "integer" then return string.format("%d", v) end
+    if v ~= v then return "(0/0)" elseif v == math.huge then return "(1/0)" elseif v == -math.huge then return "(-1/0)" end
+    local x = string.format("%.17g", v)
+    return x:find("[%.eEn]") and x or x .. ".0"
+  elseif t == "boolean" then return tostring(v)
+  elseif t == "string" then return string.format("%q", v)
+  elseif t == "table" then
+    local parts, keys = {}, {}
+    for i = 1, #v do parts[i] = save(v[i]) end
+    for k in pairs(v) do if math.type(k) ~= "integer" or k < 1 or k > #v then keys[#keys + 1] = k end end
+    table.sort(keys)
+    for _, k in ipairs(keys) do parts[#parts + 1] = "[" .. save(k) .. "]=" .. save(v[k]) end
+    return "{" .. table.concat(parts, ",\n") .. "}"
+  end
+  error("dragline: cannot save a " .. t)
+end
+local function index_of(list, h) for k, x in ipairs(list) do if x.id == h.id then return k end end end
+local function save_resume()
+  local wall_so_far, timers_so_far = spent()
+  local meshes = w:meshes()
+  local st = { step = w.step, t0 = t0, t_end = t_end, next_checkpoint = next_checkpoint, rows = rows, book = book, back = back, front = front,
+               x0 = x0, z_settled = z_settled, lip = lip, taut_positive = taut_positive, slack_zero = slack_zero, stopped = stopped or false,
+               fill_k = fill_k, wall = wall_so_far, timers = timers_so_far, sittings = sittings,
+               shell_mesh = index_of(meshes, B.shell), front_mesh = index_of(meshes, front_wall) }
+  -- the state first (as .tmp), the world (replaced whole), then the state's rename: a stop
+  -- between any two leaves a state file of the checkpoint's step
+  -- (under --sandbox, which has no os.rename, the state is written after the world: a stop
+  -- between the two leaves a pair that a resume refuses)
+  local tmp = os.rename and RESUME_STATE .. ".tmp" or nil
+  local function write_state(path)
+    local f = assert(io.open(path, "w"))
+    f:write("-- dragline.lua's state at step ", w.step, " (resumed by running the same command again)\nreturn ", save(st), "\n")
+    f:close()
+  end
+  if tmp then write_state(tmp) end
+  w:checkpoint(RESUME, drag_scene)
+  if tmp then assert(os.rename(tmp, RESUME_STATE)) else write_state(RESUME_STATE) end
+end
+local sitting_t = w.time
 while w.time < t_end - 1e-9 and not stopped do
   w:run{ time = math.min(0.05, t_end - w.time) }
+  local stop = STOP_AFTER and w.time - sitting_t >= STOP_AFTER - 1e-9
+  if w.time < t_end - 1e-9 and not stopped and (stop or (CHECKPOINT_EVERY > 0 and w.time >= next_checkpoint - 1e-9)) then
+    while next_checkpoint <= w.time + 1e-9 do next_checkpoint = next_checkpoint + CHECKPOINT_EVERY end
+    save_resume()
+    if stop then
+      print(string.format("dragline: stopped after %.3g s of drag in this sitting (t = %.4f s of %.4f s); run the same command again to resume",
+                          w.time - sitting_t, w.time - t0, t_end - t0))
+      os.exit(75)
+    end
+  end
 end
-local wall = scree.clock() - wall0
-local timers1 = w:timers()
+local wall, timers = spent()
 local simulated = w.time - t0
 record(w)
 w:frame()
@@ -480,12 +601,12 @@ local report = {
                 fill, rows[n].count, rows[n].lengths, peak, mean(1, n, "drag"), rows[n].work, rows[n].work_corrected),
   string.format("pitch %.1f deg early -> %.1f deg late; cg moved %.3f m forward, cg z %.3f -> min %.3f -> %.3f m",
                 pitch_early, pitch_late, moved, z0, zmin, body.pos.z),
-  string.format("cost: %.3g s simulated in %.1f s wall (%.1f s wall per simulated second), dt %.3g s, %d balls at the end",
-                simulated, wall, wall / simulated, w.dt, w.ball_count),
+  string.format("cost: %.3g s simulated in %.1f s wall (%.1f s wall per simulated second%s), dt %.3g s, %d balls at the end",
+                simulated, wall, wall / simulated, sittings > 1 and string.format(", %d sittings", sittings) or "", w.dt, w.ball_count),
   (function()
     -- where the drag's wall time went: the step's phases (DESIGN §4), largest first
     local parts = {}
-    for k, v in pairs(timers1) do parts[#parts + 1] = { k, v - (timers0[k] or 0) } end
+    for k, v in pairs(timers) do parts[#parts + 1] = { k, v } end
     table.sort(parts, function(a, b) return a[2] > b[2] end)
     local s = {}
     for _, p in ipairs(parts) do if p[2] > 0.005 * wall then s[#s + 1] = string.format("%s %.0f %%", p[1], 100 * p[2] / wall) end end
@@ -508,7 +629,7 @@ do
                         peak, fill, class))
   f:write(string.format("mean_drag %.6g\nwork %.6g\nwork_corrected %.6g\ncg_drop %.6g\nlengths %.6g\npitch_late %.6g\nseed %s\n", mean(1, n, "drag"),
                         rows[n].work, rows[n].work_corrected, dug, rows[n].lengths, pitch_late, tostring(seed)))
-  f:write(string.format("floor_peak %.6g\nfloor_samples %d\n", floor_peak, floor_rows))
+  f:write(string.format("floor_peak %.6g\nfloor_samples %d\nsittings %d\n", floor_peak, floor_rows, sittings))
   f:close()
 end
 
@@ -523,4 +644,8 @@ assert(moved > 0.25 * speed * simulated, string.format("the bucket moved %.3f m 
 assert(taut_positive, "a taut cable reported a non-positive force")
 assert(slack_zero, "a slack cable reported a force")
 assert(peak > 0, "the cables never pulled")
+-- done: the resume files go (a run that failed above keeps them)
+if os.remove then
+  for _, f in ipairs({ RESUME, RESUME_STATE, RESUME_STATE .. ".tmp" }) do if exists(f) then os.remove(f) end end
+end
 print("dragline: OK")

@@ -22,8 +22,9 @@
 -- over hosts that see the same folders); `slurm` submits two job arrays (the beds, then the cases
 -- after them) with sbatch; `merge` gathers what the case folders hold into study.md and the
 -- plots. serial and parallel merge at the end; a finished run leaves `done` in its folder and is
--- skipped from then on, so a rerun finishes only what is missing. The beds are poured first, one job per bed, because cases that
--- share a bed would otherwise pour it at the same time.
+-- skipped from then on, so a rerun finishes only what is missing, and a case that was stopped
+-- midway (killed, out of time) goes on from its last resume checkpoint. The beds are poured
+-- first, one job per bed, because cases that share a bed would otherwise pour it at the same time.
 local args = require("args")                    -- scenarios/lib/args.lua: the --set knobs
 local size = args.choice("size", "small", { "tiny", "small", "full" })
 local only = args.get("only")
@@ -117,7 +118,9 @@ for seed = 1, nseeds do
                                                 sh(d .. "/done"))
     end
     local d = dir_of(name, seed)
-    case_lines[#case_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s --set distance=%g --out %s > %s 2>&1 && touch %s; }",
+    -- a case stopped midway resumes from its last checkpoint when its line runs again (dragline.lua
+    -- keeps one every 0.25 s of drag in its folder); each sitting's output is added to its log
+    case_lines[#case_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s --set distance=%g --out %s >> %s 2>&1 && touch %s; }",
                                                 sh(d .. "/done"), sh(d), sh(EXE), sh(DRAGLINE), common(c, seed), distance, sh(d),
                                                 sh(d .. "/log.txt"), sh(d .. "/done"))
   end

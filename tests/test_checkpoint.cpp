@@ -537,3 +537,50 @@ TEST_CASE("a checkpoint never overwrites a file that is not a checkpoint; a stra
   CHECK(fs::exists(ck + ".tmp"));
   CHECK(World::restore(ck)->step_count() == 1);
 }
+
+TEST_CASE("a restored world's callbacks, registered again, continue on their saved schedules", "[io]") {
+  // a step-count and a simulated-time schedule, whose due times the checkpoint must carry: the
+  // time one is registered off the step grid, so restarting it at the restore would shift it
+  struct Log {
+    std::vector<std::int64_t> steps;
+    std::vector<double> times;
+  };
+  auto watch = [](World& w, Log& log, double interval) {
+    w.every(Schedule{7, 0}, [&w, &log] { log.steps.push_back(w.step_count()); });
+    w.every(Schedule{0, interval}, [&w, &log] { log.times.push_back(w.time()); });
+  };
+  auto run = [](World& w, std::int64_t steps) { w.run_steps(steps); };
+  const std::int64_t n = 705;  // the restore off both schedules' grids
+  auto a = make_scene();
+  run(*a, 13);  // the callbacks start between steps 13 and 14 of the run
+  Log whole;
+  watch(*a, whole, 3.7 * a->dt());
+  run(*a, 2 * n);
+  const Fingerprint end = print(*a);
+
+  auto b = make_scene();
+  run(*b, 13);
+  Log first;
+  watch(*b, first, 3.7 * b->dt());
+  run(*b, n);
+  const fs::path file = temp_dir() / "schedules.h5";
+  b->checkpoint(file.string());
+  auto c = World::restore(file.string());
+  Log second = first;
+  watch(*c, second, 3.7 * c->dt());
+  run(*c, n);
+  CHECK(same(print(*c), end));
+  CHECK(second.steps == whole.steps);
+  CHECK(second.times == whole.times);  // bit for bit
+  CHECK(whole.times.size() > 300);
+
+  // registered with another interval, the first callback and those after it start afresh
+  auto d = World::restore(file.string());
+  Log fresh;
+  d->every(Schedule{5, 0}, [&] { fresh.steps.push_back(d->step_count()); });
+  d->every(Schedule{0, 3.7 * d->dt()}, [&] { fresh.times.push_back(d->time()); });
+  run(*d, 20);
+  CHECK(fresh.steps == std::vector<std::int64_t>{13 + n + 5, 13 + n + 10, 13 + n + 15, 13 + n + 20});
+  REQUIRE_FALSE(fresh.times.empty());
+  CHECK(fresh.times.front() >= d->time() - 20 * d->dt() + 3.7 * d->dt() - 1e-12);  // due 3.7 steps after the restore, not on the old grid
+}

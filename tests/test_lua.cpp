@@ -629,3 +629,40 @@ TEST_CASE("w:body_contact: a box body rests on a plane by its vertices; bad wall
   CHECK_THAT(r.out, Catch::Contains("script.lua:20: body_contact: wall must be a plane or a mesh (got 3)"));
   CHECK_THAT(r.out, Catch::Contains("script.lua:21: body_contact: stiffness"));
 }
+
+TEST_CASE("a restored world gives its bodies, cables, measures and body contacts back, and its callbacks go on on time", "[lua][io]") {
+  const std::string make =
+      "local w = scree.world{ gravity = {0, 0, -9.81}, dt = 1e-4 }\n"
+      "local floor = w:plane{ point = {0, 0, 0}, normal = {0, 0, 1} }\n"
+      "local box = w:mesh{ triangles = {\n"
+      "  {{-0.1,-0.1,0},{0.1,0.1,0},{0.1,-0.1,0}}, {{-0.1,-0.1,0},{-0.1,0.1,0},{0.1,0.1,0}},\n"
+      "  {{-0.1,-0.1,0.1},{0.1,-0.1,0.1},{0.1,0.1,0.1}}, {{-0.1,-0.1,0.1},{0.1,0.1,0.1},{-0.1,0.1,0.1}},\n"
+      "  {{-0.1,-0.1,0},{0.1,-0.1,0},{0.1,-0.1,0.1}}, {{-0.1,-0.1,0},{0.1,-0.1,0.1},{-0.1,-0.1,0.1}},\n"
+      "  {{-0.1,0.1,0},{0.1,0.1,0.1},{0.1,0.1,0}}, {{-0.1,0.1,0},{-0.1,0.1,0.1},{0.1,0.1,0.1}},\n"
+      "  {{-0.1,-0.1,0},{-0.1,-0.1,0.1},{-0.1,0.1,0.1}}, {{-0.1,-0.1,0},{-0.1,0.1,0.1},{-0.1,0.1,0}},\n"
+      "  {{0.1,-0.1,0},{0.1,0.1,0},{0.1,0.1,0.1}}, {{0.1,-0.1,0},{0.1,0.1,0.1},{0.1,-0.1,0.1}} }, pos = {0, 0, 0.001} }\n"
+      "local b = w:body{ walls = box, density = 1000 }\n"
+      "w:cable{ body = b, hitch = {0.1, 0, 0.05}, anchor = {2, 0, 0.05}, stiffness = 1e4, speed = 0.1 }\n"
+      "w:body_contact{ body = b, wall = floor, stiffness = 1e5, damping = 0.5, friction = 0.3 }\n"
+      "w:measure{ mesh = box }\n"
+      "local seen = {}\n"
+      "local function watch(w) w:every({ time = 0.00123 }, function(w) seen[#seen + 1] = w.time end) end\n";
+  // one run of 0.2 s, and the same stopped at 0.1 s, saved, restored and run on
+  const Result whole = run_script(make +
+                                  "watch(w)\nw:run{ time = 0.2 }\n"
+                                  "print(string.format('end %.17g %d %.17g', b.pos.x, #seen, seen[#seen]))\n");
+  const Result halves = run_script(make +
+                                   "watch(w)\nw:run{ time = 0.1 }\nw:checkpoint('half.h5')\n"
+                                   "local w2 = scree.restore('half.h5')\n"
+                                   "local bs, cs, ms, ks = w2:bodies(), w2:cables(), w2:measures(), w2:body_contacts()\n"
+                                   "print('lists', #bs, #cs, #ms, #ks, bs[1].id, cs[1].speed, ms[1].volume > 0, ks[1].stiffness)\n"
+                                   "watch(w2)\nw2:run{ time = 0.1 }\n"
+                                   "print(string.format('end %.17g %d %.17g', bs[1].pos.x, #seen, seen[#seen]))\n");
+  INFO(whole.out);
+  INFO(halves.out);
+  REQUIRE(whole.code == 0);
+  REQUIRE(halves.code == 0);
+  CHECK_THAT(halves.out, Catch::Contains("lists\t1\t1\t1\t1\t1\t0.1\ttrue\t100000.0"));
+  const auto end_line = [](const std::string& s) { return s.substr(s.find("end ")); };
+  CHECK(end_line(halves.out) == end_line(whole.out));
+}

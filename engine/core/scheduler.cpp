@@ -23,8 +23,31 @@ int Scheduler::add(const Schedule& s, std::function<void()> fn, std::int64_t ste
   c.fn = std::move(fn);
   c.next_step = step + s.steps;
   c.next_time = time + s.time;
+  if (matched_ < expected_.size()) {
+    const Due& d = expected_[matched_];
+    if (d.when.steps == s.steps && d.when.time == s.time) {
+      c.next_step = d.next_step;
+      c.next_time = d.next_time;
+      ++matched_;
+    } else {
+      expected_.clear();  // registered in another order or with another interval: all start afresh
+      matched_ = 0;
+    }
+  }
   callbacks_.push_back(std::move(c));
   return static_cast<int>(callbacks_.size() - 1);
+}
+
+std::vector<Scheduler::Due> Scheduler::due() const {
+  std::vector<Due> out;
+  out.reserve(callbacks_.size());
+  for (const Callback& c : callbacks_) out.push_back(Due{c.when, c.next_step, c.next_time});
+  return out;
+}
+
+void Scheduler::expect(std::vector<Due> saved) {
+  expected_ = std::move(saved);
+  matched_ = 0;
 }
 
 void Scheduler::run_due(std::int64_t step, double time, double dt) {

@@ -28,6 +28,13 @@ function args.get(name, default)
   return v
 end
 
+--- Every knob given, as a new table { name = value } (a run's record of how it was made).
+function args.all()
+  local t = {}
+  for k, v in pairs(given) do t[k] = v end
+  return t
+end
+
 --- Stop the script with "--set name=value: msg" at the line that calls this.
 function args.bad(name, msg)
   fail(name, msg, 2)
