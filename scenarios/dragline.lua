@@ -135,8 +135,11 @@ if bedshape == "parabolic" and floor_z(LIP0) > H - DEPTH - bucket.DROP - 0.02 th
 end
 
 -- checkpoint names carry every tag a study or a seed scan varies, so that such runs share one cache folder
-local tag = string.format("%s_%s_%s_%s_s%s_k%.3g", size, bedshape, scheme, half and "half" or "full", tostring(seed), stiff)
-local scene = { scene = "dragline", size = size, bed = bedshape, damping = scheme, symmetry = half, seed = seed, coarse = P.coarse, kn = S.kn,
+-- (a scheme whose rock another shares, local05's with local15's, uses that one's tile and bed:
+-- both settle with the same settling damping, so they are the same bit for bit; rock.bed_scheme)
+local bed_scheme = rocks.bed_scheme(scheme)
+local tag = string.format("%s_%s_%s_%s_s%s_k%.3g", size, bedshape, bed_scheme, half and "half" or "full", tostring(seed), stiff)
+local scene = { scene = "dragline", size = size, bed = bedshape, damping = bed_scheme, symmetry = half, seed = seed, coarse = P.coarse, kn = S.kn,
                 width = BW, depth = H, tile = T, version = 1 }
 if massconv == "sum" then tag, scene.mass = tag .. "_sum", "sum" end     -- (union caches keep their names and tags)
 if H ~= PRESETS[size].depth then tag = tag .. string.format("_d%.4g", H) end  -- (a preset's depth keeps its names)

@@ -26,6 +26,7 @@
 -- midway (killed, out of time) goes on from its last resume checkpoint. The beds are poured
 -- first, one job per bed, because cases that share a bed would otherwise pour it at the same time.
 local args = require("args")                    -- scenarios/lib/args.lua: the --set knobs
+local rock = require("rock")                    -- scenarios/lib/rock.lua: which schemes share a bed
 local size = args.choice("size", "small", { "tiny", "small", "full" })
 local only = args.get("only")
 local GROUPS = { "damping", "inclination", "inclination_local", "speed" }
@@ -107,7 +108,8 @@ local bed_lines, case_lines, seen = {}, {}, {}
 for seed = 1, nseeds do
   for _, name in ipairs(cases) do
     local c = by_name[name]
-    local bed = string.format("bed_%s_i%.4g_s%d", c.damping, c.inclination, seed)
+    -- schemes with the same rock (local05 and local15) share a bed (scenarios/lib/rock.lua)
+    local bed = string.format("bed_%s_i%.4g_s%d", rock.bed_scheme(c.damping), c.inclination, seed)
     if not seen[bed] then
       seen[bed] = true
       local d = ROOT .. "/beds/" .. bed

@@ -54,9 +54,10 @@ set(SCREE_STUDY_CHECK ${CMAKE_CURRENT_BINARY_DIR}/study_check)
 add_test(NAME study_parallel COMMAND sh -c "rm -rf '${SCREE_STUDY_CHECK}' && '$<TARGET_FILE:scree>' run '${PROJECT_SOURCE_DIR}/scenarios/dragline_study.lua' --quiet --set size=tiny --set matrix=check --set seeds=1 --set runner=parallel --set jobs=2 --out '${SCREE_STUDY_CHECK}' && grep -q '| 0.1 m/s | 1 |' '${SCREE_STUDY_CHECK}/study.md' && grep -q '| 0.2 m/s | 1 |' '${SCREE_STUDY_CHECK}/study.md'")
 set_tests_properties(study_parallel PROPERTIES LABELS study TIMEOUT 900)
 # the job lists alone: a bed is poured for the cases' own drag distance (its length follows it),
-# so every bed line carries the distance the case lines do, and the cases find their beds
+# so every bed line carries the distance the case lines do, and the cases find their beds; the
+# schemes with the same rock (local damping 0.05 and 0.15) share one bed, so no bed is local05's
 set(SCREE_STUDY_LIST ${CMAKE_CURRENT_BINARY_DIR}/study_list)
-add_test(NAME study_jobs COMMAND sh -c "rm -rf '${SCREE_STUDY_LIST}' && '$<TARGET_FILE:scree>' run '${PROJECT_SOURCE_DIR}/scenarios/dragline_study.lua' --quiet --set size=small --set seeds=2 --set distance=3 --set runner=list --out '${SCREE_STUDY_LIST}' && test $(grep -c . '${SCREE_STUDY_LIST}/jobs_beds.txt') -gt 0 && test $(grep -c -- '--set distance=3 --set pour_only=1' '${SCREE_STUDY_LIST}/jobs_beds.txt') -eq $(grep -c . '${SCREE_STUDY_LIST}/jobs_beds.txt')")
+add_test(NAME study_jobs COMMAND sh -c "rm -rf '${SCREE_STUDY_LIST}' && '$<TARGET_FILE:scree>' run '${PROJECT_SOURCE_DIR}/scenarios/dragline_study.lua' --quiet --set size=small --set seeds=2 --set distance=3 --set runner=list --out '${SCREE_STUDY_LIST}' && test $(grep -c . '${SCREE_STUDY_LIST}/jobs_beds.txt') -gt 0 && test $(grep -c -- '--set distance=3 --set pour_only=1' '${SCREE_STUDY_LIST}/jobs_beds.txt') -eq $(grep -c . '${SCREE_STUDY_LIST}/jobs_beds.txt') && ! grep -q bed_local05 '${SCREE_STUDY_LIST}/jobs_beds.txt' && grep -q bed_viscous_i1.44_s2 '${SCREE_STUDY_LIST}/jobs_beds.txt' && grep -q bed_local15_i1.44_s2 '${SCREE_STUDY_LIST}/jobs_beds.txt'")
 set_tests_properties(study_jobs PROPERTIES LABELS study TIMEOUT 60)
 
 # the calibration lab (scenarios/lab/, docs/calibration.md): each test at size tiny as a user runs

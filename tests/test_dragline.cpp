@@ -196,3 +196,15 @@ TEST_CASE("dragline: a drag stopped and resumed twice equals the drag run throug
   CHECK_FALSE(fs::exists(pieces / "dragline_resume.h5"));
   CHECK_FALSE(fs::exists(pieces / "dragline_resume.lua"));
 }
+
+TEST_CASE("dragline: local damping 0.05 and 0.15 share one bed (the same rock, settled alike)", "[dragline]") {
+  const auto out = scree::test::temp_dir("dragline_shared_bed");
+  const CmdResult a = dragline(out.string(), "--set damping=local15 --set pour_only=1");
+  INFO(a.out);
+  REQUIRE(a.code == 0);
+  const CmdResult b = dragline(out.string(), "--set damping=local05 --set pour_only=1");
+  INFO(b.out);
+  REQUIRE(b.code == 0);
+  CHECK_THAT(b.out, Catch::Contains("bed: reused") && Catch::Contains("_local15_half_"));
+  // (the viscous scheme's rock differs, and so does its bed: ctest study_jobs lists it apart)
+}

@@ -21,6 +21,21 @@ M.SCHEMES = {
 M.PSD = { { 0.0132, 0 }, { 0.019, 0.35 }, { 0.0265, 0.85 }, { 0.0375, 1 } }
 M.SHAPES = { { "elongated", 0.3 }, { "pyramid", 0.25 }, { "flat", 0.2 }, { "round", 0.25 } }
 
+-- the schemes in a fixed order; bed_scheme(name) is the first with the same rock as `name`
+M.ORDER = { "local15", "local05", "viscous" }
+
+-- Tiles and beds are poured and settled with the settling damping below whatever the scheme, so
+-- schemes whose rock is the same (density, stiffness and friction: local05 and local15) make the
+-- same bed bit for bit; they share one, named after the first of them in M.ORDER
+function M.bed_scheme(name)
+  local a = M.SCHEMES[name]
+  for _, other in ipairs(M.ORDER) do
+    local b = M.SCHEMES[other]
+    if b.density == a.density and b.kn == a.kn and b.friction == a.friction then return other end
+  end
+  return name
+end
+
 -- beds settle with local damping 0.7 (PFC's way to reach equilibrium quickly) and contact
 -- dashpots of critical-damping ratio 0.7 against bouncing; runs use the scheme's own
 M.SETTLE_DAMPING = 0.7
