@@ -501,7 +501,7 @@ local function index_of(list, h) for k, x in ipairs(list) do if x.id == h.id the
 local function save_resume()
   local wall_so_far, timers_so_far = spent()
   local meshes = w:meshes()
-  local st = { step = w.step, t0 = t0, t_end = t_end, next_checkpoint = next_checkpoint, rows = rows, book = book, back = back, front = front,
+  local st = { step = w.step, time = w.time, t0 = t0, t_end = t_end, next_checkpoint = next_checkpoint, rows = rows, book = book, back = back, front = front,
                x0 = x0, z_settled = z_settled, lip = lip, taut_positive = taut_positive, slack_zero = slack_zero, stopped = stopped or false,
                fill_k = fill_k, wall = wall_so_far, timers = timers_so_far, sittings = sittings,
                shell_mesh = index_of(meshes, B.shell), front_mesh = index_of(meshes, front_wall) }

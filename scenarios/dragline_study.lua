@@ -3,7 +3,7 @@
 -- folder, so the matrix resumes where it stopped and can be finished over several sittings.
 --
 --   scree run scenarios/dragline_study.lua [--set size=small] [--set seeds=3] [--set distance=3]
---       [--set runner=serial|parallel|slurm|list|merge] [--set jobs=2] [--set only=GROUP]
+--       [--set runner=serial|parallel|slurm|list|merge|status] [--set jobs=2] [--set only=GROUP]
 --       [--set matrix=thesis|check] [--set extra="--set stiffness=1"] [--out study]
 --
 -- The groups (thesis §7.1-7.2, §8.2-8.4), all at table 5.1's rock as scenarios/lib/rock.lua has it:
@@ -16,7 +16,8 @@
 -- one bed, a quarter of a bucket length: the cables take up the slack the bucket's settling left)
 -- for trying the runners.
 --
--- The runners: `list` writes the job lists (jobs_beds.txt, jobs_cases.txt: one shell command per
+-- The runners: `status` says which beds and runs have finished and how far a stopped run got;
+-- `list` writes the job lists (jobs_beds.txt, jobs_cases.txt: one shell command per
 -- line) and the Slurm scripts and stops; `serial` runs the lines one after the other; `parallel`
 -- runs them with GNU parallel (`--set jobs=N` at once; `--set sshlogin=host1,host2` spreads them
 -- over hosts that see the same folders); `slurm` submits two job arrays (the beds, then the cases
@@ -32,7 +33,7 @@ local only = args.get("only")
 local GROUPS = { "damping", "inclination", "inclination_local", "speed" }
 if only ~= nil then args.choice("only", nil, GROUPS) end
 local matrix = args.choice("matrix", "thesis", { "thesis", "check" })
-local runner = args.choice("runner", "serial", { "serial", "parallel", "slurm", "list", "merge" })
+local runner = args.choice("runner", "serial", { "serial", "parallel", "slurm", "list", "merge", "status" })
 local nseeds = args.get("seeds", 3)
 if math.type(nseeds) ~= "integer" or nseeds < 1 then args.bad("seeds", "expected a whole number of seeds >= 1") end
 local distance = args.positive("distance", matrix == "check" and 0.25 or 3)   -- bucket lengths of drag (the check: enough for the cables to pull)
@@ -105,6 +106,7 @@ local function common(c, seed)
 end
 -- one line per bed (a scheme, an inclination and a seed): pour and settle it
 local bed_lines, case_lines, seen = {}, {}, {}
+local bed_dirs, case_dirs = {}, {}             -- for runner=status
 for seed = 1, nseeds do
   for _, name in ipairs(cases) do
     local c = by_name[name]
@@ -113,6 +115,7 @@ for seed = 1, nseeds do
     if not seen[bed] then
       seen[bed] = true
       local d = ROOT .. "/beds/" .. bed
+      bed_dirs[#bed_dirs + 1] = d
       -- the same distance as the cases: the bed's length (its floor's parabola, its checkpoint's
       -- name) follows the drag, so a bed poured for another distance would not be the cases' own
       bed_lines[#bed_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s --set distance=%g --set pour_only=1 --out %s > %s 2>&1 && touch %s; }",
@@ -120,12 +123,43 @@ for seed = 1, nseeds do
                                                 sh(d .. "/done"))
     end
     local d = dir_of(name, seed)
+    case_dirs[#case_dirs + 1] = d
     -- a case stopped midway resumes from its last checkpoint when its line runs again (dragline.lua
     -- keeps one every 0.25 s of drag in its folder); each sitting's output is added to its log
     case_lines[#case_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s --set distance=%g --out %s >> %s 2>&1 && touch %s; }",
                                                 sh(d .. "/done"), sh(d), sh(EXE), sh(DRAGLINE), common(c, seed), distance, sh(d),
                                                 sh(d .. "/log.txt"), sh(d .. "/done"))
   end
+end
+
+-- runner=status: what has finished, what stopped midway (and how far it got), what has not started
+if runner == "status" then
+  local function exists(p) local f = io.open(p, "r"); if f then f:close() end; return f ~= nil end
+  local done_beds = 0
+  for _, d in ipairs(bed_dirs) do if exists(d .. "/done") then done_beds = done_beds + 1 end end
+  print(string.format("study: beds %d of %d poured", done_beds, #bed_dirs))
+  local counts = { done = 0, stopped = 0, waiting = 0 }
+  for _, d in ipairs(case_dirs) do
+    local name = d:match("[^/]+$")
+    if exists(d .. "/done") then
+      counts.done = counts.done + 1
+      print("  done     " .. name)
+    elseif exists(d .. "/dragline_resume.lua") then
+      counts.stopped = counts.stopped + 1
+      local ok, st = pcall(dofile, d .. "/dragline_resume.lua")
+      if ok and st.time then
+        print(string.format("  stopped  %s: %.3f of %.3f s dragged, %d sitting(s), %.0f s of wall time so far", name, st.time - st.t0, st.t_end - st.t0,
+                            st.sittings, st.wall))
+      else
+        print("  stopped  " .. name)
+      end
+    else
+      counts.waiting = counts.waiting + 1
+      print("  to run   " .. name .. (exists(d .. "/log.txt") and " (started, no resume checkpoint yet)" or ""))
+    end
+  end
+  print(string.format("study: runs %d done, %d stopped midway (they resume), %d to run, of %d", counts.done, counts.stopped, counts.waiting, #case_dirs))
+  return
 end
 
 local function write_lines(path, lines)

@@ -51,7 +51,7 @@ endforeach()
 # the study driver's job lists run by GNU parallel (two tiny runs on one bed, two at once); the
 # folder is emptied first, since a finished run is skipped on a rerun
 set(SCREE_STUDY_CHECK ${CMAKE_CURRENT_BINARY_DIR}/study_check)
-add_test(NAME study_parallel COMMAND sh -c "rm -rf '${SCREE_STUDY_CHECK}' && '$<TARGET_FILE:scree>' run '${PROJECT_SOURCE_DIR}/scenarios/dragline_study.lua' --quiet --set size=tiny --set matrix=check --set seeds=1 --set runner=parallel --set jobs=2 --out '${SCREE_STUDY_CHECK}' && grep -q '| 0.1 m/s | 1 |' '${SCREE_STUDY_CHECK}/study.md' && grep -q '| 0.2 m/s | 1 |' '${SCREE_STUDY_CHECK}/study.md'")
+add_test(NAME study_parallel COMMAND sh -c "rm -rf '${SCREE_STUDY_CHECK}' && '$<TARGET_FILE:scree>' run '${PROJECT_SOURCE_DIR}/scenarios/dragline_study.lua' --quiet --set size=tiny --set matrix=check --set seeds=1 --set runner=parallel --set jobs=2 --out '${SCREE_STUDY_CHECK}' && grep -q '| 0.1 m/s | 1 |' '${SCREE_STUDY_CHECK}/study.md' && grep -q '| 0.2 m/s | 1 |' '${SCREE_STUDY_CHECK}/study.md' && '$<TARGET_FILE:scree>' run '${PROJECT_SOURCE_DIR}/scenarios/dragline_study.lua' --quiet --set size=tiny --set matrix=check --set seeds=1 --set runner=status --out '${SCREE_STUDY_CHECK}' | grep -q 'runs 2 done, 0 stopped midway (they resume), 0 to run, of 2'")
 set_tests_properties(study_parallel PROPERTIES LABELS study TIMEOUT 900)
 # the job lists alone: a bed is poured for the cases' own drag distance (its length follows it),
 # so every bed line carries the distance the case lines do, and the cases find their beds; the
