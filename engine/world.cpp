@@ -206,7 +206,10 @@ CriticalStep World::critical_step() {
       if (t < best.dt) best = CriticalStep{t, balls_.id[i], balls_.material[i], balls_.material[i], false, 0.0};
     }
   }
+  const bool clumped = !cl_.clumps.empty();
   for (std::size_t i = 0; i < balls_.size(); ++i) {
+    // a clump's members move with it: its own rule below
+    if (clumped && balls_.owner[i] >= 0 && cl_.clumps[static_cast<std::size_t>(balls_.owner[i])].alive()) continue;
     const auto a = static_cast<std::size_t>(balls_.material[i]);
     const double m = balls_.mass[i];
     const double r = balls_.radius[i];
@@ -225,6 +228,38 @@ CriticalStep World::critical_step() {
       if (t < best.dt) {
         best = CriticalStep{t, balls_.id[i], static_cast<std::int32_t>(a), ks_arg[a], true, ks_max[a]};
         best.dashpot = damp_s[a];
+      }
+    }
+  }
+  // a clump: its mass and principal moments (not a member's own) on the stiffest contact one of
+  // its members can make, one contact at a time as for a ball: translation sqrt(M / kn); rotation
+  // about each principal axis k, sqrt(I_k / (kn d^2)) for the normal force, which passes through
+  // the member's centre at a distance d from the axis, and sqrt(I_k / (ks (d + r)^2)) for the shear
+  // force at the member's surface
+  if (clumped) {
+    const ClumpMembers& cm = clump_members();
+    for (std::size_t j = 0; j < cm.clump.size(); ++j) {
+      const Clump& c = cl_.clumps[static_cast<std::size_t>(cm.clump[j])];
+      const double mass = c.rb.mass();
+      const Vec3 moments = c.rb.moments();
+      for (std::int32_t q = cm.start[j]; q < cm.start[j + 1]; ++q) {
+        const auto i = static_cast<std::size_t>(cm.row[static_cast<std::size_t>(q)]);
+        const auto a = static_cast<std::size_t>(balls_.material[i]);
+        const Vec3& arm = cm.local[static_cast<std::size_t>(q)];  // principal frame
+        auto consider = [&](double t, bool rotation, bool shear) {
+          if (!(t < best.dt)) return;
+          best = CriticalStep{t, balls_.id[i], static_cast<std::int32_t>(a), shear ? ks_arg[a] : kn_arg[a], shear, shear ? ks_max[a] : kn_max[a]};
+          best.dashpot = shear ? damp_s[a] : damp_n[a];
+          best.clump = c.id;
+          best.clump_rotation = rotation;
+        };
+        if (kn_max[a] > 0) consider(std::sqrt(mass / kn_max[a]) * damp_n[a], false, false);
+        for (int k = 0; k < 3; ++k) {
+          const double d = std::sqrt(std::max(0.0, arm.squaredNorm() - arm[k] * arm[k]));
+          if (kn_max[a] > 0 && d > 0) consider(std::sqrt(moments[k] / (kn_max[a] * d * d)) * damp_n[a], true, false);
+          const double lever = d + balls_.radius[i];
+          if (ks_max[a] > 0) consider(std::sqrt(moments[k] / (ks_max[a] * lever * lever)) * damp_s[a], true, true);
+        }
       }
     }
   }
@@ -359,6 +394,13 @@ void World::recompute_dt() {
                strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by ball %lld (%s) and its bond %lld, %s stiffness %.4g %s", nd, opt_.safety,
                     c.dt, static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(), static_cast<long long>(c.bond),
                     c.rotational ? "rotational" : "translational", c.stiffness, c.rotational ? "N m/rad" : "N/m"));
+    else if (nd != dt_ && c.clump >= 0)
+      log_line(LogLevel::info,
+               strf("dt = %.4g s (safety %.3g x critical %.4g s): limited by the %s of clump %lld (%s) on its member ball %lld's contact "
+                    "against %s, %s stiffness %.4g N/m%s",
+                    nd, opt_.safety, c.dt, c.clump_rotation ? "rotation" : "translation", static_cast<long long>(c.clump),
+                    mats_[c.material].name.c_str(), static_cast<long long>(c.ball_id), mats_[c.other].name.c_str(), c.rotational ? "shear" : "normal",
+                    c.stiffness, c.dashpot < 1 ? strf(", its dashpot x%.3g", c.dashpot).c_str() : ""));
     else if (nd != dt_ && c.stiffness == 0)
       log_line(LogLevel::info, strf("dt = %.4g s (safety %.3g x critical %.4g s): the Rayleigh time of ball %lld (%s)", nd, opt_.safety, c.dt,
                                     static_cast<long long>(c.ball_id), mats_[c.material].name.c_str()));
@@ -373,13 +415,15 @@ void World::recompute_dt() {
   } else {
     dt_ = opt_.dt;
     if (!std::isfinite(c.dt) || !(dt_ > c.dt)) return;
-    const std::string what = c.body >= 0 && c.wall_contact   ? strf("body %d on its wall contacts", c.body + 1)
-                             : c.body >= 0 && c.body_contact ? strf("body %d against its stiffest ball contact", c.body + 1)
-                             : c.body >= 0                   ? strf("the cables of body %d", c.body + 1)
-                             : c.stiffness == 0
-                                 ? strf("the Rayleigh time of ball %lld (%s)", static_cast<long long>(c.ball_id), mats_[c.material].name.c_str())
-                                 : strf("ball %lld, %s against %s", static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
-                                        c.other >= 0 ? mats_[c.other].name.c_str() : "its bond");
+    const std::string what =
+        c.body >= 0 && c.wall_contact   ? strf("body %d on its wall contacts", c.body + 1)
+        : c.body >= 0 && c.body_contact ? strf("body %d against its stiffest ball contact", c.body + 1)
+        : c.body >= 0                   ? strf("the cables of body %d", c.body + 1)
+        : c.clump >= 0     ? strf("the %s of clump %lld on its member ball %lld's contact", c.clump_rotation ? "rotation" : "translation",
+                                  static_cast<long long>(c.clump), static_cast<long long>(c.ball_id))
+        : c.stiffness == 0 ? strf("the Rayleigh time of ball %lld (%s)", static_cast<long long>(c.ball_id), mats_[c.material].name.c_str())
+                           : strf("ball %lld, %s against %s", static_cast<long long>(c.ball_id), mats_[c.material].name.c_str(),
+                                  c.other >= 0 ? mats_[c.other].name.c_str() : "its bond");
     // past the integrator's stability limit no scene survives: stop before the first step
     if (dt_ > kStableStepMultiple * c.dt) {
       dt_dirty_ = true;  // asked again at the next run

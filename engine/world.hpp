@@ -129,16 +129,18 @@ struct CableSpec {
 
 /// What limits the automatic time step.
 struct CriticalStep {
-  double dt = kInf;            ///< critical step without the safety factor, s
-  std::int64_t ball_id = -1;   ///< the limiting ball
-  std::int32_t material = -1;  ///< its material
-  std::int32_t other = -1;     ///< the material of the stiffest contact it can make
-  bool rotational = false;     ///< limited by the rotational (shear) mode
-  double stiffness = 0;        ///< that contact's stiffness, N/m
-  std::int32_t body = -1;      ///< limited by the cables of this body instead (or its contacts: body_contact)
-  bool body_contact = false;   ///< limited by the body's own mass against its stiffest ball contact
-  bool wall_contact = false;   ///< limited by the body's own mass against its declared wall contacts (w:body_contact)
-  std::int64_t bond = -1;      ///< limited by this bond (its stiffness added to the pair's contact)
+  double dt = kInf;             ///< critical step without the safety factor, s
+  std::int64_t ball_id = -1;    ///< the limiting ball
+  std::int32_t material = -1;   ///< its material
+  std::int32_t other = -1;      ///< the material of the stiffest contact it can make
+  bool rotational = false;      ///< limited by the rotational (shear) mode
+  double stiffness = 0;         ///< that contact's stiffness, N/m
+  std::int32_t body = -1;       ///< limited by the cables of this body instead (or its contacts: body_contact)
+  bool body_contact = false;    ///< limited by the body's own mass against its stiffest ball contact
+  bool wall_contact = false;    ///< limited by the body's own mass against its declared wall contacts (w:body_contact)
+  std::int64_t bond = -1;       ///< limited by this bond (its stiffness added to the pair's contact)
+  std::int64_t clump = -1;      ///< limited by this clump (id): its mass or principal moment on a member's contact
+  bool clump_rotation = false;  ///< the clump's rotation (else its translation); `rotational` then names the shear spring
   /// what that contact's dashpot (and a stiffer unloading) takes off the spring's step,
   /// sqrt(1 + zeta^2) - zeta over the stiffening (1: neither)
   double dashpot = 1;

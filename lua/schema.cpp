@@ -514,9 +514,12 @@ const std::vector<CallSpec>& calls() {
       {"critical_dt",
        "w:critical_dt() -> dt, info",
        "Critical step without the safety factor; info = { ball = id, material, other, mode = \"normal\"|\"shear\"|\"body\"|\"wall\", stiffness, "
-       "dashpot, bond, body } (dashpot: the factor sqrt(1 + zeta^2) - zeta by which that contact's dashpot shortens the spring's "
+       "dashpot, bond, body, clump, motion } (dashpot: the factor sqrt(1 + zeta^2) - zeta by which that contact's dashpot shortens the spring's "
        "step, 1 without one; bond and body when one of them limits it; mode \"body\": a body's mass on its stiffest ball contact, "
-       "\"wall\": on its w:body_contact springs).",
+       "\"wall\": on its w:body_contact springs; clump (its id) and motion (\"translation\" or \"rotation\") when a clump "
+       "limits it: a clump's members move with it, so its mass and principal moments, not a member's own, meet the stiffest "
+       "contact a member can make, with the normal force's lever arm the member centre's distance from each principal axis and "
+       "the shear force's that plus the member's radius).",
        {}},
       {"delete",
        "w:delete(ball | group | clump)",

@@ -317,6 +317,12 @@ int w_critical_dt(lua_State* L) {
     lua_pushinteger(L, static_cast<lua_Integer>(c.bond));
     lua_setfield(L, -2, "bond");
   }
+  if (c.clump >= 0) {  // a clump's mass or principal moment on a member's contact
+    lua_pushinteger(L, static_cast<lua_Integer>(c.clump));
+    lua_setfield(L, -2, "clump");
+    lua_pushstring(L, c.clump_rotation ? "rotation" : "translation");
+    lua_setfield(L, -2, "motion");
+  }
   if (c.body >= 0) {  // a body's cables, or its own mass against its ball contacts (mode "body")
     lua_pushinteger(L, c.body + 1);
     lua_setfield(L, -2, "body");

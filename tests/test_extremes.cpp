@@ -7,6 +7,8 @@
 // lies, measured: docs/tradeoffs.md, "Stability at the extremes".
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -15,7 +17,9 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
+#include "engine/dynamics/rigid_body.hpp"
 #include "engine/geometry/mesh.hpp"
+#include "engine/query/summary.hpp"
 #include "helpers.hpp"
 
 using namespace scree;
@@ -399,4 +403,58 @@ TEST_CASE("a body much lighter than the grains under it: its own critical step l
   const double z = w.bodies()[0].rb.pos().z();
   CHECK(z > 2 * kR - 0.5 * kR);
   CHECK(z < 2 * kR + 0.01);
+}
+
+// A clump's members move with it, so the automatic step takes the clump's mass and principal
+// moments on a member's stiffest contact (World::critical_step), not the member's own mass: a
+// longer step than a member-by-member rule. This bed of undamped, frictional clumps of three
+// shapes (a rod of three spheres, a big sphere with a small one on its side, a pair) falling into
+// a box and onto each other must keep its energy at 1 x that step, as a ball bed does (the test
+// above), with its larger members no help: the small members are what a member rule would see.
+TEST_CASE("a clump bed at 1 x the clumps' critical step keeps its energy; the step is longer than the members' own", "[extremes]") {
+  WorldOptions opt;
+  opt.energy = true;
+  opt.gravity = Vec3(0, 0, -9.81);
+  World w(opt);
+  const auto m = w.add_material(test::make_material("rock", kRho, 1e5, 1e5, 0.5));
+  test::add_open_box(w, 0.12, 0.12);
+  std::vector<std::size_t> shapes;
+  for (const auto& spheres :
+       std::vector<std::vector<std::array<double, 4>>>{{{{-0.008, 0, 0, 0.004}}, {{0, 0, 0, 0.004}}, {{0.008, 0, 0, 0.004}}},  // a rod
+                                                       {{{0, 0, 0, 0.006}}, {{0.0065, 0, 0, 0.002}}},     // a big sphere with a small one
+                                                       {{{0, 0, 0, 0.004}}, {{0.005, 0, 0, 0.0035}}}}) {  // a pair
+    ClumpTemplate t;
+    t.name = "shape" + std::to_string(shapes.size());
+    t.spheres = spheres;
+    shapes.push_back(w.add_clump_template(t));
+  }
+  std::mt19937_64 rng(11);
+  for (int i = 0; i < 48; ++i) {
+    ClumpSpec cs;
+    cs.tmpl = static_cast<std::int32_t>(shapes[static_cast<std::size_t>(i) % shapes.size()]);
+    cs.material = m;
+    cs.pos = Vec3(0.015 + 0.03 * (i % 4), 0.015 + 0.03 * ((i / 4) % 4), 0.012 + 0.025 * (i / 16));
+    cs.orientation = random_orientation(rng);
+    w.add_clump(cs);
+  }
+  const CriticalStep c = w.critical_step();
+  // the member-by-member rule: each member's own mass on that contact, sqrt(m / kn) and, for its
+  // spin, sqrt(0.4 m / ks)
+  double members = kInf;
+  for (std::size_t i = 0; i < w.balls().size(); ++i) members = std::min(members, std::sqrt(0.4 * w.balls().mass[i] / 1e5));
+  INFO("clump rule " << c.dt << " s, member rule " << members << " s");
+  CHECK(c.clump > 0);
+  CHECK(c.dt > 1.3 * members);
+  w.set_dt(c.dt);
+  const double e0 = mechanical(w);
+  double worst = e0;
+  const Outcome o = run(w, 6000, [&] {
+    worst = std::max(worst, mechanical(w));
+    return true;
+  });
+  REQUIRE_FALSE(o.stopped);
+  // falling clumps turn height into strain, kinetic energy and friction; nothing may add any
+  // (+5 %, as for the ball bed: the integrator's error on the contacts of the moment)
+  CHECK(worst <= e0 + 0.05 * std::abs(e0));
+  CHECK(summary(w).max_z < 0.1);  // landed, nobody thrown out
 }

@@ -8,13 +8,14 @@
 -- In theory both give the same angle, set by the internal friction (§5.6).
 --
 --   build/scree run scenarios/lab/repose.lua [--set method=funnel|wall] [--set size=tiny|small|full]
---       [--set friction=0.48] [--set amount=KG] [--set outlet=D] [--set drop=H] [--set mass=union|sum]
+--       [--set friction=0.48] [--set amount=KG] [--set outlet=D] [--set drop=H] [--set rounds=4] [--set mass=union|sum]
 --       [--set damping=local15] [--set stiffness=F] [--set seed=7]
 --
 -- funnel: `amount` kg of rock (default: about 900 rocks at size tiny, 2500 small, 5000 full),
 -- outlet `outlet` m across (default 3.5 of the largest rocks), the outlet `drop` m above the floor
 -- (default the height of the heap the amount makes at 40 degrees: the heap's tip reaches the
--- outlet, as in a fixed-funnel test, and the rock does not fall far); the funnel's wall
+-- outlet, as in a fixed-funnel test, and the rock does not fall far), poured in `rounds` loose
+-- clouds one after the other; the funnel's wall
 -- is steel (friction 0.3) at 30 degrees from the vertical. wall: the column 7 x 3.5 x 7 of the
 -- largest rocks (times the size's scale). The floor has the rock's friction. Writes
 -- repose_<method>.png (a side view with the fitted slope drawn on it), repose_<method>_profile.png
@@ -66,19 +67,31 @@ if method == "funnel" then
     tris[#tris + 1] = { p0, q1, p1 }
   end
   w:mesh{ triangles = tris, material = M.steel }
-  -- the rock, a loose cloud over the funnel's mouth, held by a sleeve while it falls in
+  -- the rock, poured in `rounds` loose clouds over the funnel's mouth, each held by a sleeve
+  -- while it falls in and released once the one before has fallen (one tall cloud's top rocks
+  -- would land at over 5 m/s: the rock is poured, not thrown)
+  local rounds = args.get("rounds", 4)
+  if math.type(rounds) ~= "integer" or rounds < 1 then args.bad("rounds", "expected a whole number of pours >= 1") end
   local half = rt / math.sqrt(2) - 0.5 * P.dmax
   local area = 4 * half * half
-  local cloud = count * (math.pi / 6) * d3 / (0.35 * area)
+  local per = math.ceil(count / rounds)
+  local cloud = per * (math.pi / 6) * d3 / (0.35 * area)
   lab.cylinder(w, { radius = rt, z0 = zt - 0.001, height = cloud + 0.02, material = M.steel, floor = false })
-  lab.generate(w, P, { -half, -half, zt + 0.005 }, { half, half, zt + 0.005 + cloud }, count)
-  print(string.format("funnel: outlet %.3g m across %.3g m above the floor, mouth %.3g m across at %.3g m; %d rocks (%.3g kg) over it in a %.3g m cloud",
-                      2 * ro, zo, 2 * rt, zt, count, count * m_rock, cloud))
+  print(string.format("funnel: outlet %.3g m across %.3g m above the floor, mouth %.3g m across at %.3g m; %d rocks (%.3g kg) over it in %d clouds of %.3g m",
+                      2 * ro, zo, 2 * rt, zt, count, count * m_rock, rounds, cloud))
   -- the pour: the scheme's damping while the rock runs (the test runs as the dragline does), until
   -- the funnel is empty and the heap at rest
   lab.set_damping(w, S, false)
-  local fall = math.sqrt(2 * (cloud + zt) / 9.81)
-  w:run{ time = fall }
+  local left = count
+  for _ = 1, rounds do
+    local k = math.min(per, left)
+    if k <= 0 then break end
+    lab.generate(w, P, { -half, -half, zt + 0.005 }, { half, half, zt + 0.005 + cloud }, k)
+    left = left - k
+    lab.set_damping(w, S, false)
+    w:run{ time = math.sqrt(2 * (cloud + zt - zo) / 9.81) }   -- the cloud's top down to the outlet
+  end
+  w:run{ time = math.sqrt(2 * zo / 9.81) }
   local inside
   for _ = 1, 20 do
     inside = 0
