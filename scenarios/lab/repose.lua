@@ -75,8 +75,9 @@ if method == "funnel" then
   local half = rt / math.sqrt(2) - 0.5 * P.dmax
   local area = 4 * half * half
   local per = math.ceil(count / rounds)
-  local cloud = per * (math.pi / 6) * d3 / (0.35 * area)
-  lab.cylinder(w, { radius = rt, z0 = zt - 0.001, height = cloud + 0.02, material = M.steel, floor = false })
+  local cloud = per * (math.pi / 6) * d3 / (0.25 * area)   -- loose: a quarter rock by volume
+  -- the sleeve holds all of it, should the rock stand above the mouth between the pours
+  lab.cylinder(w, { radius = rt, z0 = zt - 0.001, height = rounds * cloud + 0.02, material = M.steel, floor = false })
   print(string.format("funnel: outlet %.3g m across %.3g m above the floor, mouth %.3g m across at %.3g m; %d rocks (%.3g kg) over it in %d clouds of %.3g m",
                       2 * ro, zo, 2 * rt, zt, count, count * m_rock, rounds, cloud))
   -- the pour: the scheme's damping while the rock runs (the test runs as the dragline does), until
@@ -86,7 +87,9 @@ if method == "funnel" then
   for _ = 1, rounds do
     local k = math.min(per, left)
     if k <= 0 then break end
-    lab.generate(w, P, { -half, -half, zt + 0.005 }, { half, half, zt + 0.005 + cloud }, k)
+    local base = zt                               -- above the mouth, or above the rock where it stands higher
+    for _, c in ipairs(w:clumps()) do base = math.max(base, c.pos.z + 0.5 * c.scale) end
+    lab.generate(w, P, { -half, -half, base + 0.005 }, { half, half, base + 0.005 + cloud }, k)
     left = left - k
     lab.set_damping(w, S, false)
     w:run{ time = math.sqrt(2 * (cloud + zt - zo) / 9.81) }   -- the cloud's top down to the outlet
