@@ -69,7 +69,7 @@ for _, m in ipairs(mix) do
 end
 local L = 0.15
 -- soft springs (1e5 N/m): the smallest member spheres are 1.6 mm across, and the time step goes with
--- sqrt(m/k); a 10-layer bed still overlaps by far less than a micrometre
+-- sqrt(m/k) of the clumps' mass and moments; a 10-layer bed still overlaps by far less than a micrometre
 local KN = 1e5
 local steel = w:material{ name = "steel", density = 7850, kn = KN, ks = KN, friction = 0.3 }
 w:box{ min = { 0, 0, 0 }, max = { L, L, 1 }, material = steel, open = "top" }
