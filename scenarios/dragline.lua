@@ -258,7 +258,7 @@ local resumed                                   -- the saved state when resuming
 if not pour_only and flag("resume", 1) and exists(RESUME) then
   local ok, w_or_err = pcall(scree.restore, RESUME, drag_scene)
   if not ok then
-    error(string.format("%s\n(resuming needs the same --set values as the run that saved it; --set resume=0 starts afresh)", w_or_err), 0)
+    error(string.format("%s\n(resuming needs the same --set values as the run that saved it; --set resume=0 starts afresh)", w_or_err))
   end
   -- the state file of the same step (the newer one when the run stopped between the two writes)
   for _, f in ipairs({ RESUME_STATE .. ".tmp", RESUME_STATE }) do
@@ -267,7 +267,7 @@ if not pour_only and flag("resume", 1) and exists(RESUME) then
       if st.step == w_or_err.step then resumed = st; break end
     end
   end
-  if not resumed then error(string.format("%s: no state file of step %d beside it (--set resume=0 starts afresh)", RESUME, w_or_err.step), 0) end
+  if not resumed then error(string.format("%s: no state file of step %d beside it (--set resume=0 starts afresh)", RESUME, w_or_err.step)) end
   resumed.w = w_or_err
 end
 

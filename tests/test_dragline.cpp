@@ -175,7 +175,7 @@ TEST_CASE("dragline: a drag stopped and resumed twice equals the drag run throug
   const CmdResult other = dragline(pieces.string(), "--set time=0.3 --set speed=0.15");
   INFO(other.out);
   CHECK(other.code != 0);
-  CHECK_THAT(other.out, Catch::Contains("speed=0.15") && Catch::Contains("--set resume=0 starts afresh"));
+  CHECK_THAT(other.out, Catch::Contains("dragline.lua:") && Catch::Contains("speed=0.15") && Catch::Contains("--set resume=0 starts afresh"));
   REQUIRE(fs::exists(pieces / "dragline_resume.h5"));
   const CmdResult second = dragline(pieces.string(), sets);
   INFO(second.out);
