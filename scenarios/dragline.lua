@@ -245,7 +245,9 @@ local pour_only = flag("pour_only", 0)
 -- checkpoints in the output folder: the world (dragline_resume.h5) and what this script keeps
 -- (dragline_resume.lua: the rows logged so far, the bookkeeping, the clocks); --set resume=0
 -- starts afresh. Both are removed when the run ends.
-local RESUME, RESUME_STATE = scree.out .. "/dragline_resume.h5", scree.out .. "/dragline_resume.lua"
+-- (absolute, as the cache is: w:checkpoint puts a relative name into the output folder)
+local OUT = scree.out:sub(1, 1) == "/" and scree.out or (os.getenv("PWD") or ".") .. "/" .. scree.out
+local RESUME, RESUME_STATE = OUT .. "/dragline_resume.h5", OUT .. "/dragline_resume.lua"
 local knobs = {}
 for k, v in pairs(args.all()) do
   if k ~= "resume" and k ~= "stop_after" and k ~= "checkpoint_every" then knobs[#knobs + 1] = k .. "=" .. tostring(v) end

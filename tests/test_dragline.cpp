@@ -158,30 +158,34 @@ TEST_CASE("dragline: bad input is refused with the value and what it must be", "
 }
 
 TEST_CASE("dragline: a drag stopped and resumed twice equals the drag run through, bit for bit", "[dragline]") {
-  const auto whole = scree::test::temp_dir("dragline_through"), pieces = scree::test::temp_dir("dragline_pieces");
+  const auto whole = scree::test::temp_dir("dragline_through");
+  // the pieces in a folder named relative to the working folder, as the default `--out out` is
+  const std::string rel = "dragline_pieces";
+  const fs::path pieces = fs::current_path() / rel;
+  fs::remove_all(pieces);
   const CmdResult a = dragline(whole.string(), "--set time=0.3");
   INFO(a.out);
   REQUIRE(a.code == 0);
   // three sittings of 0.1 s of drag: each of the first two ends with a resume checkpoint and
   // exit status 75 (not done), the third finishes
   const std::string sets = "--set time=0.3 --set stop_after=0.1";
-  const CmdResult first = dragline(pieces.string(), sets);
+  const CmdResult first = dragline(rel, sets);
   INFO(first.out);
   REQUIRE(first.code == 75);
   CHECK_THAT(first.out, Catch::Contains("dragline: stopped after 0.1 s of drag in this sitting"));
   REQUIRE(fs::exists(pieces / "dragline_resume.h5"));
   REQUIRE(fs::exists(pieces / "dragline_resume.lua"));
   // a resume with other knobs is refused, naming what differs, and keeps the files
-  const CmdResult other = dragline(pieces.string(), "--set time=0.3 --set speed=0.15");
+  const CmdResult other = dragline(rel, "--set time=0.3 --set speed=0.15");
   INFO(other.out);
   CHECK(other.code != 0);
   CHECK_THAT(other.out, Catch::Contains("dragline.lua:") && Catch::Contains("speed=0.15") && Catch::Contains("--set resume=0 starts afresh"));
   REQUIRE(fs::exists(pieces / "dragline_resume.h5"));
-  const CmdResult second = dragline(pieces.string(), sets);
+  const CmdResult second = dragline(rel, sets);
   INFO(second.out);
   REQUIRE(second.code == 75);
   CHECK_THAT(second.out, Catch::Contains("dragline: resumed from") && Catch::Contains("sitting 2"));
-  const CmdResult third = dragline(pieces.string(), sets);
+  const CmdResult third = dragline(rel, sets);
   INFO(third.out);
   REQUIRE(third.code == 0);
   CHECK_THAT(third.out, Catch::Contains("sitting 3") && Catch::Contains("dragline: OK") && Catch::Contains("3 sittings"));
