@@ -644,18 +644,20 @@ TEST_CASE("a restored world gives its bodies, cables, measures and body contacts
       "w:body_contact{ body = b, wall = floor, stiffness = 1e5, damping = 0.5, friction = 0.3 }\n"
       "w:measure{ mesh = box }\n"
       "local seen = {}\n"
-      "local function watch(w) w:every({ time = 0.00123 }, function(w) seen[#seen + 1] = w.time end) end\n";
-  // one run of 0.2 s, and the same stopped at 0.1 s, saved, restored and run on
+      "local function watch(w) w:every({ time = 0.00123 }, function(w) seen[#seen + 1] = w.time end) end\n"
+      "local function calls() local t = {} for i, x in ipairs(seen) do t[i] = string.format('%.17g', x) end return table.concat(t, ' ') end\n";
+  // one run of 0.2 s, and the same stopped at 0.1 s, saved, restored and run on: every call's
+  // time the same (restarted at the restore, the schedule's grid would move)
   const Result whole = run_script(make +
                                   "watch(w)\nw:run{ time = 0.2 }\n"
-                                  "print(string.format('end %.17g %d %.17g', b.pos.x, #seen, seen[#seen]))\n");
+                                  "print(string.format('end %.17g %d %s', b.pos.x, #seen, calls()))\n");
   const Result halves = run_script(make +
                                    "watch(w)\nw:run{ time = 0.1 }\nw:checkpoint('half.h5')\n"
                                    "local w2 = scree.restore('half.h5')\n"
                                    "local bs, cs, ms, ks = w2:bodies(), w2:cables(), w2:measures(), w2:body_contacts()\n"
                                    "print('lists', #bs, #cs, #ms, #ks, bs[1].id, cs[1].speed, ms[1].volume > 0, ks[1].stiffness)\n"
                                    "watch(w2)\nw2:run{ time = 0.1 }\n"
-                                   "print(string.format('end %.17g %d %.17g', bs[1].pos.x, #seen, seen[#seen]))\n");
+                                   "print(string.format('end %.17g %d %s', bs[1].pos.x, #seen, calls()))\n");
   INFO(whole.out);
   INFO(halves.out);
   REQUIRE(whole.code == 0);
