@@ -8,6 +8,7 @@
 #include "engine/contact/registry.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
+#include "engine/core/memory.hpp"
 #include "engine/core/parallel.hpp"
 
 namespace scree {
@@ -472,15 +473,15 @@ void World::update_neighbors(bool force_rebuild) {
   // when no row moved since the last build, histories carry over by merging each row's old and
   // new (sorted) partner lists; otherwise through keys of stable ids
   const bool rows_same = !permute && pc_.old_ids.size() == n && pc_.old_ids == balls_.id;
-  pc_.keyed.clear();
-  pw_.keyed.clear();
+  pc_.carry.clear(true);
+  pw_.carry.clear(true);
   if (!rows_same && (list_valid_ || !pc_.hist.empty())) {
     pc_.collect_keyed();
     pw_.collect_keyed(pc_.old_ids);
   }
   if (rows_same) {
-    pc_.stash();
-    pw_.stash();
+    pc_.collect_rows();
+    pw_.collect_rows();
   }
   // cells sized by the largest radius, or by the small class when a few balls are much larger
   const double rcell = grid_radius(balls_.radius);
@@ -841,5 +842,20 @@ double World::unbalanced_ratio() const {
 std::size_t World::contact_count() const { return pc_.touching() + pw_.touching() + mc_.contacts.size(); }
 
 std::size_t World::ball_contact_count() const { return pc_.touching(); }
+
+std::vector<World::MemoryPart> World::memory() const {
+  return {{"balls", balls_.bytes()},
+          {"handles", balls_.handle_bytes()},
+          {"grid", pc_.grid.bytes()},
+          {"pairs", pc_.bytes()},
+          {"pairs_previous", pc_.previous_bytes()},
+          {"planes", pw_.bytes()},
+          {"mesh_contacts", mc_.bytes()},
+          {"meshes", bo_.bytes()},
+          {"clumps", cl_.bytes()},
+          {"bonds", bd_.bytes()},
+          {"body_walls", bw_.bytes()},
+          {"damping", capacity_bytes(fdamp_, tdamp_)}};
+}
 
 }  // namespace scree

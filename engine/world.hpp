@@ -290,6 +290,15 @@ class World {
   std::size_t pair_count() const { return pc_.list.size(); }
   std::int64_t neighbor_builds() const { return builds_; }
   const PhaseTimes& phase_times() const { return times_; }
+  /// One system's heap bytes (w:memory()).
+  struct MemoryPart {
+    const char* name;
+    std::size_t bytes;
+  };
+  /// The heap bytes each system holds now (buffers' capacities, so what a rebuild keeps for
+  /// reuse counts): balls, handles, grid, pairs, pairs_previous, planes, mesh_contacts, meshes,
+  /// clumps, bonds, body_walls, damping.
+  std::vector<MemoryPart> memory() const;
   double skin() const { return skin_; }
   std::mt19937_64& rng() { return rng_; }
   std::int64_t next_id() { return balls_.take_id(); }

@@ -550,6 +550,17 @@ const std::vector<CallSpec>& calls() {
        "local_damping, integrate_velocities, checks, callbacks }",
        "Wall-clock seconds spent in each phase of the step so far (time-stamp counter, calibrated against the steady clock).",
        {}},
+      {"memory",
+       "w:memory() -> { balls, handles, grid, pairs, pairs_previous, planes, mesh_contacts, meshes, clumps, bonds, body_walls, damping, "
+       "total, process, process_peak }",
+       "Bytes of memory each part of the world holds now, counted as its arrays' capacities (what a rebuild keeps to reuse counts): "
+       "balls (every per-ball array), handles (slots and deleted ids), grid (the cell grid), pairs (the neighbour list and each "
+       "listed pair's history and scratch), pairs_previous (the last build's list and histories, kept to carry histories over), "
+       "planes, mesh_contacts, meshes (triangles, their search grids and inside tests, each shared mesh once), clumps, bonds, "
+       "body_walls, damping (local damping's per-ball forces); total is their sum. process and process_peak are the whole "
+       "process's resident memory now and at its peak (Linux; absent elsewhere), which also hold Lua, the libraries and freed "
+       "memory not yet returned.",
+       {}},
       {"clock", "scree.clock() -> seconds", "Wall-clock seconds (monotonic) for timing a script.", {}},
       {"globals",
        "scree.globals([\"strict\" | \"loose\"]) -> mode",

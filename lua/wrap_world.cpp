@@ -6,8 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
+#include <utility>
 
 #include "engine/core/log.hpp"
 #include "engine/query/summary.hpp"
@@ -363,6 +366,43 @@ int w_timers(lua_State* L) {
   return 1;
 }
 
+// A "Key:  N kB" line of /proc/self/status in bytes, or -1 (not Linux).
+double proc_status_bytes(const char* key) {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return -1;
+  char line[256];
+  double v = -1;
+  const std::size_t n = std::strlen(key);
+  while (std::fgets(line, sizeof line, f))
+    if (std::strncmp(line, key, n) == 0 && line[n] == ':') {
+      v = 1024.0 * std::strtod(line + n + 1, nullptr);
+      break;
+    }
+  std::fclose(f);
+  return v;
+}
+
+int w_memory(lua_State* L) {
+  LWorld* lw = check_world(L, 1);
+  const auto parts = lw->w->memory();
+  lua_createtable(L, 0, static_cast<int>(parts.size()) + 3);
+  double total = 0;
+  for (const auto& p : parts) {
+    lua_pushnumber(L, static_cast<double>(p.bytes));
+    lua_setfield(L, -2, p.name);
+    total += static_cast<double>(p.bytes);
+  }
+  lua_pushnumber(L, total);
+  lua_setfield(L, -2, "total");
+  for (const auto& [key, name] : {std::pair{"VmRSS", "process"}, std::pair{"VmHWM", "process_peak"}}) {
+    const double v = proc_status_bytes(key);
+    if (v < 0) continue;
+    lua_pushnumber(L, v);
+    lua_setfield(L, -2, name);
+  }
+  return 1;
+}
+
 int l_clock(lua_State* L) {
   lua_pushnumber(L, std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count());
   return 1;
@@ -451,7 +491,8 @@ void open_world(lua_State* L, int lib) {
              {"critical_dt", guarded<w_critical_dt>},
              {"unbalanced", guarded<w_unbalanced>},
              {"summary", guarded<w_summary>},
-             {"timers", guarded<w_timers>}});
+             {"timers", guarded<w_timers>},
+             {"memory", guarded<w_memory>}});
   add_functions(L, lib, {{"world", guarded<l_world>}, {"restore", guarded<l_restore>}, {"clock", l_clock}});
 }
 

@@ -134,6 +134,63 @@ TEST_CASE("a clump comes to rest on a plane and its weight is carried", "[bodies
   CHECK(e.kinetic < 1e-9);
 }
 
+TEST_CASE("shear springs carry over neighbour rebuilds and renumbering: clumps held by friction on a slope do not creep", "[bodies]") {
+  // Gravity 15 degrees off the normal (tan 15 = 0.27 < mu = 0.5): one tripod on a plane, one on a
+  // bed of fixed balls. A ball flying past with a small skin forces a rebuild every few steps,
+  // and with more than 1000 balls every 16th build renumbers the rows. A spring lost at a
+  // rebuild lets its clump slip F / ks (~1e-7 m) before it holds again: ~1e-4 m over the run.
+  const double g = 9.81, tilt = 15.0 * kPi / 180.0;
+  WorldOptions o;
+  o.gravity = g * Vec3(std::sin(tilt), 0, -std::cos(tilt));
+  o.dt_auto = false;
+  o.dt = 2e-5;
+  o.skin = 1e-4;
+  World w(o);
+  const std::int32_t rock = w.add_material(make_material("rock", 2500, 1e6, 1e5, 0.5, 0.3));
+  w.add_plane(Vec3::Zero(), Vec3::UnitZ(), 0);
+  // the bed: 34 x 34 fixed balls of 5 mm, not touching each other
+  const double rb = 0.005, pitch = 0.0101;
+  for (int a = 0; a < 34; ++a)
+    for (int b = 0; b < 34; ++b) {
+      BallSpec s;
+      s.pos = Vec3(a * pitch, b * pitch, rb);
+      s.radius = rb;
+      s.material = rock;
+      const std::size_t r = w.row(w.add_ball(s));
+      w.balls().inv_mass[r] = 0;
+      w.balls().inv_inertia[r] = 0;
+    }
+  ClumpTemplate t;
+  t.name = "tripod";
+  t.spheres = {{{0, 0, 0, 0.01}}, {{0.02, 0, 0, 0.01}}, {{0.01, 0.017, 0, 0.01}}};
+  ClumpSpec cs;
+  cs.tmpl = static_cast<std::int32_t>(w.add_clump_template(t));
+  cs.material = rock;
+  cs.pos = Vec3(0.6, 0.1, 0.0101);  // on the plane, away from the bed
+  const std::size_t on_plane = w.add_clump(cs);
+  cs.pos = Vec3(0.15, 0.15, 0.03);  // dropped onto the bed
+  const std::size_t on_bed = w.add_clump(cs);
+  for (int s = 0; s < 10000; ++s) w.step();  // settle (0.2 s)
+  const Vec3 p0 = w.clumps()[on_plane].rb.pos(), q0 = w.clumps()[on_bed].rb.pos();
+  INFO("settled at " << p0.transpose() << " and " << q0.transpose() << ", " << w.ball_contact_count() << " ball contacts");
+  REQUIRE(w.ball_contact_count() >= 3);  // the bed tripod rests on balls
+  BallSpec fly;
+  fly.pos = Vec3(2.0, 0.1, 0.5);
+  fly.radius = 0.004;
+  fly.material = rock;
+  fly.vel = Vec3(0, 2, 0);
+  w.add_ball(fly);
+  const std::int64_t builds0 = w.neighbor_builds();
+  for (int s = 0; s < 10000; ++s) w.step();  // 0.2 s
+  const std::int64_t builds = w.neighbor_builds() - builds0;
+  INFO("rebuilds " << builds);
+  REQUIRE(builds > 1000);
+  const double dp = (w.clumps()[on_plane].rb.pos() - p0).norm(), dq = (w.clumps()[on_bed].rb.pos() - q0).norm();
+  INFO("creep on the plane " << dp << " m, on the bed " << dq << " m");
+  CHECK(dp < 1e-6);
+  CHECK(dq < 1e-6);
+}
+
 TEST_CASE("bad clump templates are named", "[bodies]") {
   CHECK_THROWS_WITH(union_properties({}), Catch::Contains("no spheres"));
   CHECK_THROWS_WITH(union_properties({{{0, 0, 0, 0.01}}, {{0.01, 0, 0, -0.002}}}), Catch::Contains("sphere 2 has radius -0.002"));

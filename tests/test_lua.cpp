@@ -313,6 +313,29 @@ TEST_CASE("ball fields read and write as properties; energy balance from Lua", "
   REQUIRE_THAT(r.out, Catch::Contains("ok"));
 }
 
+TEST_CASE("w:memory: what a scene does not use holds nothing; the parts add up to the total", "[lua]") {
+  const Result r = run_script(std::string(kHead) +
+                              "w:box{ min = {0, 0, 0}, max = {0.2, 0.2, 1}, material = m, open = 'top' }\n"
+                              "local n = 0\n"
+                              "for i = 0, 9 do for j = 0, 9 do for k = 0, 19 do\n"
+                              "  w:ball{ pos = {0.01 + 0.02 * i, 0.01 + 0.02 * j, 0.01 + 0.021 * k}, radius = 0.01, material = m }\n"
+                              "  n = n + 1\nend end end\n"
+                              "w:run{ time = 0.05 }\n"
+                              "local mem = w:memory()\n"
+                              "for _, k in ipairs{ 'clumps', 'bonds', 'meshes', 'mesh_contacts', 'body_walls', 'damping' } do\n"
+                              "  assert(mem[k] == 0, k .. ' ' .. mem[k])\nend\n"
+                              "local sum = 0\n"
+                              "for k, v in pairs(mem) do if k ~= 'total' and k ~= 'process' and k ~= 'process_peak' then sum = sum + v end end\n"
+                              "assert(sum == mem.total, sum .. ' ' .. mem.total)\n"
+                              "assert(mem.balls >= 196 * n and mem.balls < 2 * 196 * n, mem.balls)\n"
+                              "assert(mem.pairs > 0 and mem.planes > 0 and mem.grid > 0)\n"
+                              "assert(mem.process_peak >= mem.process and mem.process > mem.total)\n"
+                              "print('ok', n, w.pairs, mem.pairs_previous)\n");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("ok\t2000"));
+}
+
 TEST_CASE("scree help documents every call from the schema; docs/lua-api.md matches it", "[lua]") {
   const Result h = run_cmd(std::string(SCREE_BINARY) + " help ball");
   REQUIRE(h.code == 0);

@@ -1,4 +1,5 @@
 #include "engine/collision/neighbors.hpp"
+#include "engine/core/memory.hpp"
 
 #include <omp.h>
 
@@ -266,6 +267,14 @@ void build_pair_list_brute(const Balls& balls, double skin, PairList& out) {
     out.start[i + 1] = static_cast<std::int32_t>(out.other.size());
   }
   build_reverse(n, out);
+}
+
+std::size_t CellGrid::bytes() const { return capacity_bytes(cell_of, start, order); }
+
+std::size_t PairList::bytes() const {
+  std::size_t b = capacity_bytes(start, other, rstart, rpair, scratch);
+  for (const auto& s : scratch) b += capacity_bytes(s);
+  return b;
 }
 
 }  // namespace scree

@@ -33,6 +33,7 @@ struct CellGrid {
   /// sorted by their cells' coordinates.
   std::vector<std::int32_t> spatial_order(const std::vector<Vec3>& pos) const;
   std::size_t cells() const { return buckets; }
+  std::size_t bytes() const;
   /// The cell coordinates of a point, clamped to the grid.
   void coords(const Vec3& p, std::int64_t& x, std::int64_t& y, std::int64_t& z) const;
   /// The bucket of a cell.
@@ -73,6 +74,7 @@ struct PairList {
   std::vector<std::vector<std::int32_t>> scratch;  ///< per-block partner buffers, kept to reuse their memory
 
   std::size_t size() const { return other.size(); }
+  std::size_t bytes() const;
 };
 
 /// A ball larger than this many times the median radius is "large": the grid is sized by the

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "engine/core/log.hpp"
+#include "engine/core/memory.hpp"
 #include "engine/core/parallel.hpp"
 #include "engine/io/checkpoint.hpp"
 
@@ -23,26 +24,35 @@ void PairContacts::fold_dissipation(Energy& acc) const {
 }
 
 void PairContacts::collect_keyed() {
+  carry.clear(true);
   for (std::size_t i = 0; i + 1 < list.start.size() && i < old_ids.size(); ++i) {
     for (std::int32_t k = list.start[i]; k < list.start[i + 1]; ++k) {
-      if (!touch[static_cast<std::size_t>(k)]) continue;
-      std::int64_t a = old_ids[i], b = old_ids[static_cast<std::size_t>(list.other[static_cast<std::size_t>(k)])];
-      ContactHistory h = hist[static_cast<std::size_t>(k)];
+      const auto kk = static_cast<std::size_t>(k);
+      if (!touch[kk]) continue;
+      std::int64_t a = old_ids[i], b = old_ids[static_cast<std::size_t>(list.other[kk])];
+      ContactHistory h = hist[kk];
       if (a > b) {  // store the shear state as seen from the lower id
         std::swap(a, b);
         h.shear = -h.shear;
       }
-      keyed.push_back({contact_key(a, b), h, aux.empty() ? ContactAux{} : aux[static_cast<std::size_t>(k)]});
+      carry.push(contact_key(a, b), h, aux, kk);
     }
   }
-  std::sort(keyed.begin(), keyed.end(), [](const KeyedHistory& x, const KeyedHistory& y) { return x.key < y.key; });
+  carry.sort();
 }
 
-void PairContacts::stash() {
-  std::swap(old_list, list);
-  std::swap(old_hist, hist);
-  std::swap(old_touch, touch);
-  std::swap(old_aux, aux);
+void PairContacts::collect_rows() {
+  carry.clear(false);
+  const std::size_t n = list.start.empty() ? 0 : list.start.size() - 1;
+  carry.start.resize(n + 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    carry.start[i] = static_cast<std::int32_t>(carry.entries.size());
+    for (std::int32_t k = list.start[i]; k < list.start[i + 1]; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      if (touch[kk]) carry.push(static_cast<std::uint64_t>(list.other[kk]), hist[kk], aux, kk);
+    }
+  }
+  carry.start[n] = static_cast<std::int32_t>(carry.entries.size());
 }
 
 void PairContacts::build(const Balls& balls, double skin, bool clumps, bool need_aux, bool tracking) {
@@ -86,35 +96,37 @@ void PairContacts::build(const Balls& balls, double skin, bool clumps, bool need
 }
 
 void PairContacts::carry_keyed(const std::vector<std::int64_t>& ids, bool need_aux) {
-  if (keyed.empty()) return;
+  if (!carry.keyed || carry.empty()) return;
   par_for(ids.size(), [&](std::size_t i) {
     for (std::int32_t k = list.start[i]; k < list.start[i + 1]; ++k) {
-      std::int64_t a = ids[i], b = ids[static_cast<std::size_t>(list.other[static_cast<std::size_t>(k)])];
+      const auto kk = static_cast<std::size_t>(k);
+      std::int64_t a = ids[i], b = ids[static_cast<std::size_t>(list.other[kk])];
       const bool swapped = a > b;
       if (swapped) std::swap(a, b);
-      if (const KeyedHistory* e = find_keyed(keyed, contact_key(a, b))) {
-        ContactHistory h = e->h;
-        if (swapped) h.shear = -h.shear;
-        hist[static_cast<std::size_t>(k)] = h;
-        touch[static_cast<std::size_t>(k)] = 1;
-        if (need_aux) aux[static_cast<std::size_t>(k)] = e->aux;
-      }
+      const std::int64_t e = carry.find(contact_key(a, b));
+      if (e < 0) continue;
+      ContactHistory h = carry.entries[static_cast<std::size_t>(e)].h;
+      if (swapped) h.shear = -h.shear;
+      hist[kk] = h;
+      touch[kk] = 1;
+      if (need_aux && !carry.aux.empty()) aux[kk] = carry.aux[static_cast<std::size_t>(e)];
     }
   });
 }
 
 void PairContacts::merge_rows(bool need_aux) {
-  const std::size_t n = list.start.empty() ? 0 : list.start.size() - 1;
+  if (carry.keyed || carry.empty()) return;
+  const std::size_t n = std::min(list.start.empty() ? 0 : list.start.size() - 1, carry.start.empty() ? 0 : carry.start.size() - 1);
   par_for(n, [&](std::size_t i) {
-    std::int32_t a = old_list.start[i];
-    const std::int32_t a_end = old_list.start[i + 1];
+    std::int32_t a = carry.start[i];
+    const std::int32_t a_end = carry.start[i + 1];
     for (std::int32_t k = list.start[i]; k < list.start[i + 1] && a < a_end; ++k) {
-      const std::int32_t j = list.other[static_cast<std::size_t>(k)];
-      while (a < a_end && old_list.other[static_cast<std::size_t>(a)] < j) ++a;
-      if (a < a_end && old_list.other[static_cast<std::size_t>(a)] == j && old_touch[static_cast<std::size_t>(a)]) {
-        hist[static_cast<std::size_t>(k)] = old_hist[static_cast<std::size_t>(a)];
+      const auto j = static_cast<std::uint64_t>(list.other[static_cast<std::size_t>(k)]);
+      while (a < a_end && carry.entries[static_cast<std::size_t>(a)].key < j) ++a;
+      if (a < a_end && carry.entries[static_cast<std::size_t>(a)].key == j) {
+        hist[static_cast<std::size_t>(k)] = carry.entries[static_cast<std::size_t>(a)].h;
         touch[static_cast<std::size_t>(k)] = 1;
-        if (need_aux && !old_aux.empty()) aux[static_cast<std::size_t>(k)] = old_aux[static_cast<std::size_t>(a)];
+        if (need_aux && !carry.aux.empty()) aux[static_cast<std::size_t>(k)] = carry.aux[static_cast<std::size_t>(a)];
       }
     }
   });
@@ -177,5 +189,11 @@ void PairContacts::load(io::ByteReader& r) {
   pf.resize(size());
   ptj.resize(size());
 }
+
+std::size_t PairContacts::bytes() const {
+  return list.bytes() + capacity_bytes(hist, touch, aux, pf, ptj, row_fn, row_cost, e_strain, e_damp, e_fric, old_ids);
+}
+
+std::size_t PairContacts::previous_bytes() const { return carry.bytes(); }
 
 }  // namespace scree

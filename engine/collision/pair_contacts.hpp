@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "engine/collision/carry.hpp"
 #include "engine/collision/neighbors.hpp"
 #include "engine/contact/frame.hpp"
 #include "engine/core/energy.hpp"
@@ -40,22 +41,6 @@ struct NoInitAllocator : std::allocator<T> {
   }
 };
 
-/// A touching contact's history under a key of stable ids, for the carry-over when rows moved.
-struct KeyedHistory {
-  std::uint64_t key;
-  ContactHistory h;
-  ContactAux aux;
-};
-
-/// The key of a contact between two stable ids (ball-ball: lower id first; ball-wall: ball, wall).
-inline std::uint64_t contact_key(std::int64_t a, std::int64_t b) { return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b); }
-
-/// The entry of `key` in a key-sorted store, or nullptr.
-inline const KeyedHistory* find_keyed(const std::vector<KeyedHistory>& v, std::uint64_t key) {
-  auto it = std::lower_bound(v.begin(), v.end(), key, [](const KeyedHistory& x, std::uint64_t k) { return x.key < k; });
-  return (it != v.end() && it->key == key) ? &*it : nullptr;
-}
-
 struct PairContacts {
   CellGrid grid;
   PairList list;
@@ -68,12 +53,7 @@ struct PairContacts {
   std::vector<std::uint32_t> row_cost;               ///< prefix sums of the estimated pair work per row (scratch)
   std::vector<double> e_strain, e_damp, e_fric;      ///< per pair energy terms, only while energy is tracked
   std::vector<std::int64_t> old_ids;                 ///< ball ids by row at the last build
-  // the previous build's lists, kept to carry histories over (and reuse their memory)
-  PairList old_list;
-  std::vector<ContactHistory> old_hist;
-  std::vector<std::uint8_t> old_touch;
-  std::vector<ContactAux> old_aux;
-  std::vector<KeyedHistory> keyed;  ///< scratch of the keyed carry-over
+  HistoryCarry carry;                                ///< the last build's touching contacts, over a rebuild
 
   std::size_t size() const { return list.other.size(); }
   std::size_t touching() const;
@@ -83,14 +63,18 @@ struct PairContacts {
   void fold_dissipation(Energy& acc) const;
   /// Keep the touching histories under stable keys (rows are about to move).
   void collect_keyed();
-  /// Keep the current list and histories as the previous build's (no row moved: merge later).
-  void stash();
+  /// Keep the touching histories by row and partner (no row moved: merge later).
+  void collect_rows();
   /// The new list from the grid, the split of the force loop, and fresh per-pair arrays.
   void build(const Balls& balls, double skin, bool clumps, bool need_aux, bool tracking);
   /// Histories from the keyed store (after collect_keyed).
   void carry_keyed(const std::vector<std::int64_t>& ids, bool need_aux);
-  /// Histories by merging each row's old and new sorted partner lists (after stash).
+  /// Histories by merging each row's new sorted partners with its kept ones (after collect_rows).
   void merge_rows(bool need_aux);
+  /// Heap bytes of the list and the per-pair arrays (the grid and the previous build apart).
+  std::size_t bytes() const;
+  /// Heap bytes of the last build's touching contacts, kept for the carry-over.
+  std::size_t previous_bytes() const;
   void save(io::ByteWriter& w) const;
   /// Restores the list and histories; sizes the scratch buffers for it.
   void load(io::ByteReader& r);

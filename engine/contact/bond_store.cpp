@@ -1,5 +1,6 @@
 #include "engine/contact/bond_store.hpp"
 
+#include "engine/core/memory.hpp"
 #include "engine/io/checkpoint.hpp"
 
 namespace scree {
@@ -33,5 +34,7 @@ void BondStore::load_state(io::ByteReader& r) {
   }
   for (std::size_t k = 0; k < breaks.size(); ++k) check.flag("bond_breaks[" + std::to_string(k) + "].tension", &breaks[k].tension);
 }
+
+std::size_t BondStore::bytes() const { return capacity_bytes(bonds, load, breaks); }
 
 }  // namespace scree

@@ -28,6 +28,7 @@ struct BondStore {
   double released = 0;  ///< strain energy released by breaks since tracking started, J
 
   bool empty() const { return bonds.empty(); }
+  std::size_t bytes() const;
   void save(io::ByteWriter& w) const;
   void load_state(io::ByteReader& r);
 };

@@ -1,9 +1,11 @@
 #include "engine/dynamics/bodies.hpp"
 
+#include <set>
 #include <string>
 
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
+#include "engine/core/memory.hpp"
 #include "engine/io/checkpoint.hpp"
 
 namespace scree {
@@ -142,6 +144,19 @@ void BodyStore::load(io::ByteReader& r, const std::string& what) {
     measures.push_back(std::move(q));
   }
   cable_strain = r.get<double>();
+}
+
+std::size_t BodyStore::bytes() const {
+  std::size_t b = capacity_bytes(meshes, bodies, cables, measures);
+  std::set<const void*> seen;  // meshes, grids and inside tests are shared between walls
+  for (const MeshWall& m : meshes) {
+    if (m.mesh && seen.insert(m.mesh.get()).second) b += sizeof(TriMesh) + mesh_bytes(*m.mesh);
+    if (m.grid && seen.insert(m.grid.get()).second) b += sizeof(TriangleGrid) + m.grid->bytes();
+  }
+  for (const Measure& q : measures)
+    if (q.inside && seen.insert(q.inside.get()).second) b += sizeof(InsideTest) + q.inside->bytes();
+  for (const Body& o : bodies) b += capacity_bytes(o.walls);
+  return b;
 }
 
 }  // namespace scree

@@ -68,6 +68,9 @@ struct BodyStore {
   std::vector<Measure> measures;
   double cable_strain = 0;  ///< elastic energy in the cables, J
 
+  /// Heap bytes of the stores and of the meshes, grids and inside tests they share (each once).
+  std::size_t bytes() const;
+
   void save(io::ByteWriter& w) const;
   /// Restores the store; `what` names the file in messages.
   void load(io::ByteReader& r, const std::string& what);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "engine/core/log.hpp"
+#include "engine/core/memory.hpp"
 #include "engine/io/checkpoint.hpp"
 
 namespace scree {
@@ -87,6 +88,13 @@ void ClumpStore::load(io::ByteReader& r) {
     check.finite_all(at + ".local", c.local);
     if (const std::string bad = c.rb.check(); !bad.empty()) check.refuse(at, bad);
   }
+}
+
+std::size_t ClumpStore::bytes() const {
+  std::size_t b = capacity_bytes(templates, clumps, members.clump, members.start, members.row, members.local, rotation, work);
+  for (const ClumpTemplate& t : templates) b += capacity_bytes(t.spheres);
+  for (const Clump& c : clumps) b += capacity_bytes(c.slots, c.local);
+  return b;
 }
 
 }  // namespace scree

@@ -54,6 +54,7 @@ struct ClumpStore {
   std::vector<double> work;
 
   bool empty() const { return clumps.empty(); }
+  std::size_t bytes() const;
   void save(io::ByteWriter& w) const;
   void load(io::ByteReader& r);
 };

@@ -15,6 +15,7 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
+#include "engine/core/memory.hpp"
 
 namespace scree {
 
@@ -734,5 +735,11 @@ MassProperties mass_properties(const TriMesh& m) {
   mp.inertia = cov.trace() * Mat3::Identity() - cov;
   return mp;
 }
+
+std::size_t mesh_bytes(const TriMesh& m) { return capacity_bytes(m.verts, m.tris, m.normals, m.edges, m.tri_edges, m.edge_tris); }
+
+std::size_t TriangleGrid::bytes() const { return capacity_bytes(start_, items_, box_lo_, box_hi_, first_); }
+
+std::size_t InsideTest::bytes() const { return capacity_bytes(start_, items_, tris_); }
 
 }  // namespace scree

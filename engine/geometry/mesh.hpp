@@ -63,6 +63,9 @@ struct ClosestPoint {
   std::int32_t index = -1;  ///< face: triangle index; edge: edge id; vertex: vertex index
 };
 
+/// Heap bytes of a mesh's arrays.
+std::size_t mesh_bytes(const TriMesh& m);
+
 /// Closest point on triangle `t` of `m` to `p`, with the global id of the feature it lies on.
 ClosestPoint closest_on_triangle(const TriMesh& m, std::int32_t t, const Vec3& p);
 
@@ -76,6 +79,7 @@ class TriangleGrid {
   /// contains c. Candidates only: the caller measures distances. Safe to call from several
   /// threads at once (no scratch state).
   void query(const Vec3& c, double r, std::vector<std::int32_t>& out) const;
+  std::size_t bytes() const;
 
  private:
   std::int32_t cell_index(double x, int axis) const;
@@ -103,6 +107,8 @@ class InsideTest {
   bool inside(const Vec3& p) const;
   const Vec3& lo() const { return lo_; }
   const Vec3& hi() const { return hi_; }
+
+  std::size_t bytes() const;
 
  private:
   /// What one crossing test needs of a triangle: its corners and face normal.

@@ -6,6 +6,7 @@
 
 #include "engine/core/error.hpp"
 #include "engine/core/log.hpp"
+#include "engine/core/memory.hpp"
 #include "engine/io/checkpoint.hpp"
 
 namespace scree {
@@ -145,6 +146,10 @@ void BallStore::load(io::ByteReader& r) {
   check.finite_all("balls.spin", spin);
   check.finite_all("balls.force", force);
   check.finite_all("balls.torque", torque);
+}
+
+std::size_t BallStore::handle_bytes() const {
+  return capacity_bytes(row_of_slot_, gen_of_slot_, deleted_id_, deleted_step_, free_slots_, pending_delete_);
 }
 
 }  // namespace scree

@@ -46,6 +46,8 @@ class BallStore : public Balls {
 
   void save(io::ByteWriter& w) const;
   void load(io::ByteReader& r);
+  /// Heap bytes of the handle tables (slots, generations, the deleted ids).
+  std::size_t handle_bytes() const;
 
  private:
   std::vector<std::int32_t> row_of_slot_;

@@ -1,4 +1,5 @@
 #include "engine/state/balls.hpp"
+#include "engine/core/memory.hpp"
 
 #include <utility>
 
@@ -50,6 +51,14 @@ const std::vector<FieldInfo>& ball_fields() {
 #undef SCREE_INFO
   };
   return table;
+}
+
+std::size_t Balls::bytes() const {
+  std::size_t b = 0;
+#define SCREE_FIELD_BYTES(name, type, comps, unit, flags, doc) b += capacity_bytes(name);
+  SCREE_BALL_FIELDS(SCREE_FIELD_BYTES)
+#undef SCREE_FIELD_BYTES
+  return b;
 }
 
 }  // namespace scree

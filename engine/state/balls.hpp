@@ -49,6 +49,8 @@ struct Balls {
   void swap_remove(std::size_t i);
   /// Reorder the rows: new row k takes old row perm[k].
   void permute(const std::vector<std::int32_t>& perm);
+  /// Heap bytes of the per-ball arrays (capacities).
+  std::size_t bytes() const;
 };
 
 /// A description of one field for output and bindings.

@@ -1,6 +1,7 @@
 #include "engine/walls/body_walls.hpp"
 
 #include "engine/core/log.hpp"
+#include "engine/core/memory.hpp"
 #include "engine/io/checkpoint.hpp"
 
 namespace scree {
@@ -23,5 +24,7 @@ void BodyWallStore::load(io::ByteReader& r) {
   for (std::size_t k = 0; k < contacts.size(); ++k)
     check.index(strf("body_walls.contacts[%zu].wall", k), contacts[k].wall, 0, static_cast<long long>(walls.size()));
 }
+
+std::size_t BodyWallStore::bytes() const { return capacity_bytes(walls, contacts); }
 
 }  // namespace scree

@@ -61,6 +61,7 @@ struct BodyWallStore {
   double strain = 0;                      ///< elastic energy in the touching vertices' springs, J
 
   bool empty() const { return walls.empty(); }
+  std::size_t bytes() const;
   void save(io::ByteWriter& w) const;
   void load(io::ByteReader& r);
 };

@@ -1,5 +1,6 @@
 #include "engine/walls/mesh_contacts.hpp"
 
+#include "engine/core/memory.hpp"
 #include "engine/io/checkpoint.hpp"
 
 namespace scree {
@@ -25,6 +26,12 @@ void MeshContacts::load(io::ByteReader& r) {
   const io::LoadCheck check(r.what());
   const std::size_t rows_n = check.rows("mesh_contacts.start", start, cand.size());
   check.indices("mesh_contacts.rows", rows, 0, static_cast<long long>(rows_n));
+}
+
+std::size_t MeshContacts::bytes() const {
+  std::size_t b = capacity_bytes(start, cand, rows, contacts, old_contacts, blocks);
+  for (const MeshBlock& k : blocks) b += capacity_bytes(k.contacts, k.loads);
+  return b;
 }
 
 }  // namespace scree

@@ -52,6 +52,7 @@ struct MeshContacts {
   std::vector<MeshBlock> blocks;  ///< scratch of the narrow phase
   double strain = 0;              ///< strain energy of the touching contacts, J (while energy is tracked)
 
+  std::size_t bytes() const;
   void save(io::ByteWriter& w) const;
   void load(io::ByteReader& r);
 };

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/core/log.hpp"
+#include "engine/core/memory.hpp"
 #include "engine/core/parallel.hpp"
 #include "engine/io/checkpoint.hpp"
 
@@ -24,20 +25,27 @@ void PlaneContacts::fold_dissipation(Energy& acc) const {
 }
 
 void PlaneContacts::collect_keyed(const std::vector<std::int64_t>& old_ids) {
+  carry.clear(true);
   for (std::size_t i = 0; i + 1 < start.size() && i < old_ids.size(); ++i)
-    for (std::int32_t k = start[i]; k < start[i + 1]; ++k)
-      if (touch[static_cast<std::size_t>(k)])
-        keyed.push_back({contact_key(old_ids[i], planes[static_cast<std::size_t>(plane[static_cast<std::size_t>(k)])].id),
-                         hist[static_cast<std::size_t>(k)], aux.empty() ? ContactAux{} : aux[static_cast<std::size_t>(k)]});
-  std::sort(keyed.begin(), keyed.end(), [](const KeyedHistory& x, const KeyedHistory& y) { return x.key < y.key; });
+    for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      if (touch[kk]) carry.push(contact_key(old_ids[i], planes[static_cast<std::size_t>(plane[kk])].id), hist[kk], aux, kk);
+    }
+  carry.sort();
 }
 
-void PlaneContacts::stash() {
-  std::swap(old_start, start);
-  std::swap(old_plane, plane);
-  std::swap(old_hist, hist);
-  std::swap(old_aux, aux);
-  std::swap(old_touch, touch);
+void PlaneContacts::collect_rows() {
+  carry.clear(false);
+  const std::size_t n = start.empty() ? 0 : start.size() - 1;
+  carry.start.resize(n + 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    carry.start[i] = static_cast<std::int32_t>(carry.entries.size());
+    for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      if (touch[kk]) carry.push(static_cast<std::uint64_t>(plane[kk]), hist[kk], aux, kk);
+    }
+  }
+  carry.start[n] = static_cast<std::int32_t>(carry.entries.size());
 }
 
 void PlaneContacts::build(const Balls& balls, double skin, bool need_aux, bool tracking) {
@@ -69,29 +77,31 @@ void PlaneContacts::build(const Balls& balls, double skin, bool need_aux, bool t
 }
 
 void PlaneContacts::carry_keyed(const std::vector<std::int64_t>& ids, bool need_aux) {
-  if (keyed.empty()) return;
+  if (!carry.keyed || carry.empty()) return;
   for (std::size_t i = 0; i < ids.size(); ++i)
     for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::uint64_t key = contact_key(ids[i], planes[static_cast<std::size_t>(plane[static_cast<std::size_t>(k)])].id);
-      const KeyedHistory* e = find_keyed(keyed, key);
-      if (!e) continue;
-      hist[static_cast<std::size_t>(k)] = e->h;
-      touch[static_cast<std::size_t>(k)] = 1;
-      if (need_aux) aux[static_cast<std::size_t>(k)] = e->aux;
+      const auto kk = static_cast<std::size_t>(k);
+      const std::int64_t e = carry.find(contact_key(ids[i], planes[static_cast<std::size_t>(plane[kk])].id));
+      if (e < 0) continue;
+      hist[kk] = carry.entries[static_cast<std::size_t>(e)].h;
+      touch[kk] = 1;
+      if (need_aux && !carry.aux.empty()) aux[kk] = carry.aux[static_cast<std::size_t>(e)];
     }
 }
 
 void PlaneContacts::merge_rows(std::size_t n, bool need_aux) {
+  if (carry.keyed || carry.empty()) return;
+  n = std::min(n, carry.start.empty() ? 0 : carry.start.size() - 1);
   par_for(n, [&](std::size_t i) {
-    std::int32_t b = old_start[i];
-    const std::int32_t b_end = old_start[i + 1];
+    std::int32_t b = carry.start[i];
+    const std::int32_t b_end = carry.start[i + 1];
     for (std::int32_t k = start[i]; k < start[i + 1] && b < b_end; ++k) {
-      const std::int32_t w = plane[static_cast<std::size_t>(k)];
-      while (b < b_end && old_plane[static_cast<std::size_t>(b)] < w) ++b;
-      if (b < b_end && old_plane[static_cast<std::size_t>(b)] == w && old_touch[static_cast<std::size_t>(b)]) {
-        hist[static_cast<std::size_t>(k)] = old_hist[static_cast<std::size_t>(b)];
+      const auto w = static_cast<std::uint64_t>(plane[static_cast<std::size_t>(k)]);
+      while (b < b_end && carry.entries[static_cast<std::size_t>(b)].key < w) ++b;
+      if (b < b_end && carry.entries[static_cast<std::size_t>(b)].key == w) {
+        hist[static_cast<std::size_t>(k)] = carry.entries[static_cast<std::size_t>(b)].h;
         touch[static_cast<std::size_t>(k)] = 1;
-        if (need_aux && !old_aux.empty()) aux[static_cast<std::size_t>(k)] = old_aux[static_cast<std::size_t>(b)];
+        if (need_aux && !carry.aux.empty()) aux[static_cast<std::size_t>(k)] = carry.aux[static_cast<std::size_t>(b)];
       }
     }
   });
@@ -167,6 +177,10 @@ void PlaneContacts::load(io::ByteReader& r) {
       check.fail(at + ".normal", strf("(%g, %g, %g)", p.normal.x(), p.normal.y(), p.normal.z()), "a unit vector");
   }
   list_rows();
+}
+
+std::size_t PlaneContacts::bytes() const {
+  return capacity_bytes(planes, start, plane, rows, hist, touch, aux, f, e_strain, e_damp, e_fric, e_bound) + carry.bytes();
 }
 
 }  // namespace scree

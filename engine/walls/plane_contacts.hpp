@@ -23,12 +23,7 @@ struct PlaneContacts {
   std::vector<ContactAux> aux;                            ///< only while some pair's model needs it
   std::vector<Vec3> f;                                    ///< force on the ball of each contact, last evaluation
   std::vector<double> e_strain, e_damp, e_fric, e_bound;  ///< only while energy is tracked
-  // the previous build's rows
-  std::vector<std::int32_t> old_start, old_plane;
-  std::vector<ContactHistory> old_hist;
-  std::vector<std::uint8_t> old_touch;
-  std::vector<ContactAux> old_aux;
-  std::vector<KeyedHistory> keyed;  ///< scratch of the keyed carry-over
+  HistoryCarry carry;                                     ///< the last build's touching contacts, over a rebuild
 
   std::size_t size() const { return plane.size(); }
   std::size_t touching() const;
@@ -37,7 +32,8 @@ struct PlaneContacts {
   void fold_dissipation(Energy& acc) const;
   /// Keep the touching histories under (ball id, wall id) keys; `old_ids` are the ids by row.
   void collect_keyed(const std::vector<std::int64_t>& old_ids);
-  void stash();
+  /// Keep the touching histories by row and plane (no row moved: merge later).
+  void collect_rows();
   /// Each ball's candidate planes (centre within r + skin) and fresh per-contact arrays.
   void build(const Balls& balls, double skin, bool need_aux, bool tracking);
   void carry_keyed(const std::vector<std::int64_t>& ids, bool need_aux);
@@ -48,6 +44,7 @@ struct PlaneContacts {
   void mark_built();
   /// The rows with candidates, from `start`.
   void list_rows();
+  std::size_t bytes() const;
   void save(io::ByteWriter& w) const;
   void load(io::ByteReader& r);
 };
