@@ -166,7 +166,7 @@ void World::pair_forces(double dt_hist) {
   const Vec3 g = opt_.gravity;
   const std::size_t m = std::min(pc_.split, n);
   pc_.row_fn.resize(n);
-  const std::int32_t cross_end = pc_.list.start.empty() ? 0 : pc_.list.start[m];  // pairs of the lower half
+  pc_.cross.clear();
   auto half = [&](std::size_t lo, std::size_t hi) {
     double row_max = 0;
     for (std::size_t i = lo; i < hi; ++i) {
@@ -183,9 +183,8 @@ void World::pair_forces(double dt_hist) {
         balls_.force[j] -= F;
         balls_.torque[j] += tj;
       } else {
-        // a cross pair: added to j after both halves
-        pc_.pf[k] = F;
-        pc_.ptj[k] = tj;
+        // a cross pair (only the lower half has them, on one thread): added to j after both halves
+        pc_.cross.push_back({static_cast<std::int32_t>(k), static_cast<std::int32_t>(j), F, tj});
       }
     };
     // touching pairs of a model with a lane form wait here, four at a time (same model)
@@ -232,17 +231,15 @@ void World::pair_forces(double dt_hist) {
     rel[1] = half(m, n);
   }
   max_rel_overlap_ = std::max(rel[0], rel[1]);
-  // the upper half's cross pairs (a prefix of each reverse row: they come from the lowest rows)
-  par_for(n - m, [&](std::size_t q) {
-    const std::size_t i = m + q;
-    for (std::int32_t r = pc_.list.rstart[i]; r < pc_.list.rstart[i + 1]; ++r) {
-      const std::int32_t k = pc_.list.rpair[static_cast<std::size_t>(r)];
-      if (k >= cross_end) break;
-      if (!pc_.touch[static_cast<std::size_t>(k)]) continue;
-      balls_.force[i] -= pc_.pf[static_cast<std::size_t>(k)];
-      balls_.torque[i] += pc_.ptj[static_cast<std::size_t>(k)];
-    }
-  });
+  // the cross pairs into their upper-half balls, in ascending pair order (the four-contact
+  // batches apply out of order): each ball's sum is the same whatever the thread count
+  auto& cross = pc_.cross;
+  auto by_pair = [](const PairContacts::CrossLoad& a, const PairContacts::CrossLoad& b) { return a.k < b.k; };
+  if (!std::is_sorted(cross.begin(), cross.end(), by_pair)) std::sort(cross.begin(), cross.end(), by_pair);
+  for (const PairContacts::CrossLoad& c : cross) {
+    balls_.force[static_cast<std::size_t>(c.j)] -= c.f;
+    balls_.torque[static_cast<std::size_t>(c.j)] += c.tj;
+  }
 }
 
 // Ball-plane contacts, after every pair contribution to a ball's sums; then each plane's

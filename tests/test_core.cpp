@@ -44,10 +44,6 @@ TEST_CASE("cell list finds exactly the brute-force pairs", "[core]") {
   build_pair_list_brute(b, skin, brute);
   REQUIRE(fast.size() == brute.size());
   REQUIRE(pair_set(b, fast) == pair_set(b, brute));
-  // the reverse rows name every pair exactly once
-  std::vector<int> seen(fast.size(), 0);
-  for (std::int32_t k : fast.rpair) ++seen[static_cast<std::size_t>(k)];
-  REQUIRE(std::all_of(seen.begin(), seen.end(), [](int v) { return v == 1; }));
 }
 
 TEST_CASE("two-level search: a few large balls among small ones give the brute-force list", "[core]") {
@@ -77,7 +73,6 @@ TEST_CASE("two-level search: a few large balls among small ones give the brute-f
   build_pair_list_brute(b, skin, brute);
   REQUIRE(fast.start == brute.start);
   REQUIRE(fast.other == brute.other);  // the same rows, each ascending
-  REQUIRE(fast.rpair == brute.rpair);
   // a monodisperse or mildly polydisperse set keeps the largest radius
   REQUIRE(grid_radius({0.001, 0.002, 0.0029}) == 0.0029);
 }
@@ -122,7 +117,6 @@ TEST_CASE("a ball flung far from the bed neither grows the cells nor changes the
   build_pair_list_brute(b, skin, brute);
   REQUIRE(fast.start == brute.start);
   REQUIRE(fast.other == brute.other);
-  REQUIRE(fast.rpair == brute.rpair);
 }
 
 TEST_CASE("the rows are renumbered in space order whether the cells are dense or hashed", "[core]") {

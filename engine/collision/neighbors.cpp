@@ -96,19 +96,6 @@ void CellGrid::coords(const Vec3& p, std::int64_t& x, std::int64_t& y, std::int6
   z = c(p.z(), origin.z(), nz);
 }
 
-namespace {
-// reverse rows: for each partner row, the pairs that name it, in pair order
-void build_reverse(std::size_t n, PairList& out) {
-  out.rstart.assign(n + 1, 0);
-  for (std::int32_t j : out.other) ++out.rstart[static_cast<std::size_t>(j) + 1];
-  for (std::size_t k = 0; k < n; ++k) out.rstart[k + 1] += out.rstart[k];
-  out.rpair.resize(out.other.size());
-  std::vector<std::int32_t> fill(out.rstart.begin(), out.rstart.end() - 1);
-  for (std::size_t p = 0; p < out.other.size(); ++p)
-    out.rpair[static_cast<std::size_t>(fill[static_cast<std::size_t>(out.other[p])]++)] = static_cast<std::int32_t>(p);
-}
-}  // namespace
-
 double grid_radius(const std::vector<double>& radius) {
   double rmax = 0;
   for (double r : radius) rmax = std::max(rmax, r);
@@ -252,7 +239,6 @@ void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, Pair
   out.other.clear();
   out.other.reserve(static_cast<std::size_t>(out.start[n]));
   for (auto& part : part_other) out.other.insert(out.other.end(), part.begin(), part.end());
-  build_reverse(n, out);
 }
 
 void build_pair_list_brute(const Balls& balls, double skin, PairList& out) {
@@ -266,13 +252,12 @@ void build_pair_list_brute(const Balls& balls, double skin, PairList& out) {
     }
     out.start[i + 1] = static_cast<std::int32_t>(out.other.size());
   }
-  build_reverse(n, out);
 }
 
 std::size_t CellGrid::bytes() const { return capacity_bytes(cell_of, start, order); }
 
 std::size_t PairList::bytes() const {
-  std::size_t b = capacity_bytes(start, other, rstart, rpair, scratch);
+  std::size_t b = capacity_bytes(start, other, scratch);
   for (const auto& s : scratch) b += capacity_bytes(s);
   return b;
 }

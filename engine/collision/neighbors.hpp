@@ -69,8 +69,6 @@ struct CellGrid {
 struct PairList {
   std::vector<std::int32_t> start;                 ///< size n+1; the pairs of row i are [start[i], start[i+1])
   std::vector<std::int32_t> other;                 ///< partner row j of each pair
-  std::vector<std::int32_t> rstart;                ///< size n+1; reverse rows: pairs where row k is the partner
-  std::vector<std::int32_t> rpair;                 ///< pair indices, ascending within a reverse row
   std::vector<std::vector<std::int32_t>> scratch;  ///< per-block partner buffers, kept to reuse their memory
 
   std::size_t size() const { return other.size(); }

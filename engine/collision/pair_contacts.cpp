@@ -83,11 +83,6 @@ void PairContacts::build(const Balls& balls, double skin, bool clumps, bool need
     aux.assign(np, ContactAux{});
   else
     aux.clear();
-  // only cross pairs write these: untouched pages of a default-initialised buffer stay unmapped
-  if (pf.size() < np) {
-    pf = std::vector<Vec3, NoInitAllocator<Vec3>>(np);
-    ptj = std::vector<Vec3, NoInitAllocator<Vec3>>(np);
-  }
   if (tracking) {
     e_strain.assign(np, 0);
     e_damp.assign(np, 0);
@@ -135,8 +130,9 @@ void PairContacts::merge_rows(bool need_aux) {
 void PairContacts::save(io::ByteWriter& w) const {
   w.put_vec(list.start);
   w.put_vec(list.other);
-  w.put_vec(list.rstart);
-  w.put_vec(list.rpair);
+  // two empty arrays where the reverse rows were (files written before keep them; load skips them)
+  w.put_vec(std::vector<std::int32_t>{});
+  w.put_vec(std::vector<std::int32_t>{});
   w.put_vec(hist);
   w.put_vec(touch);
   w.put_vec(aux);
@@ -151,8 +147,9 @@ void PairContacts::save(io::ByteWriter& w) const {
 void PairContacts::load(io::ByteReader& r) {
   r.get_vec(list.start);
   r.get_vec(list.other);
-  r.get_vec(list.rstart);
-  r.get_vec(list.rpair);
+  std::vector<std::int32_t> reverse_start, reverse_pair;  // files written before: the reverse rows, no longer used
+  r.get_vec(reverse_start);
+  r.get_vec(reverse_pair);
   r.get_vec(hist);
   r.get_vec(touch);
   r.get_vec(aux);
@@ -175,9 +172,6 @@ void PairContacts::load(io::ByteReader& r) {
         check.fail(strf("pairs.other[%d]", k), std::to_string(j),
                    strf("a partner of row %zu is a row from %zu to %zu, ascending", i, i + 1, rows - 1));
     }
-  if (!list.rstart.empty() || rows > 0) check.size("pairs.rstart", list.rstart, rows + 1);
-  check.rows("pairs.rstart", list.rstart, list.rpair.size());
-  check.indices("pairs.rpair", list.rpair, 0, static_cast<long long>(np));
   check.size("pairs.hist", hist, np);
   check.size("pairs.touch", touch, np);
   check.size_or_empty("pairs.aux", aux, np);
@@ -185,13 +179,10 @@ void PairContacts::load(io::ByteReader& r) {
   check.size_or_empty("pairs.e_damp", e_damp, np);
   check.size_or_empty("pairs.e_fric", e_fric, np);
   if (split > rows) check.fail("pairs.split", std::to_string(split), strf("it must be from 0 to %zu", rows));
-  // scratch the force loop writes before it reads, sized for the list
-  pf.resize(size());
-  ptj.resize(size());
 }
 
 std::size_t PairContacts::bytes() const {
-  return list.bytes() + capacity_bytes(hist, touch, aux, pf, ptj, row_fn, row_cost, e_strain, e_damp, e_fric, old_ids);
+  return list.bytes() + capacity_bytes(hist, touch, aux, cross, row_fn, row_cost, e_strain, e_damp, e_fric, old_ids);
 }
 
 std::size_t PairContacts::previous_bytes() const { return carry.bytes(); }

@@ -20,40 +20,25 @@ class ByteReader;
 
 namespace scree {
 
-/// An allocator whose construct() default-initialises: Eigen vectors stay uninitialised, so the
-/// pages of a large buffer are only mapped where something is written.
-template <class T>
-struct NoInitAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = NoInitAllocator<U>;
-  };
-  NoInitAllocator() = default;
-  template <class U>
-  NoInitAllocator(const NoInitAllocator<U>&) {}
-  template <class U>
-  void construct(U* p) {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... A>
-  void construct(U* p, A&&... a) {
-    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
-  }
-};
-
 struct PairContacts {
   CellGrid grid;
   PairList list;
-  std::vector<ContactHistory> hist;                  ///< per pair: shear history (model-defined, frame.hpp)
-  std::vector<std::uint8_t> touch;                   ///< per pair: touching at the last evaluation
-  std::vector<ContactAux> aux;                       ///< per pair: extra history, only while some pair's model needs it
-  std::vector<Vec3, NoInitAllocator<Vec3>> pf, ptj;  ///< per pair: force on i, torque on j (cross pairs only; scratch)
-  std::vector<double> row_fn;                        ///< per ball: sum of |normal force| of its pairs as i and its walls
-  std::size_t split = 0;                             ///< first row of the upper half of the force loop
-  std::vector<std::uint32_t> row_cost;               ///< prefix sums of the estimated pair work per row (scratch)
-  std::vector<double> e_strain, e_damp, e_fric;      ///< per pair energy terms, only while energy is tracked
-  std::vector<std::int64_t> old_ids;                 ///< ball ids by row at the last build
-  HistoryCarry carry;                                ///< the last build's touching contacts, over a rebuild
+  std::vector<ContactHistory> hist;  ///< per pair: shear history (model-defined, frame.hpp)
+  std::vector<std::uint8_t> touch;   ///< per pair: touching at the last evaluation
+  std::vector<ContactAux> aux;       ///< per pair: extra history, only while some pair's model needs it
+  /// A pair of the force loop's lower half whose partner is in the upper half: its force on i
+  /// and torque on j, added to j after both halves.
+  struct CrossLoad {
+    std::int32_t k, j;
+    Vec3 f, tj;
+  };
+  std::vector<CrossLoad> cross;                  ///< the last evaluation's cross pairs (scratch of the force pass)
+  std::vector<double> row_fn;                    ///< per ball: sum of |normal force| of its pairs as i and its walls
+  std::size_t split = 0;                         ///< first row of the upper half of the force loop
+  std::vector<std::uint32_t> row_cost;           ///< prefix sums of the estimated pair work per row (scratch)
+  std::vector<double> e_strain, e_damp, e_fric;  ///< per pair energy terms, only while energy is tracked
+  std::vector<std::int64_t> old_ids;             ///< ball ids by row at the last build
+  HistoryCarry carry;                            ///< the last build's touching contacts, over a rebuild
 
   std::size_t size() const { return list.other.size(); }
   std::size_t touching() const;
