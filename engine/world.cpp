@@ -484,7 +484,7 @@ void World::update_neighbors(bool force_rebuild) {
     pw_.collect_rows();
   }
   // cells sized by the largest radius, or by the small class when a few balls are much larger
-  const double rcell = grid_radius(balls_.radius);
+  const double rcell = grid_radius(balls_.radius, balls_.pos, skin_);
   pc_.grid.build(balls_.pos, 2 * rcell + skin_);
   if (permute) {
     balls_.permute_rows(pc_.grid.spatial_order(balls_.pos));

@@ -64,7 +64,7 @@ TEST_CASE("two-level search: a few large balls among small ones give the brute-f
     b.id[r] = static_cast<std::int64_t>(r) + 1;
   }
   const double skin = 0.0002;
-  const double rcell = grid_radius(b.radius);
+  const double rcell = grid_radius(b.radius, b.pos, skin);
   REQUIRE(rcell <= 0.0015);  // the grid is sized by the grains, not by the 50 mm ball
   CellGrid g;
   g.build(b.pos, 2 * rcell + skin);
@@ -73,8 +73,37 @@ TEST_CASE("two-level search: a few large balls among small ones give the brute-f
   build_pair_list_brute(b, skin, brute);
   REQUIRE(fast.start == brute.start);
   REQUIRE(fast.other == brute.other);  // the same rows, each ascending
-  // a monodisperse or mildly polydisperse set keeps the largest radius
-  REQUIRE(grid_radius({0.001, 0.002, 0.0029}) == 0.0029);
+  // equal radii keep the largest
+  std::vector<double> same(b.radius.size(), 0.001);
+  REQUIRE(grid_radius(same, b.pos, skin) == 0.001);
+}
+
+TEST_CASE("a wide spread of radii sizes the cells below the largest, and the list is unchanged", "[core]") {
+  // a dense box of radii from 4 to 25 mm, skewed to the small end (as a bed of rock clumps'
+  // members): a grid sized by the largest would scan ~5x the balls per row
+  Balls b;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 6000; ++i) {
+    const std::size_t r = b.push_back_default();
+    b.pos[r] = Vec3(0.6 * u(rng), 0.3 * u(rng), 0.15 * u(rng));
+    const double x = u(rng);
+    b.radius[r] = 0.004 + 0.021 * x * x * x;
+    b.id[r] = i + 1;
+  }
+  const double skin = 0.0015;
+  double rmax = 0;
+  for (double r : b.radius) rmax = std::max(rmax, r);
+  const double rcell = grid_radius(b.radius, b.pos, skin);
+  INFO("grid radius " << rcell << " of the largest " << rmax);
+  REQUIRE(rcell < 0.8 * rmax);
+  CellGrid g;
+  g.build(b.pos, 2 * rcell + skin);
+  PairList fast, brute;
+  build_pair_list(b, g, skin, fast);
+  build_pair_list_brute(b, skin, brute);
+  REQUIRE(fast.start == brute.start);
+  REQUIRE(fast.other == brute.other);
 }
 
 TEST_CASE("cell grid caps its cell count when one ball is far away", "[core]") {
@@ -105,7 +134,7 @@ TEST_CASE("a ball flung far from the bed neither grows the cells nor changes the
   }
   const double skin = 0.0002;
   CellGrid g;
-  g.build(b.pos, 2 * grid_radius(b.radius) + skin);
+  g.build(b.pos, 2 * grid_radius(b.radius, b.pos, skin) + skin);
   REQUIRE(g.hashed);
   REQUIRE(g.cells() <= 8192);
   // the busiest bucket holds a few cells' worth of grains, not the bed

@@ -96,20 +96,70 @@ void CellGrid::coords(const Vec3& p, std::int64_t& x, std::int64_t& y, std::int6
   z = c(p.z(), origin.z(), nz);
 }
 
-double grid_radius(const std::vector<double>& radius) {
+double grid_radius(const std::vector<double>& radius, const std::vector<Vec3>& pos, double skin) {
+  const std::size_t n = radius.size();
   double rmax = 0;
   for (double r : radius) rmax = std::max(rmax, r);
-  if (radius.size() < 2) return rmax;
-  // the median by selection on a copy (a build is rare next to the steps between builds)
+  if (n < 2 || pos.size() != n) return rmax;
+  // the radii at a few quantiles from the median up (selection on a copy: a build is rare next
+  // to the steps between builds), and the two-class rule's cut, kLargeRadius x the median
   std::vector<double> r(radius);
-  auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
-  std::nth_element(r.begin(), mid, r.end());
-  const double limit = kLargeRadius * *mid;
-  if (rmax <= limit) return rmax;
+  auto at = [&](double q) {
+    auto it = r.begin() + static_cast<std::ptrdiff_t>(std::min(n - 1, static_cast<std::size_t>(q * static_cast<double>(n))));
+    std::nth_element(r.begin(), it, r.end());
+    return *it;
+  };
+  const double median = at(0.5);
+  std::vector<double> cand{rmax};
+  for (double q : {0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 0.99}) cand.push_back(at(q));
   double cut = 0;
   for (double q : radius)
-    if (q <= limit) cut = std::max(cut, q);
-  return cut;
+    if (q <= kLargeRadius * median) cut = std::max(cut, q);
+  cand.push_back(cut);
+  // the extent of the balls (finite ones)
+  Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
+  for (const Vec3& p : pos)
+    if (p.allFinite()) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  if (!(hi - lo).allFinite()) return rmax;
+  // balls per unit volume where they are packed: the mean over the extent, or, when that is
+  // emptier (a stray ball far away), a packing of 60 % of the balls' mean volume
+  double vol = 0;
+  for (double q : radius) vol += 4.0 / 3.0 * kPi * q * q * q;
+  const double packed = 0.6 * static_cast<double>(n) / std::max(vol, 1e-300);
+  // the estimated work of one build for a class boundary rb: a small row scans its 27 cells, a
+  // large row the cells within its reach, twice (its own row and its small partners'), each cell
+  // visit costing about one ball scanned (four when the cells are hashed)
+  auto cost = [&](double rb) {
+    const double h = 2 * rb + skin;
+    if (!(h > 0)) return kInf;
+    const Vec3 e = (hi - lo).cwiseMax(Vec3::Constant(h));
+    const double cells = (std::floor(e.x() / h) + 1) * (std::floor(e.y() / h) + 1) * (std::floor(e.z() / h) + 1);
+    const double visit = cells > std::max(2.0 * static_cast<double>(n), 64.0) ? 4.0 : 1.0;
+    const double density = std::max(static_cast<double>(n) / (e.x() * e.y() * e.z()), packed);
+    const double per_cell = std::min(static_cast<double>(n), density * h * h * h);
+    double c = 0;
+    for (double q : radius) {
+      if (q <= rb) {
+        c += 27 * (visit + per_cell);
+      } else {
+        const double m = 2 * (q + rmax + skin) / h + 1;
+        c += 2 * m * m * m * (visit + per_cell);
+      }
+    }
+    return c;
+  };
+  // the cheapest boundary; a tie keeps the larger (fewer large balls)
+  std::sort(cand.begin(), cand.end(), std::greater<double>());
+  double best = rmax, best_cost = cost(rmax);
+  for (double rb : cand) {
+    if (rb < median) continue;
+    const double c = cost(rb);
+    if (c < best_cost) best = rb, best_cost = c;
+  }
+  return best;
 }
 
 namespace {
@@ -214,9 +264,15 @@ void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, Pair
               const std::int64_t x = cx + dx;
               if (x < 0 || x >= grid.nx) continue;
               const auto cc = static_cast<std::size_t>(x + grid.nx * (y + grid.ny * z));
-              for (std::int32_t s = grid.start[cc]; s < grid.start[cc + 1]; ++s) {
-                const auto j = static_cast<std::size_t>(grid.order[static_cast<std::size_t>(s)]);
-                if (j <= i || rad[j] > r_small) continue;  // a large partner comes from `extra`
+              // a cell's rows ascend: start past row i (the rows are in space order, so most
+              // cells lie wholly before or after it)
+              const std::int32_t* s0 = grid.order.data() + grid.start[cc];
+              const std::int32_t* s1 = grid.order.data() + grid.start[cc + 1];
+              if (s0 == s1 || s1[-1] <= static_cast<std::int32_t>(i)) continue;
+              if (*s0 <= static_cast<std::int32_t>(i)) s0 = std::upper_bound(s0, s1, static_cast<std::int32_t>(i));
+              for (; s0 != s1; ++s0) {
+                const auto j = static_cast<std::size_t>(*s0);
+                if (rad[j] > r_small) continue;  // a large partner comes from `extra`
                 if (partner(i, j)) mine.push_back(static_cast<std::int32_t>(j));
               }
             }

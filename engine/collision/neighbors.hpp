@@ -79,9 +79,12 @@ struct PairList {
 /// others and each large ball searches the cells within its own reach (a two-level search).
 constexpr double kLargeRadius = 3.0;
 
-/// The radius the grid's cells are sized by (edge 2 r + skin): the largest radius, or, when some
-/// balls are larger than kLargeRadius times the median, the largest of the others.
-double grid_radius(const std::vector<double>& radius);
+/// The radius the grid's cells are sized by (edge 2 r + skin), the boundary of the two size
+/// classes: of the largest radius, the radii at quantiles from the median up, and the largest
+/// radius up to kLargeRadius times the median, the one with the least estimated search work for
+/// these balls (a small row scans 27 cells; a larger ball searches the cells within its own
+/// reach). Equal radii give the largest. The list found is the same whatever the choice.
+double grid_radius(const std::vector<double>& radius, const std::vector<Vec3>& pos, double skin);
 
 /// Build the half list from a binned grid: pairs with |xi - xj| < ri + rj + skin. Balls whose
 /// radius exceeds (cell edge - skin) / 2 search the cells within their own reach. With
