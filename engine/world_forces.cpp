@@ -166,7 +166,14 @@ void World::pair_forces(double dt_hist) {
   const Vec3 g = opt_.gravity;
   const std::size_t m = std::min(pc_.split, n);
   pc_.row_fn.resize(n);
-  pc_.cross.clear();
+  // the cross pairs go to a vector on a cache line of its own (its buffer reused): the lower
+  // half grows it while the upper half reads the members of pc_ next to pc_.cross
+  struct alignas(64) CrossBuffer {
+    std::vector<PairContacts::CrossLoad> v;
+  } cross_buf;
+  std::vector<PairContacts::CrossLoad>& cross = cross_buf.v;
+  cross.swap(pc_.cross);
+  cross.clear();
   auto half = [&](std::size_t lo, std::size_t hi) {
     double row_max = 0;
     for (std::size_t i = lo; i < hi; ++i) {
@@ -184,7 +191,7 @@ void World::pair_forces(double dt_hist) {
         balls_.torque[j] += tj;
       } else {
         // a cross pair (only the lower half has them, on one thread): added to j after both halves
-        pc_.cross.push_back({static_cast<std::int32_t>(k), static_cast<std::int32_t>(j), F, tj});
+        cross.push_back({static_cast<std::int32_t>(k), static_cast<std::int32_t>(j), F, tj});
       }
     };
     // touching pairs of a model with a lane form wait here, four at a time (same model)
@@ -233,13 +240,13 @@ void World::pair_forces(double dt_hist) {
   max_rel_overlap_ = std::max(rel[0], rel[1]);
   // the cross pairs into their upper-half balls, in ascending pair order (the four-contact
   // batches apply out of order): each ball's sum is the same whatever the thread count
-  auto& cross = pc_.cross;
   auto by_pair = [](const PairContacts::CrossLoad& a, const PairContacts::CrossLoad& b) { return a.k < b.k; };
   if (!std::is_sorted(cross.begin(), cross.end(), by_pair)) std::sort(cross.begin(), cross.end(), by_pair);
   for (const PairContacts::CrossLoad& c : cross) {
     balls_.force[static_cast<std::size_t>(c.j)] -= c.f;
     balls_.torque[static_cast<std::size_t>(c.j)] += c.tj;
   }
+  cross.swap(pc_.cross);
 }
 
 // Ball-plane contacts, after every pair contribution to a ball's sums; then each plane's

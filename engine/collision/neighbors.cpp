@@ -98,9 +98,12 @@ void CellGrid::coords(const Vec3& p, std::int64_t& x, std::int64_t& y, std::int6
 
 double grid_radius(const std::vector<double>& radius, const std::vector<Vec3>& pos, double skin) {
   const std::size_t n = radius.size();
-  double rmax = 0;
-  for (double r : radius) rmax = std::max(rmax, r);
-  if (n < 2 || pos.size() != n) return rmax;
+  double rmin = kInf, rmax = 0;
+  for (double r : radius) {
+    rmin = std::min(rmin, r);
+    rmax = std::max(rmax, r);
+  }
+  if (n < 2 || pos.size() != n || !(rmin < rmax)) return rmax;  // equal radii: nothing to choose
   // the radii at a few quantiles from the median up (selection on a copy: a build is rare next
   // to the steps between builds), and the two-class rule's cut, kLargeRadius x the median
   std::vector<double> r(radius);
