@@ -483,13 +483,15 @@ void World::update_neighbors(bool force_rebuild) {
     pc_.collect_rows();
     pw_.collect_rows();
   }
-  // cells sized by the largest radius, or by the small class when a few balls are much larger
+  // the renumbering follows cells sized by the largest radius up to kLargeRadius x the median:
+  // cells that coarse keep the members of a clump in nearby rows, which the clump passes read
+  // (the search's finer cells would scatter them); the search's cells are sized for its own work
+  if (permute) {
+    pc_.grid.build(balls_.pos, 2 * renumber_radius(balls_.radius) + skin_);
+    balls_.permute_rows(pc_.grid.spatial_order(balls_.pos));
+  }
   const double rcell = grid_radius(balls_.radius, balls_.pos, skin_);
   pc_.grid.build(balls_.pos, 2 * rcell + skin_);
-  if (permute) {
-    balls_.permute_rows(pc_.grid.spatial_order(balls_.pos));
-    pc_.grid.build(balls_.pos, 2 * rcell + skin_);
-  }
   need_aux_ = false;
   for (const ContactSpec& cs : mats_.contacts()) need_aux_ = need_aux_ || model_needs_aux(cs.model);
   const bool track = ledger_.acc.tracking;

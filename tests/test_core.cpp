@@ -76,6 +76,9 @@ TEST_CASE("two-level search: a few large balls among small ones give the brute-f
   // equal radii keep the largest
   std::vector<double> same(b.radius.size(), 0.001);
   REQUIRE(grid_radius(same, b.pos, skin) == 0.001);
+  // the renumbering's cells: the largest radius up to 3x the median
+  REQUIRE(renumber_radius({0.001, 0.002, 0.0029}) == 0.0029);
+  REQUIRE(renumber_radius(b.radius) <= 0.0015);
 }
 
 TEST_CASE("a wide spread of radii sizes the cells below the largest, and the list is unchanged", "[core]") {

@@ -96,6 +96,22 @@ void CellGrid::coords(const Vec3& p, std::int64_t& x, std::int64_t& y, std::int6
   z = c(p.z(), origin.z(), nz);
 }
 
+double renumber_radius(const std::vector<double>& radius) {
+  double rmax = 0;
+  for (double r : radius) rmax = std::max(rmax, r);
+  if (radius.size() < 2) return rmax;
+  // the median by selection on a copy (a renumbering is rarer still than a build)
+  std::vector<double> r(radius);
+  auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
+  std::nth_element(r.begin(), mid, r.end());
+  const double limit = kLargeRadius * *mid;
+  if (rmax <= limit) return rmax;
+  double cut = 0;
+  for (double q : radius)
+    if (q <= limit) cut = std::max(cut, q);
+  return cut;
+}
+
 double grid_radius(const std::vector<double>& radius, const std::vector<Vec3>& pos, double skin) {
   const std::size_t n = radius.size();
   double rmin = kInf, rmax = 0;

@@ -86,6 +86,10 @@ constexpr double kLargeRadius = 3.0;
 /// reach). Equal radii give the largest. The list found is the same whatever the choice.
 double grid_radius(const std::vector<double>& radius, const std::vector<Vec3>& pos, double skin);
 
+/// The radius of the cells the rows are renumbered along: the largest radius, or, when some
+/// balls are larger than kLargeRadius times the median, the largest of the others.
+double renumber_radius(const std::vector<double>& radius);
+
 /// Build the half list from a binned grid: pairs with |xi - xj| < ri + rj + skin. Balls whose
 /// radius exceeds (cell edge - skin) / 2 search the cells within their own reach. With
 /// `skip_same_owner`, members of one clump (same owner >= 0) are never paired.
