@@ -21,6 +21,15 @@ std::set<std::pair<std::int64_t, std::int64_t>> pair_set(const Balls& b, const P
     }
   return s;
 }
+
+// the cell-grid list of `b` on `g` is the brute-force one, row for row (each row ascending)
+void require_brute_force_list(const Balls& b, const CellGrid& g, double skin) {
+  PairList fast, brute;
+  build_pair_list(b, g, skin, fast);
+  build_pair_list_brute(b, skin, brute);
+  REQUIRE(fast.start == brute.start);
+  REQUIRE(fast.other == brute.other);
+}
 }  // namespace
 
 TEST_CASE("cell list finds exactly the brute-force pairs", "[core]") {
@@ -68,11 +77,7 @@ TEST_CASE("two-level search: a few large balls among small ones give the brute-f
   REQUIRE(rcell <= 0.0015);  // the grid is sized by the grains, not by the 50 mm ball
   CellGrid g;
   g.build(b.pos, 2 * rcell + skin);
-  PairList fast, brute;
-  build_pair_list(b, g, skin, fast);
-  build_pair_list_brute(b, skin, brute);
-  REQUIRE(fast.start == brute.start);
-  REQUIRE(fast.other == brute.other);  // the same rows, each ascending
+  require_brute_force_list(b, g, skin);
   // equal radii keep the largest
   std::vector<double> same(b.radius.size(), 0.001);
   REQUIRE(grid_radius(same, b.pos, skin) == 0.001);
@@ -83,7 +88,7 @@ TEST_CASE("two-level search: a few large balls among small ones give the brute-f
 
 TEST_CASE("a wide spread of radii sizes the cells below the largest, and the list is unchanged", "[core]") {
   // a dense box of radii from 4 to 25 mm, skewed to the small end (as a bed of rock clumps'
-  // members): a grid sized by the largest would scan ~5x the balls per row
+  // members): a grid sized by the largest would scan several times the balls per row
   Balls b;
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -102,11 +107,7 @@ TEST_CASE("a wide spread of radii sizes the cells below the largest, and the lis
   REQUIRE(rcell < 0.8 * rmax);
   CellGrid g;
   g.build(b.pos, 2 * rcell + skin);
-  PairList fast, brute;
-  build_pair_list(b, g, skin, fast);
-  build_pair_list_brute(b, skin, brute);
-  REQUIRE(fast.start == brute.start);
-  REQUIRE(fast.other == brute.other);
+  require_brute_force_list(b, g, skin);
 }
 
 TEST_CASE("cell grid caps its cell count when one ball is far away", "[core]") {
@@ -144,11 +145,7 @@ TEST_CASE("a ball flung far from the bed neither grows the cells nor changes the
   std::int32_t most = 0;
   for (std::size_t c = 0; c < g.cells(); ++c) most = std::max(most, g.start[c + 1] - g.start[c]);
   REQUIRE(most < 60);
-  PairList fast, brute;
-  build_pair_list(b, g, skin, fast);
-  build_pair_list_brute(b, skin, brute);
-  REQUIRE(fast.start == brute.start);
-  REQUIRE(fast.other == brute.other);
+  require_brute_force_list(b, g, skin);
 }
 
 TEST_CASE("the rows are renumbered in space order whether the cells are dense or hashed", "[core]") {
