@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Copy the generated benchmark tables (bench/results/SCENE.md, made by bench/summarize.py;
-SCENE = linear by default, or settle, phases, ab_linear, dragline_ab, size_ratio, unused)
+SCENE = linear by default, or settle, phases, ab_linear, dragline_ab, size_ratio, unused,
+wait_policy, cores)
 into docs/benchmarks.md between its BEGIN/END markers, so that no number is typed by hand.
 
     python3 bench/summarize.py && python3 bench/update_docs.py
