@@ -515,18 +515,30 @@ void World::integrate_positions(double dt) {
   const double h = 0.5 * dt;
   const bool damp = any_local_damping_ && fdamp_.size() == n;
   const bool clumps = !cl_.clumps.empty();
-  // balls: first half kick and drift, with the largest displacement since the last build
-  max_disp2_ = par_max(n, [&](std::size_t i) {
-    if (clumps && balls_.owner[i] >= 0) return 0.0;  // placed by its clump (place_members)
-    Vec3 f = balls_.force[i], t = balls_.torque[i];
+  // balls: first half kick and drift, with the largest displacement since the last build. The
+  // arrays' addresses are copied into the closure and the new velocity and position kept in
+  // locals: Eigen's vector stores may alias anything, so through the arrays the compiler would
+  // load every address again after each store, and the row it has just stored
+  const std::int32_t* owner = balls_.owner.data();
+  const Vec3 *force = balls_.force.data(), *torque = balls_.torque.data(), *pos0 = balls_.pos0.data();
+  const Vec3 *fd = fdamp_.data(), *td = tdamp_.data();
+  const double *im = balls_.inv_mass.data(), *ii = balls_.inv_inertia.data();
+  Vec3 *vel = balls_.vel.data(), *spin = balls_.spin.data(), *pos = balls_.pos.data();
+  max_disp2_ = par_max(n, [=](std::size_t i) {
+    if (clumps && owner[i] >= 0) return 0.0;  // placed by its clump (place_members)
+    Vec3 f = force[i], t = torque[i];
     if (damp) {
-      f += fdamp_[i];
-      t += tdamp_[i];
+      f += fd[i];
+      t += td[i];
     }
-    balls_.vel[i] += h * balls_.inv_mass[i] * f;
-    balls_.spin[i] += h * balls_.inv_inertia[i] * t;
-    balls_.pos[i] += dt * balls_.vel[i];
-    return (balls_.pos[i] - balls_.pos0[i]).squaredNorm();
+    const Vec3 v = vel[i] + h * im[i] * f;
+    const Vec3 w = spin[i] + h * ii[i] * t;
+    const Vec3 p = pos[i] + dt * v;
+    const double d2 = (p - pos0[i]).squaredNorm();
+    vel[i] = v;
+    spin[i] = w;
+    pos[i] = p;
+    return d2;
   });
   // clumps: their rigid-body first half is the next phase's (place_members), in one pass with
   // their members' new poses
@@ -549,26 +561,34 @@ void World::integrate_velocities(double dt) {
   // inf either), a position within kMaxCoordinate, and a speed at which the next step moves the
   // ball less than max_move of its radius (check_state says which)
   const double move = static_cast<double>(opt_.max_move), dt2 = dt * dt;
-  auto state_ok = [&](std::size_t i) {
-    const double v2 = balls_.vel[i].squaredNorm(), reach = move * balls_.radius[i];
-    return std::isfinite(v2 + balls_.spin[i].squaredNorm()) && balls_.pos[i].cwiseAbs().maxCoeff() <= kMaxCoordinate && v2 * dt2 <= reach * reach;
+  // (the addresses in the closure and the new state in locals, as in integrate_positions)
+  const std::int32_t* owner = balls_.owner.data();
+  const Vec3 *force = balls_.force.data(), *torque = balls_.torque.data(), *pos = balls_.pos.data();
+  const Vec3 *fd = fdamp_.data(), *td = tdamp_.data();
+  const double *im = balls_.inv_mass.data(), *ii = balls_.inv_inertia.data(), *radius = balls_.radius.data();
+  Vec3 *vel = balls_.vel.data(), *spin = balls_.spin.data();
+  auto state_ok = [=](std::size_t i, const Vec3& v, const Vec3& w) {
+    const double v2 = v.squaredNorm(), reach = move * radius[i];
+    return std::isfinite(v2 + w.squaredNorm()) && pos[i].cwiseAbs().maxCoeff() <= kMaxCoordinate && v2 * dt2 <= reach * reach;
   };
   // the first row with a state unfit to go on (as a max of -row, to reuse the reduction)
-  const double neg_bad = par_max(n, [&](std::size_t i) -> double {
-    Vec3 f = balls_.force[i], t = balls_.torque[i];
-    if (clumps && balls_.owner[i] >= 0) {
+  const double neg_bad = par_max(n, [=](std::size_t i) -> double {
+    if (clumps && owner[i] >= 0) {
       // its velocity was set by its clump: check it, change nothing
-      if (!state_ok(i)) return static_cast<double>(n - i);
+      if (!state_ok(i, vel[i], spin[i])) return static_cast<double>(n - i);
       return 0.0;
     }
+    Vec3 f = force[i], t = torque[i];
     if (damp) {
-      f += fdamp_[i];
-      t += tdamp_[i];
+      f += fd[i];
+      t += td[i];
     }
-    balls_.vel[i] += h * balls_.inv_mass[i] * f;
-    balls_.spin[i] += h * balls_.inv_inertia[i] * t;
+    const Vec3 v = vel[i] + h * im[i] * f;
+    const Vec3 w = spin[i] + h * ii[i] * t;
+    vel[i] = v;
+    spin[i] = w;
     // NaN/inf anywhere in the state shows up in the velocity or the force
-    if (!state_ok(i)) return static_cast<double>(n - i);
+    if (!state_ok(i, v, w)) return static_cast<double>(n - i);
     return 0.0;
   });
   first_bad_ = neg_bad > 0 ? n - static_cast<std::size_t>(neg_bad) : n;

@@ -133,15 +133,22 @@ double World::place_members(std::size_t j, const ClumpMembers& m, const Mat3& ro
   const Clump& c = cl_.clumps[static_cast<std::size_t>(m.clump[j])];
   const Vec3 x = c.rb.pos(), v = c.rb.vel(), w = r * c.rb.spin_principal();
   double d2 = 0;
+  // the addresses in locals and the new centre kept (Eigen's vector stores may alias anything:
+  // through the arrays every address, and the centre just stored, would be loaded again)
+  Vec3 *pos = balls_.pos.data(), *vel = balls_.vel.data(), *spin = balls_.spin.data();
+  const Vec3* pos0 = balls_.pos0.data();
+  const std::int32_t* row = m.row.data();
+  const Vec3* local = m.local.data();
   for (std::int32_t q = m.start[j]; q < m.start[j + 1]; ++q) {
-    const auto i = static_cast<std::size_t>(m.row[static_cast<std::size_t>(q)]);
-    const Vec3 arm = r * m.local[static_cast<std::size_t>(q)];
+    const auto i = static_cast<std::size_t>(row[q]);
+    const Vec3 arm = r * local[q];
     if (positions) {
-      balls_.pos[i] = x + arm;
-      d2 = std::max(d2, (balls_.pos[i] - balls_.pos0[i]).squaredNorm());
+      const Vec3 p = x + arm;
+      d2 = std::max(d2, (p - pos0[i]).squaredNorm());
+      pos[i] = p;
     }
-    balls_.vel[i] = v + w.cross(arm);
-    balls_.spin[i] = w;
+    vel[i] = v + w.cross(arm);
+    spin[i] = w;
   }
   return d2;
 }
