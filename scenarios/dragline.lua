@@ -375,7 +375,10 @@ end
 local lip_x = function() return B.shell.pos.x end
 local back = resumed and resumed.back or 0
 local function soil_cells()
-  while lip_x() + (window - 2) * L > front do           -- keep two bucket lengths (window - 2) ahead of the lip
+  -- keep two bucket lengths (window - 2) ahead of the lip, but no cell past the end of the bed's
+  -- floor (its rock would fall off the floor's end): a drag that outruns its planned length
+  -- (the lip moves a little more than the cables reel in) keeps the last front
+  while lip_x() + (window - 2) * L > front and front + T <= BL + 1e-9 do
     front_wall.pos = { front + T, 0, 0 }
     local m, n = lay_tile(w, front)
     front = front + T
