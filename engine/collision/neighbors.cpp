@@ -312,7 +312,7 @@ void build_pair_list(const Balls& balls, const CellGrid& grid, double skin, Pair
   }
   for (std::size_t i = 0; i < n; ++i) out.start[i + 1] += out.start[i];
   out.other.clear();
-  out.other.reserve(static_cast<std::size_t>(out.start[n]));
+  reserve_grow(out.other, static_cast<std::size_t>(out.start[n]));
   for (auto& part : part_other) out.other.insert(out.other.end(), part.begin(), part.end());
 }
 

@@ -11,4 +11,13 @@ std::size_t capacity_bytes(const V&... v) {
   return ((v.capacity() * sizeof(typename V::value_type)) + ... + std::size_t{0});
 }
 
+/// Make room for n elements, with a quarter more when the buffer must grow: a list that grows a
+/// little at every rebuild (a bed settling) would otherwise be reallocated to its exact size each
+/// time, and every new buffer faults in fresh pages. Pages reserved and never written stay out
+/// of the resident memory.
+template <class V>
+void reserve_grow(V& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 4);
+}
+
 }  // namespace scree
