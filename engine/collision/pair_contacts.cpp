@@ -77,23 +77,16 @@ void PairContacts::build(const Balls& balls, double skin, bool clumps, bool need
     split = static_cast<std::size_t>(std::lower_bound(cost.begin(), cost.end(), cost[n] / 2) - cost.begin());
     split = std::min(split, n);
   }
-  reserve_grow(hist, np);
-  reserve_grow(touch, np);
-  hist.assign(np, ContactHistory{});
-  touch.assign(np, 0);
-  if (need_aux) {
-    reserve_grow(aux, np);
-    aux.assign(np, ContactAux{});
-  } else {
+  assign_grow(hist, np, ContactHistory{});
+  assign_grow(touch, np, 0);
+  if (need_aux)
+    assign_grow(aux, np, ContactAux{});
+  else
     aux.clear();
-  }
   if (tracking) {
-    reserve_grow(e_strain, np);
-    reserve_grow(e_damp, np);
-    reserve_grow(e_fric, np);
-    e_strain.assign(np, 0);
-    e_damp.assign(np, 0);
-    e_fric.assign(np, 0);
+    assign_grow(e_strain, np, 0.0);
+    assign_grow(e_damp, np, 0.0);
+    assign_grow(e_fric, np, 0.0);
   }
 }
 

@@ -20,4 +20,11 @@ void reserve_grow(V& v, std::size_t n) {
   if (v.capacity() < n) v.reserve(n + n / 4);
 }
 
+/// v.assign(n, x) into a buffer grown as reserve_grow grows it.
+template <class V>
+void assign_grow(V& v, std::size_t n, const typename V::value_type& x) {
+  reserve_grow(v, n);
+  v.assign(n, x);
+}
+
 }  // namespace scree
