@@ -2,9 +2,15 @@
 -- poured apart), one `scree run scenarios/dragline.lua` per case and seed, each into its own
 -- folder, so the matrix resumes where it stopped and can be finished over several sittings.
 --
---   scree run scenarios/dragline_study.lua [--set size=small] [--set seeds=3] [--set distance=3]
---       [--set runner=serial|parallel|slurm|list|merge|status] [--set jobs=2] [--set only=GROUP]
---       [--set matrix=thesis|check] [--set extra="--set stiffness=1"] [--out study]
+--   scree run scenarios/dragline_study.lua [--set size=small] [--set seeds=3] [--set first_seed=1]
+--       [--set distance=3 | --set time=2] [--set runner=serial|parallel|slurm|list|merge|status]
+--       [--set jobs=2] [--set only=GROUP] [--set matrix=thesis|check] [--set extra="--set stiffness=1"]
+--       [--out study]
+--
+-- The seeds are first_seed, first_seed + 1, ... (seeds of them). Every case drags `distance` bucket
+-- lengths of reeled-in cable (so the speeds cover the same ground), or, with --set time, that many
+-- simulated seconds (the thesis's full-size runs were 2 s each; the speed group then covers
+-- different distances).
 --
 -- The groups (thesis §7.1-7.2, §8.2-8.4), all at table 5.1's rock as scenarios/lib/rock.lua has it:
 --   damping          1.44 deg, 0.2 m/s: local 0.05, local 0.15 and viscous 0.8 (PFC's "global"
@@ -36,7 +42,16 @@ local matrix = args.choice("matrix", "thesis", { "thesis", "check" })
 local runner = args.choice("runner", "serial", { "serial", "parallel", "slurm", "list", "merge", "status" })
 local nseeds = args.get("seeds", 3)
 if math.type(nseeds) ~= "integer" or nseeds < 1 then args.bad("seeds", "expected a whole number of seeds >= 1") end
+local first_seed = args.get("first_seed", 1)
+if math.type(first_seed) ~= "integer" then args.bad("first_seed", "expected a whole number (the first seed of the matrix)") end
+local last_seed = first_seed + nseeds - 1
+local drag_time = args.get("time")
+if drag_time ~= nil then
+  if args.get("distance") ~= nil then args.bad("time", "give time or distance, not both") end
+  drag_time = args.positive("time")                 -- simulated seconds of drag for every case
+end
 local distance = args.positive("distance", matrix == "check" and 0.25 or 3)   -- bucket lengths of drag (the check: enough for the cables to pull)
+local how_far = drag_time and string.format("--set time=%g", drag_time) or string.format("--set distance=%g", distance)
 local jobs = args.get("jobs", 2)
 if math.type(jobs) ~= "integer" or jobs < 1 then args.bad("jobs", "expected a whole number of jobs >= 1") end
 local threads = args.get("threads_per_job", runner == "serial" and scree.threads or 1)
@@ -107,7 +122,7 @@ end
 -- one line per bed (a scheme, an inclination and a seed): pour and settle it
 local bed_lines, case_lines, seen = {}, {}, {}
 local bed_dirs, case_dirs = {}, {}             -- for runner=status
-for seed = 1, nseeds do
+for seed = first_seed, last_seed do
   for _, name in ipairs(cases) do
     local c = by_name[name]
     -- schemes with the same rock (local05 and local15) share a bed (scenarios/lib/rock.lua)
@@ -116,18 +131,18 @@ for seed = 1, nseeds do
       seen[bed] = true
       local d = ROOT .. "/beds/" .. bed
       bed_dirs[#bed_dirs + 1] = d
-      -- the same distance as the cases: the bed's length (its floor's parabola, its checkpoint's
-      -- name) follows the drag, so a bed poured for another distance would not be the cases' own
-      bed_lines[#bed_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s --set distance=%g --set pour_only=1 --out %s > %s 2>&1 && touch %s; }",
-                                                sh(d .. "/done"), sh(d), sh(EXE), sh(DRAGLINE), common(c, seed), distance, sh(d), sh(d .. "/log.txt"),
+      -- the same distance (or time) as the cases: the bed's length (its floor's parabola, its
+      -- checkpoint's name) follows the drag, so a bed poured for another would not be the cases' own
+      bed_lines[#bed_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s %s --set pour_only=1 --out %s > %s 2>&1 && touch %s; }",
+                                                sh(d .. "/done"), sh(d), sh(EXE), sh(DRAGLINE), common(c, seed), how_far, sh(d), sh(d .. "/log.txt"),
                                                 sh(d .. "/done"))
     end
     local d = dir_of(name, seed)
     case_dirs[#case_dirs + 1] = d
     -- a case stopped midway resumes from its last checkpoint when its line runs again (dragline.lua
     -- keeps one every 0.25 s of drag in its folder); each sitting's output is added to its log
-    case_lines[#case_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s --set distance=%g --out %s >> %s 2>&1 && touch %s; }",
-                                                sh(d .. "/done"), sh(d), sh(EXE), sh(DRAGLINE), common(c, seed), distance, sh(d),
+    case_lines[#case_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s %s --out %s >> %s 2>&1 && touch %s; }",
+                                                sh(d .. "/done"), sh(d), sh(EXE), sh(DRAGLINE), common(c, seed), how_far, sh(d),
                                                 sh(d .. "/log.txt"), sh(d .. "/done"))
   end
 end
@@ -268,14 +283,16 @@ end
 local METRICS = { { "fill", "fill, kg", "%.2f" }, { "peak", "peak drag, N", "%.0f" }, { "mean_drag", "mean drag, N", "%.0f" },
                   { "work", "work, J", "%.1f" }, { "work_corrected", "work less weight, J", "%.1f" }, { "cg_drop", "cg drop, mm", "%.1f", 1e3 },
                   { "lengths", "drag, bucket lengths", "%.2f" }, { "wall_per_second", "wall s per sim s", "%.0f" } }
-local out = { string.format("# Dragline study (size %s, %d seeds, %.3g bucket lengths of drag)\n", size, nseeds, distance),
+local seeds_said = nseeds == 1 and string.format("seed %d", first_seed) or string.format("%d seeds (%d-%d)", nseeds, first_seed, last_seed)
+local out = { string.format("# Dragline study (size %s, %s, %s of drag)\n", size, seeds_said,
+                            drag_time and string.format("%.3g s", drag_time) or string.format("%.3g bucket lengths", distance)),
               "Each cell is the mean ± the sample standard deviation over the seeds that have finished (n).\n" }
 local summary, pending = {}, 0
 for _, name in ipairs(cases) do
   local c = by_name[name]
   local vals, classes, n = {}, {}, 0
   for _, m in ipairs(METRICS) do vals[m[1]] = {} end
-  for seed = 1, nseeds do
+  for seed = first_seed, last_seed do
     -- a run counts once it has finished (its script's checks passed): the folder's `done`
     local ok = io.open(dir_of(name, seed) .. "/done", "r")
     if ok then ok:close() end
@@ -306,7 +323,7 @@ for _, g in ipairs(GROUPS) do
       local row = { LABEL[g](c), tostring(s.n), #s.classes > 0 and table.concat(s.classes, ", ") or "pending" }
       for _, m in ipairs(METRICS) do row[#row + 1] = pm(s.vals[m[1]], m[3]) end
       out[#out + 1] = "| " .. table.concat(row, " | ") .. " |"
-      for seed = 1, nseeds do
+      for seed = first_seed, last_seed do
         local d = read_csv(dir_of(name, seed) .. "/dragline.csv")
         if d and d.lengths then series[#series + 1] = { x = d.lengths, y = d, label = string.format("%s s%d", LABEL[g](c), seed) } end
       end
