@@ -121,6 +121,7 @@ local H = P.depth
 local LIP0 = 2 * L                              -- the lip starts two bucket lengths from the back wall
 local travel = speed * drag_time                -- the most the cables can reel in
 local tiles = 4 + math.ceil(travel / T)         -- the bed: one length behind, the bucket, the travel, two ahead
+if cells then tiles = math.max(tiles, math.ceil(window)) end  -- and at least the soil cells' first window
 local BL = tiles * T
 if cells then tiles = math.max(3, math.ceil(window)) end
 local DEPTH = 0.03                              -- the lip starts this far below the surface
@@ -378,7 +379,11 @@ local function soil_cells()
   -- keep two bucket lengths (window - 2) ahead of the lip, but no cell past the end of the bed's
   -- floor (its rock would fall off the floor's end): a drag that outruns its planned length
   -- (the lip moves a little more than the cables reel in) keeps the last front
-  while lip_x() + (window - 2) * L > front and front + T <= BL + 1e-9 do
+  while lip_x() + (window - 2) * L > front do
+    if front + T > BL + 1e-9 then
+      book.floor_end = book.floor_end or { t = w.time, lip = lip_x() }  -- when the window first wanted a cell past the floor
+      break
+    end
     front_wall.pos = { front + T, 0, 0 }
     local m, n = lay_tile(w, front)
     front = front + T
@@ -624,6 +629,10 @@ local report = {
                 book.start, book.inserted, book.cells_added, book.inserted_balls, book.deleted, book.cells_removed, book.removals,
                 book.deleted_balls, present()),
 }
+if book.floor_end then
+  report[#report + 1] = string.format("soil cells: the window reached the floor's end (x = %.3f m) at t = %.3f s, the lip %.2f bucket lengths short of it; no cell was laid past it",
+                                      BL, book.floor_end.t, (BL - book.floor_end.lip) / L)
+end
 report[#report + 1] = string.format("floor: %.3f m under the lip at the start (the bed %.3f m deep, %s; thesis §6.2 left one bucket width, %.2f m, below the bucket)",
                                     lip[3] - floor_z(lip[1]), H, bedshape, W)
 report[#report + 1] = not floor_contact and "bucket on the floor: not modelled (--set floor_contact=0): the bucket can pass through the bed's floor"
@@ -652,6 +661,8 @@ assert(moved > 0.25 * speed * simulated, string.format("the bucket moved %.3f m 
 assert(taut_positive, "a taut cable reported a non-positive force")
 assert(slack_zero, "a slack cable reported a force")
 assert(peak > 0, "the cables never pulled")
+local fallen = #w:clumps{ region = { min = { -10, -10, -10 }, max = { 10, 10, -0.02 } } }
+assert(fallen == 0, string.format("%d clumps fell off the bed's floor (their centres below z = -0.02 m)", fallen))
 -- done: the resume files go (a run that failed above keeps them)
 if os.remove then
   for _, f in ipairs({ RESUME, RESUME_STATE, RESUME_STATE .. ".tmp" }) do if exists(f) then os.remove(f) end end

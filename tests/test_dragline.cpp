@@ -78,6 +78,20 @@ TEST_CASE("dragline: the bucket advances, fills, and the soil cells balance thei
   REQUIRE_THAT(r.out, Catch::Contains("mass bookkeeping: start"));
 }
 
+TEST_CASE("dragline: the soil cells stop at the floor's end, and the floor holds their first window", "[dragline]") {
+  const auto out = scree::test::temp_dir("dragline_floor_end");
+  // a window of 6 bucket lengths for a drag planned to need 5: the floor is laid for the window
+  // (else its last tile would have no floor under it), and the window is at the floor's end from
+  // the start, so the first cell it wants ahead would lie past the floor: none is laid (the
+  // script asserts that no clump fell off the floor)
+  const CmdResult r = dragline(out.string(), "--set time=0.1 --set window=6");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  REQUIRE_THAT(r.out, Catch::Contains("dragline: OK"));
+  CHECK_THAT(r.out, Catch::Contains("soil cells: the window reached the floor's end") && Catch::Contains("no cell was laid past it"));
+  CHECK_THAT(r.out, Catch::Contains("inserted 0.0000 kg (0 cells, 0 balls)"));
+}
+
 TEST_CASE("dragline: the symmetric run's doubled loads agree with the whole run's", "[dragline]") {
   // the same tiny case with a symmetry plane (half the bed, half the bucket, loads doubled) and
   // without (the whole bed, the bucket locked planar as well so only the plane differs)
