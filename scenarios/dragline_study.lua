@@ -236,6 +236,7 @@ elseif runner == "slurm" then
 end
 
 -- ------------------------------------------------------------------ merging
+local function finished(name, seed) local f = io.open(dir_of(name, seed) .. "/done", "r"); if f then f:close() end; return f ~= nil end
 local function read_csv(path)
   local f = io.open(path, "r")
   if not f then return nil end
@@ -283,6 +284,55 @@ end
 local METRICS = { { "fill", "fill, kg", "%.2f" }, { "peak", "peak drag, N", "%.0f" }, { "mean_drag", "mean drag, N", "%.0f" },
                   { "work", "work, J", "%.1f" }, { "work_corrected", "work less weight, J", "%.1f" }, { "cg_drop", "cg drop, mm", "%.1f", 1e3 },
                   { "lengths", "drag, bucket lengths", "%.2f" }, { "wall_per_second", "wall s per sim s", "%.0f" } }
+-- fill and work less the weight at every half bucket length of drag that a finished run reached: mean ± sd
+-- over the finished seeds that got there (the row of a run's series nearest the station)
+local STATION = 0.5
+local function along_the_drag(g, gc)
+  local runs, top = {}, 0
+  for _, c in ipairs(gc) do
+    local name = case_name(c)
+    runs[name] = {}
+    for seed = first_seed, last_seed do
+      local d = finished(name, seed) and read_csv(dir_of(name, seed) .. "/dragline.csv")
+      if d and d.lengths and d.mass and d.work_corrected and #d.lengths > 0 then
+        local far = 0
+        for _, x in ipairs(d.lengths) do far = math.max(far, x) end
+        runs[name][#runs[name] + 1] = { d = d, far = far }
+        top = math.max(top, far)
+      end
+    end
+  end
+  local stations = {}
+  for k = 1, math.floor(top / STATION + 1e-9) do stations[k] = k * STATION end
+  if #stations == 0 then return "" end
+  local lines = { string.format("\nFill, kg / work less the weight along the slope, J, at every %.3g bucket lengths of drag "
+                                  .. "(mean ± sd over the finished seeds that got there; n: how many, where fewer did):\n", STATION) }
+  local head, rule = { "case" }, { "---" }
+  for _, x in ipairs(stations) do head[#head + 1] = string.format("%.3g", x); rule[#rule + 1] = "---" end
+  lines[#lines + 1] = "| " .. table.concat(head, " | ") .. " |\n|" .. table.concat(rule, "|") .. "|"
+  for _, c in ipairs(gc) do
+    local name = case_name(c)
+    local row = { LABEL[g](c) }
+    for _, x in ipairs(stations) do
+      local fill, work = {}, {}
+      for _, r in ipairs(runs[name]) do
+        if r.far >= x then
+          local best, at = math.huge, 1
+          for i, l in ipairs(r.d.lengths) do
+            if math.abs(l - x) < best then best, at = math.abs(l - x), i end
+          end
+          fill[#fill + 1], work[#work + 1] = r.d.mass[at], r.d.work_corrected[at]
+        end
+      end
+      local cell = #fill > 0 and (pm(fill, "%.2f") .. " / " .. pm(work, "%.0f")) or "-"
+      if #fill > 0 and #fill < #runs[name] then cell = cell .. string.format(" (n %d)", #fill) end
+      row[#row + 1] = cell
+    end
+    lines[#lines + 1] = "| " .. table.concat(row, " | ") .. " |"
+  end
+  return table.concat(lines, "\n")
+end
+
 local seeds_said = nseeds == 1 and string.format("seed %d", first_seed) or string.format("%d seeds (%d-%d)", nseeds, first_seed, last_seed)
 local out = { string.format("# Dragline study (size %s, %s, %s of drag)\n", size, seeds_said,
                             drag_time and string.format("%.3g s", drag_time) or string.format("%.3g bucket lengths", distance)),
@@ -324,10 +374,11 @@ for _, g in ipairs(GROUPS) do
       for _, m in ipairs(METRICS) do row[#row + 1] = pm(s.vals[m[1]], m[3]) end
       out[#out + 1] = "| " .. table.concat(row, " | ") .. " |"
       for seed = first_seed, last_seed do
-        local d = read_csv(dir_of(name, seed) .. "/dragline.csv")
+        local d = finished(name, seed) and read_csv(dir_of(name, seed) .. "/dragline.csv")
         if d and d.lengths then series[#series + 1] = { x = d.lengths, y = d, label = string.format("%s s%d", LABEL[g](c), seed) } end
       end
     end
+    out[#out + 1] = along_the_drag(g, gc)
     for _, q in ipairs({ { "drag", "drag force (both cables) [N]" }, { "mass", "mass in the bucket [kg]" }, { "pitch", "pitch [deg]" },
                          { "z", "cg z [m]" }, { "work_corrected", "work less the weight along the slope [J]" } }) do
       local ss = {}
