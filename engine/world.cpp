@@ -737,6 +737,7 @@ std::int64_t World::advance(const Until& u) {
       progress(s, frac > 0 ? static_cast<std::int64_t>(static_cast<double>(s) / frac) : s);
     }
   };
+  if (progress) progress(0, -1);
   for (;;) {
     if (by_steps && s >= u.steps) break;
     if (by_time && !(time_ < u.time - 1e-9 * dt())) break;

@@ -253,7 +253,8 @@ class World {
   std::int64_t solve(double ratio, std::int64_t max_steps);
   /// Register a callback; returns its index.
   int every(const Schedule& s, std::function<void()> fn);
-  /// Called about once a second of wall time while running (progress output).
+  /// Progress output: called with (0, -1) when a run starts, then with the steps it has taken and
+  /// its planned total about once a second of wall time, and once at its end (done >= total).
   std::function<void(std::int64_t done, std::int64_t total)> progress;
   /// Called between steps (every few steps) while running; may throw LimitReached to stop the
   /// run (the host's wall-time and memory limits, signals).

@@ -15,6 +15,7 @@
 #include "engine/core/log.hpp"
 #include "engine/query/summary.hpp"
 #include "lua/guards.hpp"
+#include "lua/progress.hpp"
 #include "lua/runtime.hpp"
 #include "lua/sandbox.hpp"
 
@@ -43,21 +44,24 @@ void push_world(lua_State* L, World* world) {
     // progress on the terminal, or plain lines every 10 s in a log
     RunContext* ctx = g_ctx;
     World* w = lw->w;
-    auto t0 = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+    const auto origin = std::chrono::steady_clock::now();
+    auto clock = std::make_shared<ProgressClock>();
     auto last_line = std::make_shared<double>(-1e9);
-    auto s0 = std::make_shared<std::int64_t>(0);
-    w->progress = [ctx, w, t0, last_line, s0](std::int64_t done, std::int64_t total) {
+    w->progress = [ctx, w, origin, clock, last_line](std::int64_t done, std::int64_t total) {
       if (ctx->quiet) return;
-      if (done <= 1) {
-        *t0 = std::chrono::steady_clock::now();
-        *s0 = w->step_count();
+      const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - origin).count();
+      if (total < 0) {  // a run starts: its first line comes with the first measured rate
+        clock->start(now);
+        *last_line = -1e9;
+        return;
       }
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - *t0).count();
+      clock->tick(done, now);
+      const double el = clock->elapsed();
       const bool finished = done >= total;
       if (!ctx->progress_tty && !finished && el - *last_line < 10.0) return;
       if (!ctx->progress_tty && finished && el < 10.0) return;  // short runs stay quiet in logs
       *last_line = el;
-      const double rate = el > 0 ? static_cast<double>(w->step_count() - *s0) / el : 0;
+      const double rate = clock->rate();
       const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0;
       std::fprintf(stderr, "%sstep %lld (%lld/%lld)  t = %.5g s  balls %zu  %.0f steps/s  ETA %.0f s%s", ctx->progress_tty ? "\r" : "",
                    static_cast<long long>(w->step_count()), static_cast<long long>(done), static_cast<long long>(total), w->time(), w->balls().size(),

@@ -689,3 +689,35 @@ TEST_CASE("a restored world gives its bodies, cables, measures and body contacts
   const auto end_line = [](const std::string& s) { return s.substr(s.find("end ")); };
   CHECK(end_line(halves.out) == end_line(whole.out));
 }
+
+TEST_CASE("the progress line of a restored world gives the rate of the run's own steps", "[lua]") {
+  // a world saved after 200 000 steps runs on, restored, at no more than 1 000 steps/s (each step
+  // waits a millisecond of processor time): its log line must say so, whatever the saved count
+  const auto d = scree::test::temp_dir("lua_progress");
+  std::ofstream(d / "script.lua") << "local w = scree.world{ gravity = {0, 0, 0} }\n"
+                                     "local m = w:material{ name = 'rock', density = 2650, kn = 1e6, ks = 1e6 }\n"
+                                     "w:ball{ pos = {0, 0, 0.5}, radius = 0.01, material = m }\n"
+                                     "w:run{ steps = 200000 }\n"
+                                     "w:checkpoint('state.h5')\n"
+                                     "local r = scree.restore('state.h5')\n"
+                                     "r:every(1, function() local t = os.clock() while os.clock() - t < 1e-3 do end end)\n"
+                                     "r:run{ steps = 1500 }\n";
+  const Result r = run_cmd("cd " + d.string() + " && " + SCREE_BINARY + " run script.lua --out out");
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  std::istringstream lines(r.out);
+  std::string line;
+  int seen = 0;
+  while (std::getline(lines, line)) {
+    const auto at = line.find(" steps/s");
+    if (line.rfind("step ", 0) != 0 || at == std::string::npos) continue;
+    const auto from = line.rfind(' ', at - 1);
+    const double rate = std::stod(line.substr(from + 1, at - from - 1));
+    INFO(line);
+    REQUIRE(line.find("/1500)") != std::string::npos);
+    REQUIRE(rate > 0);
+    REQUIRE(rate <= 1100);
+    ++seen;
+  }
+  REQUIRE(seen >= 1);
+}
