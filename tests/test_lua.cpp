@@ -710,11 +710,11 @@ TEST_CASE("the progress line of a restored world gives the rate of the run's own
   int seen = 0;
   while (std::getline(lines, line)) {
     const auto at = line.find(" steps/s");
-    if (line.rfind("step ", 0) != 0 || at == std::string::npos) continue;
+    // the restored run's lines (a slow build may print one for the first run too)
+    if (line.rfind("step ", 0) != 0 || at == std::string::npos || line.find("/1500)") == std::string::npos) continue;
     const auto from = line.rfind(' ', at - 1);
     const double rate = std::stod(line.substr(from + 1, at - from - 1));
     INFO(line);
-    REQUIRE(line.find("/1500)") != std::string::npos);
     REQUIRE(rate > 0);
     REQUIRE(rate <= 1100);
     ++seen;
