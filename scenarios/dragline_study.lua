@@ -344,9 +344,7 @@ for _, name in ipairs(cases) do
   for _, m in ipairs(METRICS) do vals[m[1]] = {} end
   for seed = first_seed, last_seed do
     -- a run counts once it has finished (its script's checks passed): the folder's `done`
-    local ok = io.open(dir_of(name, seed) .. "/done", "r")
-    if ok then ok:close() end
-    local r = ok and read_report(dir_of(name, seed) .. "/dragline_report.txt")
+    local r = finished(name, seed) and read_report(dir_of(name, seed) .. "/dragline_report.txt")
     if r then
       n = n + 1
       for _, m in ipairs(METRICS) do
