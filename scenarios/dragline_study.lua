@@ -254,6 +254,16 @@ local function read_csv(path)
   f:close()
   return cols
 end
+-- a finished run's series (false when it has not finished or has none), read once for the tables and the plots
+local series_of = {}
+local function finished_series(name, seed)
+  local key = name .. "_s" .. seed
+  if series_of[key] == nil then
+    local d = finished(name, seed) and read_csv(dir_of(name, seed) .. "/dragline.csv")
+    series_of[key] = (d and d.lengths and #d.lengths > 0) and d or false
+  end
+  return series_of[key]
+end
 local function read_report(path)
   local f = io.open(path, "r")
   if not f then return nil end
@@ -293,8 +303,8 @@ local function along_the_drag(g, gc)
     local name = case_name(c)
     runs[name] = {}
     for seed = first_seed, last_seed do
-      local d = finished(name, seed) and read_csv(dir_of(name, seed) .. "/dragline.csv")
-      if d and d.lengths and d.mass and d.work_corrected and #d.lengths > 0 then
+      local d = finished_series(name, seed)
+      if d and d.mass and d.work_corrected then
         local far = 0
         for _, x in ipairs(d.lengths) do far = math.max(far, x) end
         runs[name][#runs[name] + 1] = { d = d, far = far }
@@ -372,8 +382,8 @@ for _, g in ipairs(GROUPS) do
       for _, m in ipairs(METRICS) do row[#row + 1] = pm(s.vals[m[1]], m[3]) end
       out[#out + 1] = "| " .. table.concat(row, " | ") .. " |"
       for seed = first_seed, last_seed do
-        local d = finished(name, seed) and read_csv(dir_of(name, seed) .. "/dragline.csv")
-        if d and d.lengths then series[#series + 1] = { x = d.lengths, y = d, label = string.format("%s s%d", LABEL[g](c), seed) } end
+        local d = finished_series(name, seed)
+        if d then series[#series + 1] = { x = d.lengths, y = d, label = string.format("%s s%d", LABEL[g](c), seed) } end
       end
     end
     out[#out + 1] = along_the_drag(g, gc)
