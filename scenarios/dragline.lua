@@ -21,6 +21,9 @@
 --   stiffness    factor on table 5.1's kn = ks (default 0.1 for tiny and small, 1 for full; §4.2.2's trade)
 --   planar       1 | 0  lock the bucket to planar motion (default: on with the symmetry plane)
 --   window       soil-cell window length in bucket lengths (default 4: 1 behind, 1 bucket, 2 ahead)
+--   back_wall    1 | 0  a steel wall that follows the face the soil cells leave behind the bucket, holding
+--                the bed up the slope as the deleted rock did (default 0: the face is free, as the
+--                thesis's cells left it; docs/dragline.md shows a steep bed sliding without it)
 --   seed, cable_damping, volume (an STL of the bucket volume for the mass measure), pictures (0: none),
 --   cache (folder of the tile and bed checkpoints, default the output folder), tile_checkpoint, bed_checkpoint
 --   (reuse these files: one saved from a different scene is an error naming what differs),
@@ -78,6 +81,8 @@ local pictures = flag("pictures", 1)
 local seed = arg("seed", 7)
 local drag_time = arg("time", P.time)
 local window = arg("window", 4)
+local back_wall = flag("back_wall", 0)
+if back_wall and not cells then bad("back_wall", "the back wall follows the soil cells' back face: it needs --set cells=1") end
 if type(drag_time) ~= "number" or drag_time <= 0 then bad("time", "the drag time must be a number > 0 s") end
 -- --set distance=N: drag N bucket lengths of reeled-in cable instead of a time, so that runs at
 -- different speeds cover the same ground (the speed series)
@@ -274,7 +279,7 @@ if not pour_only and flag("resume", 1) and exists(RESUME) then
   resumed.w = w_or_err
 end
 
-local w, B, body, inside, front_wall, front, floor_contact, cables, z_settled, lip
+local w, B, body, inside, front_wall, front, back_mesh, floor_contact, cables, z_settled, lip
 local double = half and 2 or 1                    -- reported loads and mass are the whole bucket's
 if resumed then
   -- the handles of the restored world, found as they were saved
@@ -283,6 +288,7 @@ if resumed then
   B = { shell = meshes[resumed.shell_mesh] }
   body, inside, cables = w:bodies()[1], w:measures()[1], w:cables()
   front_wall, front = meshes[resumed.front_mesh], resumed.front
+  back_mesh = resumed.back_mesh and meshes[resumed.back_mesh]
   floor_contact = w:body_contacts()[1]
   z_settled, lip = resumed.z_settled, resumed.lip
   print(string.format("dragline: resumed from %s at t = %.4f s (%.3f s of %.3f s dragged, sitting %d)", RESUME, w.time, w.time - resumed.t0,
@@ -302,6 +308,8 @@ else
   local meshes = w:meshes()
   front_wall = meshes[#meshes]                    -- the bed's last mesh is its front wall
   front = front_wall.pos.x
+  -- the back wall (--set back_wall=1) waits behind the bed's back plane until the first cell goes
+  if back_wall then back_mesh = w:mesh{ triangles = quad_x(0), material = "steel", pos = { -0.05, 0, 0 } } end
 
   -- 3. the bucket, seated with its lip DEPTH below the surface, settled with slack cables
   -- the surface where the bucket starts: the height the top grains reach over its footprint
@@ -393,7 +401,21 @@ local function soil_cells()
     back = back + T
     delete_behind(back)
     book.cells_removed = book.cells_removed + 1
+    book.back_due = back_mesh ~= nil              -- the back wall follows once the deletion has taken effect
   end
+end
+local function back_face()
+  -- the back wall goes to the rearmost point of the rock left (the clumps kept have their centres
+  -- past the cut, their members reach behind it), so it touches the face without overlapping it;
+  -- called a step or more after the deletion, when the deleted balls are gone
+  local rear = back
+  for _, b in ipairs(w:balls{ region = { min = { back - L, -1, -1 }, max = { back + L, 1, 1 } } }) do rear = math.min(rear, b.pos.x - b.radius) end
+  back_mesh.pos = { rear - 1e-4, 0, 0 }
+  book.back_due, book.back_moves, book.back_x = false, (book.back_moves or 0) + 1, rear - 1e-4
+end
+local function soil_cells_and_back()
+  if book.back_due then back_face() end
+  soil_cells()
 end
 
 -- 5. logging: against the cg x-coordinate, as thesis figures 7.2-7.9 and 8.1-8.7
@@ -418,7 +440,7 @@ local function record(w)
   local r = { t = w.time, x = body.pos.x, z = body.pos.z, pitch = math.deg(body.pitch), roll = math.deg(body.roll), force1 = f1, force2 = f2,
               drag = f1 + f2, work = work, work_corrected = work - slope_weight * (body.pos.x - x0), lengths = (body.pos.x - x0) / L,
               mass = double * inside.mass,
-              count = double * inside.count, balls = w.ball_count, front = front_wall.force.x, inserted = book.inserted, deleted = book.deleted,
+              count = double * inside.count, balls = w.ball_count, front = front_wall.force.x, back = back_mesh and back_mesh.force.x or 0, inserted = book.inserted, deleted = book.deleted,
               floor = floor_contact and double * floor_contact.force:norm() or 0, floor_vertices = floor_contact and floor_contact.touching or 0 }
   rows[#rows + 1] = r
   log:row(r)
@@ -444,7 +466,7 @@ w:every(20, function(w)
   for _, c in ipairs(cables) do c.speed = f * speed end
 end)
 w:every({ time = 0.005 }, record)
-if cells then w:every({ time = 0.01 }, soil_cells) end
+if cells then w:every({ time = 0.01 }, soil_cells_and_back) end
 local REMOVAL_INTERVAL = 0.1
 if removal then
   w:every({ time = REMOVAL_INTERVAL }, function(w)
@@ -514,7 +536,7 @@ local function save_resume()
   local st = { step = w.step, time = w.time, t0 = t0, t_end = t_end, next_checkpoint = next_checkpoint, rows = rows, book = book, back = back, front = front,
                x0 = x0, z_settled = z_settled, lip = lip, taut_positive = taut_positive, slack_zero = slack_zero, stopped = stopped or false,
                fill_k = fill_k, wall = wall_so_far, timers = timers_so_far, sittings = sittings,
-               shell_mesh = index_of(meshes, B.shell), front_mesh = index_of(meshes, front_wall) }
+               shell_mesh = index_of(meshes, B.shell), front_mesh = index_of(meshes, front_wall), back_mesh = back_mesh and index_of(meshes, back_mesh) }
   -- the state first (as .tmp), the world (replaced whole), then the state's rename: a stop
   -- between any two leaves a state file of the checkpoint's step
   -- (under --sandbox, which has no os.rename, the state is written after the world: a stop
@@ -560,13 +582,13 @@ end
 
 -- the series as CSV too, for the study and speed-up drivers (scenarios/dragline_study.lua)
 local COLS = { "t", "x", "z", "pitch", "roll", "force1", "force2", "drag", "work", "work_corrected", "lengths", "mass", "count", "balls", "front",
-               "inserted", "deleted", "floor", "floor_vertices" }
+               "back", "inserted", "deleted", "floor", "floor_vertices" }
 do
   local f = assert(io.open(scree.out .. "/dragline.csv", "w"))
   f:write(table.concat(COLS, ","), "\n")
   for _, r in ipairs(rows) do
     local v = {}
-    for i, c in ipairs(COLS) do v[i] = string.format("%.10g", r[c]) end
+    for i, c in ipairs(COLS) do v[i] = string.format("%.10g", r[c] or 0) end   -- (a row saved before its column existed: 0)
     f:write(table.concat(v, ","), "\n")
   end
   f:close()
@@ -629,6 +651,13 @@ local report = {
                 book.start, book.inserted, book.cells_added, book.inserted_balls, book.deleted, book.cells_removed, book.removals,
                 book.deleted_balls, present()),
 }
+if back_mesh then
+  local lean = 0
+  for _, r in ipairs(rows) do lean = math.max(lean, -r.back) end
+  report[#report + 1] = book.back_moves and string.format("back wall: followed the soil cells' back face %s, last to x = %.3f m; the rock leaned on it with up to %.1f N (the modelled bed's)",
+                                                          book.back_moves == 1 and "once" or book.back_moves .. " times", book.back_x, lean)
+    or "back wall: no cell was deleted, so it never moved (it waits behind the bed)"
+end
 if book.floor_end then
   report[#report + 1] = string.format("soil cells: the window reached the floor's end (x = %.3f m) at t = %.3f s, the lip %.2f bucket lengths short of it; no cell was laid past it",
                                       BL, book.floor_end.t, (BL - book.floor_end.lip) / L)
@@ -663,6 +692,10 @@ assert(slack_zero, "a slack cable reported a force")
 assert(peak > 0, "the cables never pulled")
 local fallen = #w:clumps{ region = { min = { -10, -10, -10 }, max = { 10, 10, -0.02 } } }
 assert(fallen == 0, string.format("%d clumps fell off the bed's floor (their centres below z = -0.02 m)", fallen))
+if back_mesh and book.back_x then
+  local through = #w:balls{ region = { min = { -10, -10, -10 }, max = { book.back_x, 10, 10 } } }
+  assert(through == 0, string.format("%d balls are behind the back wall (x < %.3f m)", through, book.back_x))
+end
 -- done: the resume files go (a run that failed above keeps them)
 if os.remove then
   for _, f in ipairs({ RESUME, RESUME_STATE, RESUME_STATE .. ".tmp" }) do if exists(f) then os.remove(f) end end

@@ -121,6 +121,31 @@ TEST_CASE("dragline: the symmetric run's doubled loads agree with the whole run'
   CHECK(*std::min_element(h.at("mass").begin(), h.at("mass").end()) >= 0);
 }
 
+TEST_CASE("dragline: the back wall follows the soil cells' back face and holds a steep bed, across a resume", "[dragline]") {
+  const auto out = scree::test::temp_dir("dragline_back_wall");
+  // 25 degrees, viscous: the rock behind the bucket held the bed up the slope; once the first cell
+  // goes (lip one length on: ~0.6 s of drag at 0.5 m/s) the wall takes its place. The first sitting
+  // stops after the wall has moved, the second restores it from the checkpoint and goes on.
+  const std::string sets = "--set inclination=25 --set damping=viscous --set speed=0.5 --set time=1 --set back_wall=1";
+  const CmdResult first = dragline(out.string(), sets + " --set stop_after=0.75");
+  INFO(first.out);
+  REQUIRE(first.code == 75);
+  const CmdResult r = dragline(out.string(), sets);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  // the script asserts that no ball got behind the wall; here: it moved, and the rock leans on it
+  // (on a bed tilted past its floor's friction angle, atan 0.3 = 16.7 deg, the rock needs it)
+  REQUIRE_THAT(r.out, Catch::Contains("dragline: OK") && Catch::Contains("sitting 2"));
+  const auto at = r.out.find("back wall: followed the soil cells' back face ");
+  REQUIRE(at != std::string::npos);
+  const auto lean_at = r.out.find("leaned on it with up to ", at);
+  REQUIRE(lean_at != std::string::npos);
+  CHECK(std::stod(r.out.substr(lean_at + std::string("leaned on it with up to ").size())) > 0.5);
+  const Columns c = read_csv((out / "dragline.csv").string());
+  CHECK(*std::min_element(c.at("back").begin(), c.at("back").end()) < -0.5);  // pushed towards -x, down the slope
+  CHECK(c.at("deleted").back() > 0);
+}
+
 TEST_CASE("dragline: bad input is refused with the value and what it must be", "[dragline]") {
   const auto out = scree::test::temp_dir("dragline_bad");
   SECTION("an inclination the bed cannot hold") {
@@ -137,6 +162,11 @@ TEST_CASE("dragline: bad input is refused with the value and what it must be", "
     const CmdResult r = dragline(out.string(), "--set window=2");
     CHECK(r.code != 0);
     CHECK_THAT(r.out, Catch::Contains("--set window=2") && Catch::Contains("must hold the bucket"));
+  }
+  SECTION("a back wall without the soil cells it follows") {
+    const CmdResult r = dragline(out.string(), "--set back_wall=1 --set cells=0");
+    CHECK(r.code != 0);
+    CHECK_THAT(r.out, Catch::Contains("--set back_wall=1") && Catch::Contains("needs --set cells=1"));
   }
   SECTION("an unknown damping scheme") {
     const CmdResult r = dragline(out.string(), "--set damping=global");
