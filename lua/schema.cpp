@@ -422,6 +422,8 @@ const std::vector<CallSpec>& calls() {
        {
            {"ratio", T::number, true, 0, 1, true, false, "target ratio"},
            {"max_steps", T::integer, false, 1, 1e15, false, false, "give up after this many steps (default 1e7); a warning says so"},
+           {"warn", T::boolean, false, 0, 0, false, false,
+            "false: no warning when max_steps ends it (a script that settles in pieces warns once itself; default true)"},
        }},
       {"every",
        "w:every(N, fn) or w:every({ steps = N } | { time = T }, fn) -> nil",

@@ -221,11 +221,15 @@ int w_solve(lua_State* L) {
   check_opts(L, 2, spec_of("solve"));
   const double ratio = opt_num(L, 2, "ratio", 1e-5);
   const auto max_steps = static_cast<std::int64_t>(opt_num(L, 2, "max_steps", 1e7));
+  lua_getfield(L, 2, "warn");
+  const bool warn = lua_isnil(L, -1) || lua_toboolean(L, -1);
+  lua_pop(L, 1);
   write_tables_meta(*lw->w, lw->ctx);  // the pair table may have changed since the last run
   const Running running(lw, L);
   const std::int64_t n = lw->w->solve(ratio, max_steps);
   const double r = lw->w->unbalanced_ratio();
-  if (r >= ratio) log_line(LogLevel::warn, strf("solve: ratio %.3g not reached after %lld steps (now %.3g)", ratio, static_cast<long long>(n), r));
+  if (warn && r >= ratio)
+    log_line(LogLevel::warn, strf("solve: ratio %.3g not reached after %lld steps (now %.3g)", ratio, static_cast<long long>(n), r));
   lua_pushinteger(L, n);
   return 1;
 }

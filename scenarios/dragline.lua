@@ -35,17 +35,20 @@
 --   (N/m per vertex, default 1e6), floor_friction (default 0.3, dry steel on steel),
 --   settle (the most simulated time each tile or bed settle may take, s; default per size; a cached
 --   tile or bed is reused whatever budget made it)
---   checkpoint_every  simulated seconds of drag between resume checkpoints in the output folder
---                (default 0.25; 0: none); a drag that stops before its end (killed, a time limit)
---                goes on from the last one when the same command runs again, bit for bit
+--   checkpoint_every  simulated seconds between resume checkpoints in the output folder, of the
+--                drag and of the pour's settles (default 0.25; 0: none); a drag or a pour that stops
+--                before its end (killed, a time limit) goes on from the last one when the same
+--                command runs again, bit for bit
 --   stop_after   end this sitting after this many seconds of drag, with a resume checkpoint
---                (exit status 75: not finished); resume (default 1; 0: start afresh)
+--                (exit status 75: not finished); stop_pour_after: the same for the pour's simulated
+--                seconds (the tile's and the bed's); resume (default 1; 0: start afresh)
 --
 -- Frames: the bed frame has x along the bed in the drag direction (up the slope), y across, z
 -- normal to the bed's floor; gravity is turned by the inclination about y, so the bed, bucket
 -- and pictures stay axis-aligned. The bucket frame is scenarios/lib/bucket.lua's.
 local bucket = require("bucket")
 local rocks = require("rock")
+local sitting = require("sitting")              -- scenarios/lib/sitting.lua: resume checkpoints
 
 local args = require("args")                    -- scenarios/lib/args.lua: the --set knobs
 local arg, bad, pick, flag = args.get, args.bad, args.choice, args.flag
@@ -171,22 +174,88 @@ if cache:sub(1, 1) ~= "/" then cache = (os.getenv("PWD") or ".") .. "/" .. cache
 os.execute(string.format("mkdir -p %q", cache))
 local tile_file = "tile_" .. tag .. ".h5"
 local tile_path = cache .. "/" .. tile_file
-local function make_tile()
-  local w = scree.world{ gravity = { 0, 0, -9.81 }, dt = "auto", safety = 0.8, seed = seed }
-  local _, steel, mirror = materials(w)
-  side_walls(w, steel, mirror, 0)
-  w:plane{ point = { 0, 0, 0 }, normal = { 0, 0, 1 }, material = steel }
-  w:mesh{ triangles = quad_x(T), material = steel }
-  local n, steps = rocks.pour(w, S, { lo = { 0, y0, 0 }, hi = { T, y1, 0 } }, H, { coarse = P.coarse, solve = P.solve, settle = P.settle,
-                                                                                   shapes = w:rock_shapes{ mass = massconv } })
-  local cut = 0
-  for _, c in ipairs(w:clumps()) do if c.pos.z > H then w:delete(c); cut = cut + 1 end end
-  w:run{ steps = 200 }
-  w:solve{ ratio = P.solve, max_steps = math.ceil(0.25 * P.settle / w.dt) }
-  print(string.format("tile: %d clumps (%d balls) poured, %d settling steps, %d cut above z = %.3f m", n, w.ball_count, steps, cut, H))
-  w:checkpoint(tile_path, scene)
+
+-- a pour (the tile's rounds, the bed's settle) that stops midway goes on from its last resume
+-- checkpoint in the output folder (pour_resume.h5 and .lua) when the same command runs again, bit
+-- for bit: the settles run in pieces of checkpoint_every simulated seconds; --set
+-- stop_pour_after=S ends this sitting after S simulated seconds of pouring (exit status 75)
+local OUT = scree.out:sub(1, 1) == "/" and scree.out or (os.getenv("PWD") or ".") .. "/" .. scree.out
+local knobs = {}
+for k, v in pairs(args.all()) do
+  if k ~= "resume" and k ~= "stop_after" and k ~= "checkpoint_every" and k ~= "stop_pour_after" then knobs[#knobs + 1] = k .. "=" .. tostring(v) end
 end
-local function exists(path) local f = io.open(path, "rb"); if f then f:close() end; return f ~= nil end
+table.sort(knobs)
+knobs = table.concat(knobs, " ")
+local RESUMING = flag("resume", 1)
+local CHECKPOINT_EVERY = arg("checkpoint_every", 0.25)
+if type(CHECKPOINT_EVERY) ~= "number" or CHECKPOINT_EVERY < 0 then bad("checkpoint_every", "expected simulated seconds >= 0 (0: no resume checkpoints)") end
+local STOP_POUR_AFTER = arg("stop_pour_after", nil)
+if STOP_POUR_AFTER ~= nil and (type(STOP_POUR_AFTER) ~= "number" or STOP_POUR_AFTER <= 0) then
+  bad("stop_pour_after", "expected simulated seconds of pouring > 0")
+end
+local poured_here = 0                           -- simulated seconds poured in this sitting
+-- the resume pair of one pour (what = "tile" or "bed"), tagged with its scene and the knobs
+local function pour_sitting(what, tags)
+  local t = {}
+  for k, v in pairs(tags) do t[k] = v end
+  t.knobs, t.pour = knobs, what
+  return sitting.new(OUT .. "/pour_resume", t)
+end
+-- the state saved by pour `what`, on its restored world; nil when there is none of that pour
+local function pour_resumed(r, what)
+  if not RESUMING or not r:exists() then return nil end
+  local f = io.open(r.state, "r") or io.open(r.state .. ".tmp", "r")
+  local head = f and f:read("a") or ""
+  if f then f:close() end
+  if not head:find('%["pour"%]="' .. what .. '"') then return nil end   -- another pour's pair: this one starts afresh
+  local w, st = r:load()
+  print(string.format("%s: resumed the pour from %s at t = %.4f s (sitting %d)", what, r.world, w.time, st.sittings + 1))
+  st.sittings = st.sittings + 1
+  return w, st
+end
+-- the pieces a pour settles in: save a resume checkpoint between them, stop when this sitting has poured enough
+local function pour_pieces(r, w, st, inner)
+  local mark = w.time
+  return { every = CHECKPOINT_EVERY, state = inner,
+           save = function(s)
+             if CHECKPOINT_EVERY == 0 and not STOP_POUR_AFTER then return end
+             st.inner = s
+             r:save(w, st)
+             poured_here, mark = poured_here + (w.time - mark), w.time
+             if STOP_POUR_AFTER and poured_here >= STOP_POUR_AFTER - 1e-9 then
+               print(string.format("%s: stopped after %.3g s of pouring in this sitting (t = %.4f s); run the same command again to resume",
+                                   st.pour, poured_here, w.time))
+               os.exit(75)
+             end
+           end }
+end
+local function make_tile()
+  local r = pour_sitting("tile", scene)
+  local w, st = pour_resumed(r, "tile")
+  if not w then
+    w = scree.world{ gravity = { 0, 0, -9.81 }, dt = "auto", safety = 0.8, seed = seed }
+    local _, steel, mirror = materials(w)
+    side_walls(w, steel, mirror, 0)
+    w:plane{ point = { 0, 0, 0 }, normal = { 0, 0, 1 }, material = steel }
+    w:mesh{ triangles = quad_x(T), material = steel }
+    st = { pour = "tile", part = "rounds", sittings = 1 }
+  end
+  if st.part == "rounds" then
+    local shapes = not st.inner and w:rock_shapes{ mass = massconv } or nil
+    st.n, st.steps = rocks.pour(w, S, { lo = { 0, y0, 0 }, hi = { T, y1, 0 } }, H, { coarse = P.coarse, solve = P.solve, settle = P.settle,
+                                                                                       shapes = shapes, pieces = pour_pieces(r, w, st, st.inner) })
+    st.cut = 0
+    for _, c in ipairs(w:clumps()) do if c.pos.z > H then w:delete(c); st.cut = st.cut + 1 end end
+    w:run{ steps = 200 }
+    st.part, st.inner = "cut", nil
+  end
+  local pieces = pour_pieces(r, w, st, st.inner)
+  rocks.settle(w, P.solve, math.ceil(0.25 * P.settle / w.dt), st.inner or {}, pieces)
+  print(string.format("tile: %d clumps (%d balls) poured, %d settling steps, %d cut above z = %.3f m", st.n, w.ball_count, st.steps, st.cut, H))
+  w:checkpoint(tile_path, scene)
+  r:remove()
+end
+local exists = sitting.exists
 -- --set tile_checkpoint=FILE / bed_checkpoint=FILE reuse given files; one saved from a different scene is an error naming what differs
 tile_path = arg("tile_checkpoint", tile_path)
 if not exists(tile_path) then make_tile() end
@@ -220,28 +289,34 @@ local function lay_tile(w, x)
   return m, n
 end
 local function make_bed()
-  local w = scree.world{ gravity = gravity, dt = "auto", safety = 0.8, seed = seed }
-  local _, steel, mirror = materials(w)
-  w:rock_shapes{ mass = massconv }
-  side_walls(w, steel, mirror, 0)
-  if bedshape == "rect" then w:plane{ point = { 0, 0, 0 }, normal = { 0, 0, 1 }, material = steel }
-  else
-    local tris, n = {}, 48
-    for i = 0, n - 1 do
-      local xa, xb = BL * i / n, BL * (i + 1) / n
-      local za, zb = floor_z(xa), floor_z(xb)
-      tris[#tris + 1] = { { xa, y0, za }, { xb, y0, zb }, { xb, y1, zb } }
-      tris[#tris + 1] = { { xa, y0, za }, { xb, y1, zb }, { xa, y1, za } }
+  local r = pour_sitting("bed", bed_scene)
+  local w, st = pour_resumed(r, "bed")
+  if not w then
+    w = scree.world{ gravity = gravity, dt = "auto", safety = 0.8, seed = seed }
+    local _, steel, mirror = materials(w)
+    w:rock_shapes{ mass = massconv }
+    side_walls(w, steel, mirror, 0)
+    if bedshape == "rect" then w:plane{ point = { 0, 0, 0 }, normal = { 0, 0, 1 }, material = steel }
+    else
+      local tris, n = {}, 48
+      for i = 0, n - 1 do
+        local xa, xb = BL * i / n, BL * (i + 1) / n
+        local za, zb = floor_z(xa), floor_z(xb)
+        tris[#tris + 1] = { { xa, y0, za }, { xb, y0, zb }, { xb, y1, zb } }
+        tris[#tris + 1] = { { xa, y0, za }, { xb, y1, zb }, { xa, y1, za } }
+      end
+      w:mesh{ triangles = tris, material = steel }
     end
-    w:mesh{ triangles = tris, material = steel }
+    for k = 0, tiles - 1 do lay_tile(w, k * T) end
+    set_damping(w, true)
+    w:mesh{ triangles = quad_x(0), material = steel, pos = { tiles * T, 0, 0 } }   -- the front wall (moves with the soil cells)
+    w:run{ steps = 1 }
+    st = { pour = "bed", sittings = 1 }
   end
-  for k = 0, tiles - 1 do lay_tile(w, k * T) end
-  set_damping(w, true)
-  w:mesh{ triangles = quad_x(0), material = steel, pos = { tiles * T, 0, 0 } }   -- the front wall (moves with the soil cells)
-  w:run{ steps = 1 }
-  local steps = w:solve{ ratio = P.solve, max_steps = math.ceil(P.settle / w.dt) }
+  local steps = rocks.settle(w, P.solve, math.ceil(P.settle / w.dt), st.inner or {}, pour_pieces(r, w, st, st.inner))
   print(string.format("bed: %d tiles, %d clumps (%d balls), %d settling steps at %.3g degrees", tiles, #w:clumps(), w.ball_count, steps, inclination))
   w:checkpoint(bed_path, bed_scene)
+  r:remove()
   return w
 end
 -- --set pour_only=1: stop once the tile and the bed are saved (a study pours its beds first)
@@ -251,32 +326,14 @@ local pour_only = flag("pour_only", 0)
 -- checkpoints in the output folder: the world (dragline_resume.h5) and what this script keeps
 -- (dragline_resume.lua: the rows logged so far, the bookkeeping, the clocks); --set resume=0
 -- starts afresh. Both are removed when the run ends.
--- (absolute, as the cache is: w:checkpoint puts a relative name into the output folder)
-local OUT = scree.out:sub(1, 1) == "/" and scree.out or (os.getenv("PWD") or ".") .. "/" .. scree.out
-local RESUME, RESUME_STATE = OUT .. "/dragline_resume.h5", OUT .. "/dragline_resume.lua"
-local knobs = {}
-for k, v in pairs(args.all()) do
-  if k ~= "resume" and k ~= "stop_after" and k ~= "checkpoint_every" then knobs[#knobs + 1] = k .. "=" .. tostring(v) end
-end
-table.sort(knobs)
 local drag_scene = {}
 for k, v in pairs(bed_scene) do drag_scene[k] = v end
-drag_scene.knobs, drag_scene.drag = table.concat(knobs, " "), 1
+drag_scene.knobs, drag_scene.drag = knobs, 1
+local drag_sitting = sitting.new(OUT .. "/dragline_resume", drag_scene)
 local resumed                                   -- the saved state when resuming
-if not pour_only and flag("resume", 1) and exists(RESUME) then
-  local ok, w_or_err = pcall(scree.restore, RESUME, drag_scene)
-  if not ok then
-    error(string.format("%s\n(resuming needs the same --set values as the run that saved it; --set resume=0 starts afresh)", w_or_err))
-  end
-  -- the state file of the same step (the newer one when the run stopped between the two writes)
-  for _, f in ipairs({ RESUME_STATE .. ".tmp", RESUME_STATE }) do
-    if exists(f) then
-      local st = dofile(f)
-      if st.step == w_or_err.step then resumed = st; break end
-    end
-  end
-  if not resumed then error(string.format("%s: no state file of step %d beside it (--set resume=0 starts afresh)", RESUME, w_or_err.step)) end
-  resumed.w = w_or_err
+if not pour_only and RESUMING then
+  local rw, st = drag_sitting:load()
+  if rw then resumed = st; resumed.w = rw end
 end
 
 local w, B, body, inside, front_wall, front, back_mesh, floor_contact, cables, z_settled, lip
@@ -291,7 +348,7 @@ if resumed then
   back_mesh = resumed.back_mesh and meshes[resumed.back_mesh]
   floor_contact = w:body_contacts()[1]
   z_settled, lip = resumed.z_settled, resumed.lip
-  print(string.format("dragline: resumed from %s at t = %.4f s (%.3f s of %.3f s dragged, sitting %d)", RESUME, w.time, w.time - resumed.t0,
+  print(string.format("dragline: resumed from %s at t = %.4f s (%.3f s of %.3f s dragged, sitting %d)", drag_sitting.world, w.time, w.time - resumed.t0,
                       drag_time, resumed.sittings + 1))
 else
   if exists(bed_path) then
@@ -504,31 +561,10 @@ end
 -- resume checkpoints every CHECKPOINT_EVERY s of drag (0: none), between the 0.05 s pieces the
 -- drag runs in (a resumed run runs the same pieces, so it continues bit for bit); --set
 -- stop_after=S ends this sitting after S s of drag with a checkpoint (exit status 75: not done)
-local CHECKPOINT_EVERY = arg("checkpoint_every", 0.25)
-if type(CHECKPOINT_EVERY) ~= "number" or CHECKPOINT_EVERY < 0 then bad("checkpoint_every", "expected simulated seconds of drag >= 0 (0: no resume checkpoints)") end
 local STOP_AFTER = arg("stop_after", nil)
 if STOP_AFTER ~= nil and (type(STOP_AFTER) ~= "number" or STOP_AFTER <= 0) then bad("stop_after", "expected simulated seconds of drag > 0") end
 local sittings = resumed and resumed.sittings + 1 or 1
 local next_checkpoint = resumed and resumed.next_checkpoint or t0 + CHECKPOINT_EVERY
-local function save(v)                          -- a Lua value as Lua source that loads back exactly
-  local t = type(v)
-  if t == "number" then
-    if math.type(v) == "integer" then return string.format("%d", v) end
-    if v ~= v then return "(0/0)" elseif v == math.huge then return "(1/0)" elseif v == -math.huge then return "(-1/0)" end
-    local x = string.format("%.17g", v)
-    return x:find("[%.eEn]") and x or x .. ".0"
-  elseif t == "boolean" then return tostring(v)
-  elseif t == "string" then return string.format("%q", v)
-  elseif t == "table" then
-    local parts, keys = {}, {}
-    for i = 1, #v do parts[i] = save(v[i]) end
-    for k in pairs(v) do if math.type(k) ~= "integer" or k < 1 or k > #v then keys[#keys + 1] = k end end
-    table.sort(keys)
-    for _, k in ipairs(keys) do parts[#parts + 1] = "[" .. save(k) .. "]=" .. save(v[k]) end
-    return "{" .. table.concat(parts, ",\n") .. "}"
-  end
-  error("dragline: cannot save a " .. t)
-end
 local function index_of(list, h) for k, x in ipairs(list) do if x.id == h.id then return k end end end
 local function save_resume()
   local wall_so_far, timers_so_far = spent()
@@ -537,19 +573,7 @@ local function save_resume()
                x0 = x0, z_settled = z_settled, lip = lip, taut_positive = taut_positive, slack_zero = slack_zero, stopped = stopped or false,
                fill_k = fill_k, wall = wall_so_far, timers = timers_so_far, sittings = sittings,
                shell_mesh = index_of(meshes, B.shell), front_mesh = index_of(meshes, front_wall), back_mesh = back_mesh and index_of(meshes, back_mesh) }
-  -- the state first (as .tmp), the world (replaced whole), then the state's rename: a stop
-  -- between any two leaves a state file of the checkpoint's step
-  -- (under --sandbox, which has no os.rename, the state is written after the world: a stop
-  -- between the two leaves a pair that a resume refuses)
-  local tmp = os.rename and RESUME_STATE .. ".tmp" or nil
-  local function write_state(path)
-    local f = assert(io.open(path, "w"))
-    f:write("-- dragline.lua's state at step ", w.step, " (resumed by running the same command again)\nreturn ", save(st), "\n")
-    f:close()
-  end
-  if tmp then write_state(tmp) end
-  w:checkpoint(RESUME, drag_scene)
-  if tmp then assert(os.rename(tmp, RESUME_STATE)) else write_state(RESUME_STATE) end
+  drag_sitting:save(w, st)
 end
 local sitting_t = w.time
 while w.time < t_end - 1e-9 and not stopped do
@@ -697,7 +721,5 @@ if back_mesh and book.back_x then
   assert(through == 0, string.format("%d balls are behind the back wall (x < %.3f m)", through, book.back_x))
 end
 -- done: the resume files go (a run that failed above keeps them)
-if os.remove then
-  for _, f in ipairs({ RESUME, RESUME_STATE, RESUME_STATE .. ".tmp" }) do if exists(f) then os.remove(f) end end
-end
+drag_sitting:remove()
 print("dragline: OK")

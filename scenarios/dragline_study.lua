@@ -150,9 +150,18 @@ end
 -- runner=status: what has finished, what stopped midway (and how far it got), what has not started
 if runner == "status" then
   local function exists(p) local f = io.open(p, "r"); if f then f:close() end; return f ~= nil end
-  local done_beds = 0
-  for _, d in ipairs(bed_dirs) do if exists(d .. "/done") then done_beds = done_beds + 1 end end
-  print(string.format("study: beds %d of %d poured", done_beds, #bed_dirs))
+  local done_beds, pouring = 0, {}
+  for _, d in ipairs(bed_dirs) do
+    if exists(d .. "/done") then done_beds = done_beds + 1
+    elseif exists(d .. "/pour_resume.lua") then
+      -- a pour stopped midway: it goes on from its checkpoint when its line runs again
+      local ok, st = pcall(dofile, d .. "/pour_resume.lua")
+      pouring[#pouring + 1] = string.format("  pouring  %s: stopped in the %s, %d sitting(s) so far", d:match("[^/]+$"),
+                                            ok and st.pour or "pour", ok and st.sittings or 0)
+    end
+  end
+  print(string.format("study: beds %d of %d poured%s", done_beds, #bed_dirs, #pouring > 0 and string.format(", %d stopped midway (they resume)", #pouring) or ""))
+  for _, l in ipairs(pouring) do print(l) end
   local counts = { done = 0, stopped = 0, waiting = 0 }
   for _, d in ipairs(case_dirs) do
     local name = d:match("[^/]+$")

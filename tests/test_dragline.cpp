@@ -245,6 +245,71 @@ TEST_CASE("dragline: a drag stopped and resumed twice equals the drag run throug
   CHECK_FALSE(fs::exists(pieces / "dragline_resume.lua"));
 }
 
+TEST_CASE("dragline: a pour stopped in the tile and in the bed resumes and makes the same bed, bit for bit", "[dragline]") {
+  // its own caches: a tile and a bed poured straight, and the same poured in sittings
+  const auto straight = scree::test::temp_dir("dragline_pour_straight");
+  const auto pieces = scree::test::temp_dir("dragline_pour_pieces");
+  const auto pour = [](const fs::path& out, const std::string& sets) {
+    return scree::test::run_cmd(std::string(SCREE_BINARY) + " run " + SCREE_SOURCE_DIR + "/scenarios/dragline.lua --quiet --threads 2 --out " +
+                                out.string() + " --set size=tiny --set pictures=0 --set pour_only=1 --set cache=" + out.string() + " " + sets);
+  };
+  const CmdResult a = pour(straight, "");
+  INFO(a.out);
+  REQUIRE(a.code == 0);
+  // sittings of 0.15 s of pouring with checkpoints every 0.02 s: the first stops in the tile's
+  // first settle (its first checkpoint follows the cloud's fall)
+  const std::string sets = "--set checkpoint_every=0.02 --set stop_pour_after=0.15";
+  const CmdResult first = pour(pieces, sets);
+  INFO(first.out);
+  REQUIRE(first.code == 75);
+  CHECK_THAT(first.out, Catch::Contains("tile: stopped after"));
+  REQUIRE(fs::exists(pieces / "pour_resume.h5"));
+  REQUIRE(fs::exists(pieces / "pour_resume.lua"));
+  // a resume with other knobs is refused, naming what differs, and keeps the files
+  const CmdResult other = pour(pieces, sets + " --set speed=0.15");
+  INFO(other.out);
+  CHECK(other.code != 0);
+  CHECK_THAT(other.out, Catch::Contains("speed=0.15") && Catch::Contains("--set resume=0 starts afresh"));
+  REQUIRE(fs::exists(pieces / "pour_resume.h5"));
+  std::string all;
+  int sittings = 1, code = 75;
+  while (code == 75 && sittings < 12) {
+    const CmdResult r = pour(pieces, sets);
+    INFO(r.out);
+    REQUIRE((r.code == 0 || r.code == 75));
+    CHECK_THAT(r.out, Catch::Contains("resumed the pour from"));
+    all += r.out;
+    code = r.code;
+    ++sittings;
+  }
+  REQUIRE(code == 0);
+  INFO(all);
+  CHECK(sittings >= 4);
+  CHECK_THAT(all, Catch::Contains("tile: resumed the pour") && Catch::Contains("bed: resumed the pour") && Catch::Contains("bed ready"));
+  CHECK_FALSE(fs::exists(pieces / "pour_resume.h5"));
+  CHECK_FALSE(fs::exists(pieces / "pour_resume.lua"));
+  // the two tiles and the two beds hold the same clumps to the last bit, at the same step
+  {
+    std::ofstream f(pieces / "compare.lua");
+    f << "for _, name in ipairs({ 'tile', 'bed' }) do\n"
+         "  local function file(dir) local p = io.popen('ls ' .. dir .. '/' .. name .. '_*.h5'); local s = p:read('l'); p:close(); return s end\n"
+         "  local a, b = scree.restore(file(os.getenv('A'))), scree.restore(file(os.getenv('B')))\n"
+         "  local ca, cb = a:clumps(), b:clumps()\n"
+         "  assert(a.step == b.step and #ca == #cb, name .. ': steps ' .. a.step .. ' and ' .. b.step .. ', clumps ' .. #ca .. ' and ' .. #cb)\n"
+         "  for i = 1, #ca do\n"
+         "    local p, q, u, v = ca[i].pos, cb[i].pos, ca[i].vel, cb[i].vel\n"
+         "    assert(p.x == q.x and p.y == q.y and p.z == q.z and u.x == v.x and u.y == v.y and u.z == v.z, name .. ': clump ' .. i .. ' differs')\n"
+         "  end\n"
+         "  print(name .. ': the same ' .. #ca .. ' clumps at step ' .. a.step)\n"
+         "end\n";
+  }
+  const CmdResult cmp = scree::test::run_cmd("A=" + straight.string() + " B=" + pieces.string() + " " + SCREE_BINARY + " run " +
+                                             (pieces / "compare.lua").string() + " --quiet --out " + (pieces / "cmp").string());
+  INFO(cmp.out);
+  CHECK(cmp.code == 0);
+  CHECK_THAT(cmp.out, Catch::Contains("tile: the same") && Catch::Contains("bed: the same"));
+}
+
 TEST_CASE("dragline: local damping 0.05 and 0.15 share one bed (the same rock, settled alike)", "[dragline]") {
   const auto out = scree::test::temp_dir("dragline_shared_bed");
   const CmdResult a = dragline(out.string(), "--set damping=local15 --set pour_only=1");

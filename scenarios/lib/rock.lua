@@ -6,7 +6,8 @@
 --   local S = rock.scheme("local15", stiffness)        -- a copy of table 5.1's row
 --   local mat = rock.materials(w, S)                  -- rock, steel, mirror
 --   rock.set_damping(w, S, true)                      -- settling damping; false: the scheme's own
---   rock.pour(w, { lo = {...}, hi = {...} }, height, { coarse =, solve =, settle = })
+--   rock.pour(w, { lo = {...}, hi = {...} }, height, { coarse =, solve =, settle = [, pieces =] })
+--   rock.settle(w, ratio, max_steps [, st, pieces])    -- w:solve, in resumable pieces
 local M = {}
 
 -- thesis table 5.1: the calibrated rock for each damping scheme
@@ -77,41 +78,81 @@ function M.set_damping(w, S, settling)
   end
 end
 
+-- Settles (w:solve) until the mean unbalanced-force ratio falls below `ratio` or max_steps have
+-- gone, and warns once when it is the budget. Returns the steps taken. With `pieces` ({ every =
+-- simulated seconds, save = function(st) }) it solves in pieces of that many seconds' steps
+-- (rounded up to a multiple of 10, so the ratio is tested at the same steps as by one call and
+-- the settle is the same bit for bit) and calls pieces.save(st) between them; st.settled counts
+-- the steps so far (a state saved there continues the settle).
+function M.settle(w, ratio, max_steps, st, pieces)
+  st = st or {}
+  st.settled = st.settled or 0
+  local piece = pieces and pieces.every > 0 and 10 * math.ceil(pieces.every / w.dt / 10)
+  while true do
+    local want = max_steps - st.settled
+    if piece then want = math.min(want, piece) end
+    local s = w:solve{ ratio = ratio, max_steps = want, warn = false }
+    st.settled = st.settled + s
+    if s < want or w:unbalanced() < ratio or st.settled >= max_steps then break end
+    pieces.save(st)
+  end
+  local taken = st.settled
+  st.settled = nil
+  if w:unbalanced() >= ratio then
+    io.stderr:write(string.format("warning: solve: ratio %.3g not reached after %d steps (now %.3g)\n", ratio, taken, w:unbalanced()))
+  end
+  return taken
+end
+
 -- Pours rock into the box lo..hi (walls already in place) in rounds until the settled rock stands
 -- above `height`: each round a loose cloud above the surface, its fall and a settle. Returns the
 -- clumps poured and the settling steps taken. opts: coarse, solve (unbalanced ratio), settle
 -- (the most simulated seconds each settle may take), shapes (the templates of w:rock_shapes when
--- the world has them already; otherwise pour defines them).
+-- the world has them already; otherwise pour defines them), pieces (M.settle's: the settles in
+-- pieces, pieces.save(st) after each round's fall and between the pieces; pieces.state: a state
+-- saved so, on the world saved with it, to go on from).
 function M.pour(w, S, box, height, opts)
-  local t = opts.shapes or w:rock_shapes()
-  -- count from the mean union volume of the mix and the mean cube of the drawn diameter
-  local d3, pts = 0, M.psd(opts.coarse)
-  for i = 2, #pts do
-    local a, b, f = pts[i - 1][1], pts[i][1], pts[i][2] - pts[i - 1][2]
-    d3 = d3 + f * (b ^ 4 - a ^ 4) / (4 * (b - a))
-  end
-  local v = 0
-  for _, s in ipairs(M.SHAPES) do v = v + s[2] * t[s[1]].volume end
+  local pieces = opts.pieces
   local lo, hi = box.lo, box.hi
+  local st = pieces and pieces.state
+  if not st then
+    local t = opts.shapes or w:rock_shapes()
+    -- count from the mean union volume of the mix and the mean cube of the drawn diameter
+    local d3, pts = 0, M.psd(opts.coarse)
+    for i = 2, #pts do
+      local a, b, f = pts[i - 1][1], pts[i][1], pts[i][2] - pts[i - 1][2]
+      d3 = d3 + f * (b ^ 4 - a ^ 4) / (4 * (b - a))
+    end
+    local v = 0
+    for _, s in ipairs(M.SHAPES) do v = v + s[2] * t[s[1]].volume end
+    st = { round = 1, n = 0, steps = 0, surface = lo[3], v = v, d3 = d3, falling_done = false }
+  end
+  local pts = M.psd(opts.coarse)
   local area = (hi[1] - lo[1]) * (hi[2] - lo[2])
   local dmax = M.dmax(opts.coarse)
-  local surface, n, steps = lo[3], 0, 0
-  for _ = 1, 6 do
-    local k = math.ceil(1.1 * (height + dmax - (surface - lo[3])) * area * 0.33 / (v * d3))   -- these shapes fill about a third
-    local cloud = math.max(k * (math.pi / 6) * d3 / (0.35 * area), 4 * dmax)   -- a loose cloud, at least four rocks deep
-    w:generate{ region = { min = { lo[1], lo[2], surface + 0.002 }, max = { hi[1], hi[2], surface + 0.002 + cloud } }, material = "rock",
-                psd = pts, shapes = M.SHAPES, count = k }
-    n = n + k
-    M.set_damping(w, S, true)
-    w:run{ time = math.sqrt(2 * cloud / 9.81) }
-    steps = steps + w:solve{ ratio = opts.solve, max_steps = math.ceil(opts.settle / w.dt) }
+  local v, d3 = st.v, st.d3
+  while st.round <= 6 do
+    if not st.falling_done then
+      local k = math.ceil(1.1 * (height + dmax - (st.surface - lo[3])) * area * 0.33 / (v * d3))   -- these shapes fill about a third
+      local cloud = math.max(k * (math.pi / 6) * d3 / (0.35 * area), 4 * dmax)   -- a loose cloud, at least four rocks deep
+      w:generate{ region = { min = { lo[1], lo[2], st.surface + 0.002 }, max = { hi[1], hi[2], st.surface + 0.002 + cloud } }, material = "rock",
+                  psd = pts, shapes = M.SHAPES, count = k }
+      st.n = st.n + k
+      M.set_damping(w, S, true)
+      w:run{ time = math.sqrt(2 * cloud / 9.81) }
+      st.falling_done = true
+      if pieces then pieces.save(st) end
+    end
+    st.steps = st.steps + M.settle(w, opts.solve, math.ceil(opts.settle / w.dt), st, pieces)
     local zs = {}
     for _, c in ipairs(w:clumps()) do zs[#zs + 1] = c.pos.z end
     table.sort(zs)
-    surface = zs[math.max(1, math.floor(0.95 * #zs))]
-    if surface - lo[3] > height + 0.25 * dmax then break end
+    st.surface = zs[math.max(1, math.floor(0.95 * #zs))]
+    st.round, st.falling_done = st.round + 1, false
+    if st.surface - lo[3] > height + 0.25 * dmax then break end
+    if pieces and st.round <= 6 then pieces.save(st) end
   end
-  return n, steps
+  return st.n, st.steps
 end
 
 return M
