@@ -176,9 +176,10 @@ local tile_file = "tile_" .. tag .. ".h5"
 local tile_path = cache .. "/" .. tile_file
 
 -- a pour (the tile's rounds, the bed's settle) that stops midway goes on from its last resume
--- checkpoint in the output folder (pour_resume.h5 and .lua) when the same command runs again, bit
--- for bit: the settles run in pieces of checkpoint_every simulated seconds; --set
--- stop_pour_after=S ends this sitting after S simulated seconds of pouring (exit status 75)
+-- checkpoint in the output folder (tile_resume.h5 and .lua, bed_resume.h5 and .lua) when the same
+-- command runs again, bit for bit: the settles run in pieces of checkpoint_every simulated seconds,
+-- with a checkpoint after each round's fall and between the pieces; --set stop_pour_after=S ends
+-- this sitting at the first checkpoint after S simulated seconds of pouring (exit status 75)
 local OUT = scree.out:sub(1, 1) == "/" and scree.out or (os.getenv("PWD") or ".") .. "/" .. scree.out
 local knobs = {}
 for k, v in pairs(args.all()) do
@@ -193,45 +194,51 @@ local STOP_POUR_AFTER = arg("stop_pour_after", nil)
 if STOP_POUR_AFTER ~= nil and (type(STOP_POUR_AFTER) ~= "number" or STOP_POUR_AFTER <= 0) then
   bad("stop_pour_after", "expected simulated seconds of pouring > 0")
 end
-local poured_here = 0                           -- simulated seconds poured in this sitting
--- the resume pair of one pour (what = "tile" or "bed"), tagged with its scene and the knobs
+if STOP_POUR_AFTER and CHECKPOINT_EVERY == 0 then bad("stop_pour_after", "needs resume checkpoints to stop at (checkpoint_every > 0)") end
+local poured_before = 0                         -- simulated seconds of the pours finished in this sitting
+-- each pour's resume pair (what = "tile" or "bed"), tagged with its scene and the knobs
 local function pour_sitting(what, tags)
   local t = {}
   for k, v in pairs(tags) do t[k] = v end
   t.knobs, t.pour = knobs, what
-  return sitting.new(OUT .. "/pour_resume", t)
+  return sitting.new(OUT .. "/" .. what .. "_resume", t)
 end
--- the state saved by pour `what`, on its restored world; nil when there is none of that pour
-local function pour_resumed(r, what)
-  if not RESUMING or not r:exists() then return nil end
-  local f = io.open(r.state, "r") or io.open(r.state .. ".tmp", "r")
-  local head = f and f:read("a") or ""
-  if f then f:close() end
-  if not head:find('%["pour"%]="' .. what .. '"') then return nil end   -- another pour's pair: this one starts afresh
+-- where a saved pour stands, for the log
+local function where(st)
+  if st.pour == "bed" then return "settling" end
+  if st.part == "cut" then return "settling after the cut" end
+  local p = st.inner
+  if not p.falling_done then return string.format("before round %d", p.round) end
+  return string.format("round %d, %s", p.round, p.settled and "settling" or "fallen")
+end
+-- the state saved by a pour, on its restored world; nil when there is none
+local function pour_resumed(r)
+  if not RESUMING then return nil end
   local w, st = r:load()
-  print(string.format("%s: resumed the pour from %s at t = %.4f s (sitting %d)", what, r.world, w.time, st.sittings + 1))
+  if not w then return nil end
   st.sittings = st.sittings + 1
+  print(string.format("%s: resumed the pour from %s at t = %.4f s (sitting %d: %s)", st.pour, r.world, w.time, st.sittings, where(st)))
   return w, st
 end
--- the pieces a pour settles in: save a resume checkpoint between them, stop when this sitting has poured enough
-local function pour_pieces(r, w, st, inner)
-  local mark = w.time
+-- the pieces a pour settles in: a resume checkpoint between them; the sitting stops once it has
+-- poured stop_pour_after simulated seconds
+local function pour_pieces(r, w, st, t_start, inner)
   return { every = CHECKPOINT_EVERY, state = inner,
            save = function(s)
-             if CHECKPOINT_EVERY == 0 and not STOP_POUR_AFTER then return end
+             if CHECKPOINT_EVERY == 0 then return end
              st.inner = s
              r:save(w, st)
-             poured_here, mark = poured_here + (w.time - mark), w.time
-             if STOP_POUR_AFTER and poured_here >= STOP_POUR_AFTER - 1e-9 then
-               print(string.format("%s: stopped after %.3g s of pouring in this sitting (t = %.4f s); run the same command again to resume",
-                                   st.pour, poured_here, w.time))
+             local poured = poured_before + (w.time - t_start)
+             if STOP_POUR_AFTER and poured >= STOP_POUR_AFTER - 1e-9 then
+               print(string.format("%s: stopped after %.3g s of pouring in this sitting (t = %.4f s, %s); run the same command again to resume",
+                                   st.pour, poured, w.time, where(st)))
                os.exit(75)
              end
            end }
 end
 local function make_tile()
   local r = pour_sitting("tile", scene)
-  local w, st = pour_resumed(r, "tile")
+  local w, st = pour_resumed(r)
   if not w then
     w = scree.world{ gravity = { 0, 0, -9.81 }, dt = "auto", safety = 0.8, seed = seed }
     local _, steel, mirror = materials(w)
@@ -240,25 +247,27 @@ local function make_tile()
     w:mesh{ triangles = quad_x(T), material = steel }
     st = { pour = "tile", part = "rounds", sittings = 1 }
   end
+  local t_start = w.time
   if st.part == "rounds" then
     local shapes = not st.inner and w:rock_shapes{ mass = massconv } or nil
     st.n, st.steps = rocks.pour(w, S, { lo = { 0, y0, 0 }, hi = { T, y1, 0 } }, H, { coarse = P.coarse, solve = P.solve, settle = P.settle,
-                                                                                       shapes = shapes, pieces = pour_pieces(r, w, st, st.inner) })
+                                                                                       shapes = shapes, pieces = pour_pieces(r, w, st, t_start, st.inner) })
     st.cut = 0
     for _, c in ipairs(w:clumps()) do if c.pos.z > H then w:delete(c); st.cut = st.cut + 1 end end
     w:run{ steps = 200 }
     st.part, st.inner = "cut", nil
   end
-  local pieces = pour_pieces(r, w, st, st.inner)
-  rocks.settle(w, P.solve, math.ceil(0.25 * P.settle / w.dt), st.inner or {}, pieces)
+  rocks.settle(w, P.solve, math.ceil(0.25 * P.settle / w.dt), st.inner or {}, pour_pieces(r, w, st, t_start, st.inner))
   print(string.format("tile: %d clumps (%d balls) poured, %d settling steps, %d cut above z = %.3f m", st.n, w.ball_count, st.steps, st.cut, H))
   w:checkpoint(tile_path, scene)
+  poured_before = poured_before + (w.time - t_start)
   r:remove()
 end
 local exists = sitting.exists
 -- --set tile_checkpoint=FILE / bed_checkpoint=FILE reuse given files; one saved from a different scene is an error naming what differs
 tile_path = arg("tile_checkpoint", tile_path)
-if not exists(tile_path) then make_tile() end
+if not exists(tile_path) then make_tile()
+else pour_sitting("tile", scene):remove() end   -- (a pair left by a pour stopped after it saved the tile)
 local tile = {}
 do
   local tw = scree.restore(tile_path, scene)
@@ -290,7 +299,7 @@ local function lay_tile(w, x)
 end
 local function make_bed()
   local r = pour_sitting("bed", bed_scene)
-  local w, st = pour_resumed(r, "bed")
+  local w, st = pour_resumed(r)
   if not w then
     w = scree.world{ gravity = gravity, dt = "auto", safety = 0.8, seed = seed }
     local _, steel, mirror = materials(w)
@@ -313,7 +322,7 @@ local function make_bed()
     w:run{ steps = 1 }
     st = { pour = "bed", sittings = 1 }
   end
-  local steps = rocks.settle(w, P.solve, math.ceil(P.settle / w.dt), st.inner or {}, pour_pieces(r, w, st, st.inner))
+  local steps = rocks.settle(w, P.solve, math.ceil(P.settle / w.dt), st.inner or {}, pour_pieces(r, w, st, w.time, st.inner))
   print(string.format("bed: %d tiles, %d clumps (%d balls), %d settling steps at %.3g degrees", tiles, #w:clumps(), w.ball_count, steps, inclination))
   w:checkpoint(bed_path, bed_scene)
   r:remove()
@@ -353,6 +362,7 @@ if resumed then
 else
   if exists(bed_path) then
     w = scree.restore(bed_path, bed_scene)
+    pour_sitting("bed", bed_scene):remove()       -- (a pair left by a pour stopped after it saved the bed)
     print("bed: reused " .. bed_path)
   else
     w = make_bed()

@@ -133,7 +133,7 @@ for seed = first_seed, last_seed do
       bed_dirs[#bed_dirs + 1] = d
       -- the same distance (or time) as the cases: the bed's length (its floor's parabola, its
       -- checkpoint's name) follows the drag, so a bed poured for another would not be the cases' own
-      bed_lines[#bed_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s %s --set pour_only=1 --out %s > %s 2>&1 && touch %s; }",
+      bed_lines[#bed_lines + 1] = string.format("test -f %s || { mkdir -p %s && %s run %s %s %s --set pour_only=1 --out %s >> %s 2>&1 && touch %s; }",
                                                 sh(d .. "/done"), sh(d), sh(EXE), sh(DRAGLINE), common(c, seed), how_far, sh(d), sh(d .. "/log.txt"),
                                                 sh(d .. "/done"))
     end
@@ -153,11 +153,19 @@ if runner == "status" then
   local done_beds, pouring = 0, {}
   for _, d in ipairs(bed_dirs) do
     if exists(d .. "/done") then done_beds = done_beds + 1
-    elseif exists(d .. "/pour_resume.lua") then
-      -- a pour stopped midway: it goes on from its checkpoint when its line runs again
-      local ok, st = pcall(dofile, d .. "/pour_resume.lua")
-      pouring[#pouring + 1] = string.format("  pouring  %s: stopped in the %s, %d sitting(s) so far", d:match("[^/]+$"),
-                                            ok and st.pour or "pour", ok and st.sittings or 0)
+    else
+      -- a pour stopped midway (in the tile or the bed): it goes on from its checkpoint when its line runs again
+      for _, what in ipairs({ "bed", "tile" }) do
+        local f = d .. "/" .. what .. "_resume.lua"
+        if not exists(f) then f = f .. ".tmp" end
+        if exists(f) then
+          local ok, st = pcall(dofile, f)
+          local n = ok and type(st) == "table" and math.tointeger(st.sittings)
+          pouring[#pouring + 1] = string.format("  pouring  %s: stopped in the %s, %s so far", d:match("[^/]+$"), what,
+                                                n and string.format("%d sitting(s)", n) or "its state unreadable (" .. f .. ")")
+          break
+        end
+      end
     end
   end
   print(string.format("study: beds %d of %d poured%s", done_beds, #bed_dirs, #pouring > 0 and string.format(", %d stopped midway (they resume)", #pouring) or ""))

@@ -245,7 +245,7 @@ TEST_CASE("dragline: a drag stopped and resumed twice equals the drag run throug
   CHECK_FALSE(fs::exists(pieces / "dragline_resume.lua"));
 }
 
-TEST_CASE("dragline: a pour stopped in the tile and in the bed resumes and makes the same bed, bit for bit", "[dragline]") {
+TEST_CASE("dragline: a pour stopped at each of its checkpoints resumes and makes the same tile and bed, bit for bit", "[dragline]") {
   // its own caches: a tile and a bed poured straight, and the same poured in sittings
   const auto straight = scree::test::temp_dir("dragline_pour_straight");
   const auto pieces = scree::test::temp_dir("dragline_pour_pieces");
@@ -253,27 +253,27 @@ TEST_CASE("dragline: a pour stopped in the tile and in the bed resumes and makes
     return scree::test::run_cmd(std::string(SCREE_BINARY) + " run " + SCREE_SOURCE_DIR + "/scenarios/dragline.lua --quiet --threads 2 --out " +
                                 out.string() + " --set size=tiny --set pictures=0 --set pour_only=1 --set cache=" + out.string() + " " + sets);
   };
-  const CmdResult a = pour(straight, "");
+  const CmdResult a = pour(straight, "--set settle=0.1");
   INFO(a.out);
   REQUIRE(a.code == 0);
-  // sittings of 0.15 s of pouring with checkpoints every 0.02 s: the first stops in the tile's
-  // first settle (its first checkpoint follows the cloud's fall)
-  const std::string sets = "--set checkpoint_every=0.02 --set stop_pour_after=0.15";
+  // a sitting stops at every resume checkpoint (after the cloud's fall, between the settles'
+  // pieces of 0.02 s, in the settle after the cut, in the bed's settle)
+  const std::string sets = "--set settle=0.1 --set checkpoint_every=0.02 --set stop_pour_after=1e-6";
   const CmdResult first = pour(pieces, sets);
   INFO(first.out);
   REQUIRE(first.code == 75);
-  CHECK_THAT(first.out, Catch::Contains("tile: stopped after"));
-  REQUIRE(fs::exists(pieces / "pour_resume.h5"));
-  REQUIRE(fs::exists(pieces / "pour_resume.lua"));
+  CHECK_THAT(first.out, Catch::Contains("tile: stopped after") && Catch::Contains("round 1, fallen"));
+  REQUIRE(fs::exists(pieces / "tile_resume.h5"));
+  REQUIRE(fs::exists(pieces / "tile_resume.lua"));
   // a resume with other knobs is refused, naming what differs, and keeps the files
   const CmdResult other = pour(pieces, sets + " --set speed=0.15");
   INFO(other.out);
   CHECK(other.code != 0);
   CHECK_THAT(other.out, Catch::Contains("speed=0.15") && Catch::Contains("--set resume=0 starts afresh"));
-  REQUIRE(fs::exists(pieces / "pour_resume.h5"));
+  REQUIRE(fs::exists(pieces / "tile_resume.h5"));
   std::string all;
   int sittings = 1, code = 75;
-  while (code == 75 && sittings < 12) {
+  while (code == 75 && sittings < 40) {
     const CmdResult r = pour(pieces, sets);
     INFO(r.out);
     REQUIRE((r.code == 0 || r.code == 75));
@@ -284,10 +284,10 @@ TEST_CASE("dragline: a pour stopped in the tile and in the bed resumes and makes
   }
   REQUIRE(code == 0);
   INFO(all);
-  CHECK(sittings >= 4);
-  CHECK_THAT(all, Catch::Contains("tile: resumed the pour") && Catch::Contains("bed: resumed the pour") && Catch::Contains("bed ready"));
-  CHECK_FALSE(fs::exists(pieces / "pour_resume.h5"));
-  CHECK_FALSE(fs::exists(pieces / "pour_resume.lua"));
+  CHECK(sittings >= 8);
+  CHECK_THAT(all, Catch::Contains("(sitting 2: round 1, fallen)") && Catch::Contains(": round 1, settling)") &&
+                      Catch::Contains(": settling after the cut)") && Catch::Contains("bed: resumed the pour") && Catch::Contains("bed ready"));
+  for (const char* f : {"tile_resume.h5", "tile_resume.lua", "bed_resume.h5", "bed_resume.lua"}) CHECK_FALSE(fs::exists(pieces / f));
   // the two tiles and the two beds hold the same clumps to the last bit, at the same step
   {
     std::ofstream f(pieces / "compare.lua");

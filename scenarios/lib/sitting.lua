@@ -2,10 +2,10 @@
 -- (w:checkpoint, which also keeps the neighbour list, the contact histories and when each
 -- callback is next due, so the world continues bit for bit) and a Lua table of what the script
 -- keeps beside it (its state), written so that a stop at any moment leaves a pair that loads
--- together.
+-- together. It renames and removes files, so it is not for scripts run under --sandbox.
 --
 --   local sitting = require("sitting")           -- scenarios/lib/sitting.lua
---   local r = sitting.new(folder .. "/pour_resume", scene)   -- pour_resume.h5 and pour_resume.lua
+--   local r = sitting.new(folder .. "/bed_resume", scene)    -- bed_resume.h5 and bed_resume.lua
 --   local w, st = r:load()      -- nil when there is nothing to resume; a pair saved with another
 --                               -- scene is an error naming what differs
 --   r:save(w, st)               -- st: numbers, strings, booleans and tables of them
@@ -57,7 +57,8 @@ function R:load()
   -- the state file of the same step (the newer one when the run stopped between the two writes)
   for _, f in ipairs({ self.state .. ".tmp", self.state }) do
     if exists(f) then
-      local st = dofile(f)
+      local ok, st = pcall(dofile, f)
+      if not ok or type(st) ~= "table" then error(string.format("%s: not a resume state (%s; --set resume=0 starts afresh)", f, tostring(st)), 2) end
       if st.step == w.step then return w, st end
     end
   end
@@ -68,23 +69,17 @@ end
 function R:save(w, st)
   st.step = w.step
   -- the state first (as .tmp), the world (replaced whole), then the state's rename: a stop
-  -- between any two leaves a state file of the checkpoint's step (under --sandbox, which has no
-  -- os.rename, the state is written after the world: a stop between the two leaves a pair that
-  -- a resume refuses)
-  local tmp = os.rename and self.state .. ".tmp" or nil
-  local function write_state(path)
-    local f = assert(io.open(path, "w"))
-    f:write("-- a resume state at step ", w.step, " (resumed by running the same command again)\nreturn ", sitting.serialize(st), "\n")
-    f:close()
-  end
-  if tmp then write_state(tmp) end
+  -- between any two leaves a state file of the checkpoint's step
+  local tmp = self.state .. ".tmp"
+  local f = assert(io.open(tmp, "w"))
+  f:write("-- a resume state at step ", w.step, " (resumed by running the same command again)\nreturn ", sitting.serialize(st), "\n")
+  f:close()
   w:checkpoint(self.world, self.scene)
-  if tmp then assert(os.rename(tmp, self.state)) else write_state(self.state) end
+  assert(os.rename(tmp, self.state))
 end
 
 --- Removes the pair (nothing left to resume).
 function R:remove()
-  if not os.remove then return end
   for _, f in ipairs({ self.world, self.state, self.state .. ".tmp" }) do if exists(f) then os.remove(f) end end
 end
 
