@@ -54,12 +54,16 @@ function R:load()
   if not ok then
     error(string.format("%s\n(resuming needs the same --set values as the run that saved it; --set resume=0 starts afresh)", w), 2)
   end
-  -- the state file of the same step (the newer one when the run stopped between the two writes)
+  -- the state file of the same step (the newer one when the run stopped between the two writes;
+  -- a .tmp cut short while it was written is the start of a save whose world never came)
   for _, f in ipairs({ self.state .. ".tmp", self.state }) do
     if exists(f) then
       local ok, st = pcall(dofile, f)
-      if not ok or type(st) ~= "table" then error(string.format("%s: not a resume state (%s; --set resume=0 starts afresh)", f, tostring(st)), 2) end
-      if st.step == w.step then return w, st end
+      if ok and type(st) == "table" then
+        if st.step == w.step then return w, st end
+      elseif f == self.state then
+        error(string.format("%s: not a resume state (%s; --set resume=0 starts afresh)", f, tostring(st)), 2)
+      end
     end
   end
   error(string.format("%s: no state file of step %d beside it (--set resume=0 starts afresh)", self.world, w.step), 2)
